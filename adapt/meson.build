@@ -1,0 +1,1 @@
+# sources of adapt/ (append to lumen_sources)

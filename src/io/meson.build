@@ -1,0 +1,1 @@
+lumen_sources += files('dispatch_placeholder.c')

@@ -1,0 +1,1 @@
+# sources of src/layers (append to lumen_sources)

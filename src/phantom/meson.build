@@ -1,0 +1,1 @@
+# sources of src/phantom (append to lumen_sources)

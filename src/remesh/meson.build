@@ -1,0 +1,1 @@
+# sources of src/remesh (append to lumen_sources)

@@ -1,0 +1,1 @@
+# sources of src/repair (append to lumen_sources)

@@ -1,0 +1,1 @@
+# sources of src/sizefield (append to lumen_sources)

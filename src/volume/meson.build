@@ -1,0 +1,1 @@
+# sources of src/volume (append to lumen_sources)

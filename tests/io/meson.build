@@ -1,0 +1,2 @@
+# tests of io: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
+# test('io_x', e, env : test_env, suite : ['io', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)

@@ -1,0 +1,2 @@
+# tests of layers: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
+# test('layers_x', e, env : test_env, suite : ['layers', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)
