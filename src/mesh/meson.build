@@ -1,1 +1,1 @@
-lumen_sources += files('tags.c', 'util.c', 'surface.c', 'adjacency.c', 'volume.c')
+lumen_sources += files('tags.c', 'util.c', 'surface.c', 'adjacency.c', 'volume.c', 'predicates.c')
