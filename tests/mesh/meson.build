@@ -2,3 +2,5 @@ e = executable('test_surface', 'test_surface.c', dependencies : lumen_dep, inclu
 test('mesh_surface', e, env : test_env, suite : ['mesh', 'asan'])
 e = executable('test_predicates', 'test_predicates.c', dependencies : lumen_dep, include_directories : test_inc)
 test('geom_predicates', e, env : test_env, suite : ['geom', 'mesh', 'asan'])
+e = executable('test_aabb', 'test_aabb.c', dependencies : lumen_dep, include_directories : test_inc)
+test('geom_aabb', e, env : test_env, suite : ['geom', 'mesh', 'asan'])
