@@ -27,6 +27,32 @@ PETSC_EXTERN PetscErrorCode LmVolumeWrite(LmVolume v, const char *path);
 /* Write options, read from the options database by the writers: -msh_binary (MSH 4.1 binary instead
    of ASCII), -stl_ascii (ASCII STL instead of binary). */
 
+/* Tag numbers given by readers to names that are not standard (wall 1, inlet 2, outlet_k 2+k,
+   tag_N N, untagged 0): LM_IO_TAG_CUSTOM0, LM_IO_TAG_CUSTOM0+1, ... in order of first appearance. */
+#define LM_IO_TAG_CUSTOM0 1000
+
+/* STL specifics.
+   Reading: binary or ASCII is decided by size and content, not by the header: a file is binary when
+   its size is 84 + 50 n (n = the count in bytes 80..83) unless it is plain text starting with "solid".
+   Exactly equal points are merged (hash of the three coordinates, O(n); -stl_merge 0 keeps the raw
+   triangle soup with 3 points per triangle); tolerance welding belongs to repair.
+   ASCII: each "solid NAME" block becomes a tag; standard names map to their numbers, other names get
+   LM_IO_TAG_CUSTOM0...; a file with a single solid whose name is not standard (e.g. "solid ascii")
+   is untagged (tag 0).  Writing ASCII (-stl_ascii) writes one solid per tag, named by the tag table
+   (triangles grouped by increasing tag; coordinates with %.17g so doubles survive exactly).
+   Binary: lumen stores the tag of each triangle in the 16-bit attribute word and the names in the
+   80-byte header as "lumen tags: 1=wall 2=inlet 3=outlet_1 ..." (as many as fit; ids whose entry does
+   not fit get their standard name).  The attribute word is read as a tag only when the header starts
+   with "lumen" (other programs use it for colours).  Coordinates are stored as 32-bit floats. */
+
+/* LmMergeExactPoints - merge exactly equal points (hash of the 3 coordinates; -0 == +0), O(n).
+   Input: n points xyz[3n] (finite).  Output: xyz compacted to the *nunique distinct points in order
+   of first appearance, map[i] (n entries) = new index of old point i.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmMergeExactPoints(LmInt n, double *xyz, LmInt *map, LmInt *nunique);
+/* LmSurfaceMergeExactPoints - LmMergeExactPoints on a surface, renumbering its triangles (degenerate
+   triangles that result are kept).  Output: number of points removed (may be NULL). */
+PETSC_EXTERN PetscErrorCode LmSurfaceMergeExactPoints(LmSurface s, LmInt *nmerged);
+
 /* Atomic output: open a temporary file beside path; LmFileCommit closes it and renames it onto path;
    LmFileAbort closes and removes it. */
 typedef struct {

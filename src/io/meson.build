@@ -1,1 +1,1 @@
-lumen_sources += files('dispatch_placeholder.c')
+lumen_sources += files('atomic.c', 'ioutil.c', 'dispatch.c', 'stl.c')

@@ -1,2 +1,6 @@
-# tests of io: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
-# test('io_x', e, env : test_env, suite : ['io', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)
+foreach t : ['stl']
+  e = executable('test_io_' + t, 'test_' + t + '.c', dependencies : lumen_dep, include_directories : test_inc)
+  test('io_' + t, e, env : test_env, suite : ['io', 'asan'], timeout : 300)
+endforeach
+# benchmark program (bench/io_bench.sh runs it; not a test)
+io_bench = executable('io_bench', 'io_bench.c', dependencies : lumen_dep, include_directories : test_inc)

@@ -1,0 +1,95 @@
+/* Format dispatch: choose a reader/writer from the file extension. */
+#include "iopriv.h"
+#include <ctype.h>
+
+static int ext_is(const char *path, const char *ext)
+{
+  size_t n = strlen(path), m = strlen(ext);
+  return n > m && !strcasecmp(path + n - m, ext);
+}
+
+LmFormat LmFormatFromPath(const char *path)
+{
+  if (!path) return LM_FORMAT_UNKNOWN;
+  if (ext_is(path, ".stl")) return LM_FORMAT_STL;
+  if (ext_is(path, ".obj")) return LM_FORMAT_OBJ;
+  if (ext_is(path, ".ply")) return LM_FORMAT_PLY;
+  if (ext_is(path, ".vtp")) return LM_FORMAT_VTP;
+  if (ext_is(path, ".vtk")) return LM_FORMAT_VTK;
+  if (ext_is(path, ".vtu")) return LM_FORMAT_VTU;
+  if (ext_is(path, ".msh")) return LM_FORMAT_MSH;
+  if (ext_is(path, ".mesh") || ext_is(path, ".meshb")) return LM_FORMAT_MEDIT;
+  return LM_FORMAT_UNKNOWN;
+}
+
+static const char *known = ".stl .obj .ply .vtp .vtk .vtu .msh .mesh";
+
+PetscErrorCode LmSurfaceRead(const char *path, LmSurface *s)
+{
+  LmFormat f = LmFormatFromPath(path);
+
+  PetscFunctionBegin;
+  *s = NULL;
+  PetscCheck(path && path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "input file name is empty");
+  switch (f) {
+  case LM_FORMAT_STL:
+    PetscCall(LmSurfaceReadSTL(path, s));
+    break;
+  case LM_FORMAT_UNKNOWN:
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
+  default:
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: reading surfaces in this format is not built yet", path);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path)
+{
+  LmFormat  f = LmFormatFromPath(path);
+  PetscBool ascii = PETSC_FALSE;
+
+  PetscFunctionBegin;
+  PetscCheck(path && path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "output file name is empty");
+  switch (f) {
+  case LM_FORMAT_STL:
+    PetscCall(PetscOptionsGetBool(NULL, NULL, "-stl_ascii", &ascii, NULL));
+    PetscCall(LmSurfaceWriteSTL(s, path, ascii));
+    break;
+  case LM_FORMAT_UNKNOWN:
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
+  default:
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: writing surfaces in this format is not built yet", path);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmVolumeRead(const char *path, LmVolume *v)
+{
+  LmFormat f = LmFormatFromPath(path);
+
+  PetscFunctionBegin;
+  *v = NULL;
+  PetscCheck(path && path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "input file name is empty");
+  switch (f) {
+  case LM_FORMAT_UNKNOWN:
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
+  default:
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: reading volume meshes in this format is not supported (yet)", path);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmVolumeWrite(LmVolume v, const char *path)
+{
+  LmFormat f = LmFormatFromPath(path);
+
+  PetscFunctionBegin;
+  PetscCheck(path && path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "output file name is empty");
+  switch (f) {
+  case LM_FORMAT_UNKNOWN:
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
+  default:
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: writing volume meshes in this format is not supported (yet)", path);
+  }
+  PetscFunctionReturn(0);
+}
