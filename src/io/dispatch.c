@@ -35,6 +35,9 @@ PetscErrorCode LmSurfaceRead(const char *path, LmSurface *s)
   case LM_FORMAT_STL:
     PetscCall(LmSurfaceReadSTL(path, s));
     break;
+  case LM_FORMAT_MSH:
+    PetscCall(LmSurfaceReadMSH(path, s));
+    break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
   default:
@@ -46,7 +49,7 @@ PetscErrorCode LmSurfaceRead(const char *path, LmSurface *s)
 PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path)
 {
   LmFormat  f = LmFormatFromPath(path);
-  PetscBool ascii = PETSC_FALSE;
+  PetscBool ascii = PETSC_FALSE, binary = PETSC_FALSE;
 
   PetscFunctionBegin;
   PetscCheck(path && path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "output file name is empty");
@@ -54,6 +57,10 @@ PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path)
   case LM_FORMAT_STL:
     PetscCall(PetscOptionsGetBool(NULL, NULL, "-stl_ascii", &ascii, NULL));
     PetscCall(LmSurfaceWriteSTL(s, path, ascii));
+    break;
+  case LM_FORMAT_MSH:
+    PetscCall(PetscOptionsGetBool(NULL, NULL, "-msh_binary", &binary, NULL));
+    PetscCall(LmSurfaceWriteMSH(s, path, binary));
     break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
@@ -71,6 +78,9 @@ PetscErrorCode LmVolumeRead(const char *path, LmVolume *v)
   *v = NULL;
   PetscCheck(path && path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "input file name is empty");
   switch (f) {
+  case LM_FORMAT_MSH:
+    PetscCall(LmVolumeReadMSH(path, v));
+    break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
   default:
@@ -81,11 +91,16 @@ PetscErrorCode LmVolumeRead(const char *path, LmVolume *v)
 
 PetscErrorCode LmVolumeWrite(LmVolume v, const char *path)
 {
-  LmFormat f = LmFormatFromPath(path);
+  LmFormat  f      = LmFormatFromPath(path);
+  PetscBool binary = PETSC_FALSE;
 
   PetscFunctionBegin;
   PetscCheck(path && path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "output file name is empty");
   switch (f) {
+  case LM_FORMAT_MSH:
+    PetscCall(PetscOptionsGetBool(NULL, NULL, "-msh_binary", &binary, NULL));
+    PetscCall(LmVolumeWriteMSH(v, path, binary));
+    break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
   default:

@@ -125,5 +125,9 @@ PETSC_INTERN void LmIoTagName(const LmTagTable *t, LmInt id, char *buf, size_t n
 /* Format readers/writers (one file each). */
 PETSC_INTERN PetscErrorCode LmSurfaceReadSTL(const char *path, LmSurface *s);
 PETSC_INTERN PetscErrorCode LmSurfaceWriteSTL(LmSurface s, const char *path, PetscBool ascii);
+PETSC_INTERN PetscErrorCode LmSurfaceReadMSH(const char *path, LmSurface *s);
+PETSC_INTERN PetscErrorCode LmVolumeReadMSH(const char *path, LmVolume *v);
+PETSC_INTERN PetscErrorCode LmSurfaceWriteMSH(LmSurface s, const char *path, PetscBool binary);
+PETSC_INTERN PetscErrorCode LmVolumeWriteMSH(LmVolume v, const char *path, PetscBool binary);
 
 #endif
