@@ -38,6 +38,9 @@ PetscErrorCode LmSurfaceRead(const char *path, LmSurface *s)
   case LM_FORMAT_MSH:
     PetscCall(LmSurfaceReadMSH(path, s));
     break;
+  case LM_FORMAT_MEDIT:
+    PetscCall(LmSurfaceReadMedit(path, s));
+    break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
   default:
@@ -62,6 +65,9 @@ PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path)
     PetscCall(PetscOptionsGetBool(NULL, NULL, "-msh_binary", &binary, NULL));
     PetscCall(LmSurfaceWriteMSH(s, path, binary));
     break;
+  case LM_FORMAT_MEDIT:
+    PetscCall(LmSurfaceWriteMedit(s, path));
+    break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
   default:
@@ -80,6 +86,9 @@ PetscErrorCode LmVolumeRead(const char *path, LmVolume *v)
   switch (f) {
   case LM_FORMAT_MSH:
     PetscCall(LmVolumeReadMSH(path, v));
+    break;
+  case LM_FORMAT_MEDIT:
+    PetscCall(LmVolumeReadMedit(path, v));
     break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
@@ -100,6 +109,9 @@ PetscErrorCode LmVolumeWrite(LmVolume v, const char *path)
   case LM_FORMAT_MSH:
     PetscCall(PetscOptionsGetBool(NULL, NULL, "-msh_binary", &binary, NULL));
     PetscCall(LmVolumeWriteMSH(v, path, binary));
+    break;
+  case LM_FORMAT_MEDIT:
+    PetscCall(LmVolumeWriteMedit(v, path));
     break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);

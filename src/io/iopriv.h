@@ -129,5 +129,9 @@ PETSC_INTERN PetscErrorCode LmSurfaceReadMSH(const char *path, LmSurface *s);
 PETSC_INTERN PetscErrorCode LmVolumeReadMSH(const char *path, LmVolume *v);
 PETSC_INTERN PetscErrorCode LmSurfaceWriteMSH(LmSurface s, const char *path, PetscBool binary);
 PETSC_INTERN PetscErrorCode LmVolumeWriteMSH(LmVolume v, const char *path, PetscBool binary);
+PETSC_INTERN PetscErrorCode LmSurfaceReadMedit(const char *path, LmSurface *s);
+PETSC_INTERN PetscErrorCode LmVolumeReadMedit(const char *path, LmVolume *v);
+PETSC_INTERN PetscErrorCode LmSurfaceWriteMedit(LmSurface s, const char *path);
+PETSC_INTERN PetscErrorCode LmVolumeWriteMedit(LmVolume v, const char *path);
 
 #endif

@@ -27,6 +27,17 @@ PETSC_EXTERN PetscErrorCode LmVolumeWrite(LmVolume v, const char *path);
 /* Write options, read from the options database by the writers: -msh_binary (MSH 4.1 binary instead
    of ASCII), -stl_ascii (ASCII STL instead of binary). */
 
+/* Per-vertex solutions, medit .sol (SolAtVertices, one field), as mmg reads and writes them.
+   ncomp = 1 (scalar, .sol type 1: e.g. an isotropic size), 3 (vector, type 2) or 6 (symmetric 3x3
+   tensor, type 3: an anisotropic metric).  In memory a tensor is stored per vertex as
+   xx xy xz yy yz zz (upper triangle by rows, as mmg keeps it internally); in the file it is written
+   in medit order xx xy yy xz yz zz, which mmg converts back on reading.
+   LmSolWrite - write np*ncomp values (finite) to path (atomic).  Not collective.
+   LmSolRead  - read path: *np vertices, *ncomp values each, *data (PetscMalloc'ed, caller frees with
+   PetscFree) in the memory order above.  Errors name the file and the problem.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmSolWrite(const char *path, LmInt np, int ncomp, const double *data);
+PETSC_EXTERN PetscErrorCode LmSolRead(const char *path, LmInt *np, int *ncomp, double **data);
+
 /* Tag numbers given by readers to names that are not standard (wall 1, inlet 2, outlet_k 2+k,
    tag_N N, untagged 0): LM_IO_TAG_CUSTOM0, LM_IO_TAG_CUSTOM0+1, ... in order of first appearance. */
 #define LM_IO_TAG_CUSTOM0 1000
