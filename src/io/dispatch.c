@@ -38,6 +38,12 @@ PetscErrorCode LmSurfaceRead(const char *path, LmSurface *s)
   case LM_FORMAT_MSH:
     PetscCall(LmSurfaceReadMSH(path, s));
     break;
+  case LM_FORMAT_OBJ:
+    PetscCall(LmSurfaceReadOBJ(path, s));
+    break;
+  case LM_FORMAT_PLY:
+    PetscCall(LmSurfaceReadPLY(path, s));
+    break;
   case LM_FORMAT_MEDIT:
     PetscCall(LmSurfaceReadMedit(path, s));
     break;
@@ -67,6 +73,13 @@ PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path)
     break;
   case LM_FORMAT_MEDIT:
     PetscCall(LmSurfaceWriteMedit(s, path));
+    break;
+  case LM_FORMAT_OBJ:
+    PetscCall(LmSurfaceWriteOBJ(s, path));
+    break;
+  case LM_FORMAT_PLY:
+    PetscCall(PetscOptionsGetBool(NULL, NULL, "-ply_ascii", &ascii, NULL));
+    PetscCall(LmSurfaceWritePLY(s, path, ascii));
     break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);

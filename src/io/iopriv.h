@@ -119,6 +119,10 @@ PETSC_INTERN PetscErrorCode lm_tok_expect(LmTok *t, const char *kw);
 /* Tag helpers: number for a name by lumen's convention (wall 1, inlet 2, outlet_k 2+k, tag_N N,
    untagged 0), or -1 when the name is not a standard one. */
 PETSC_INTERN LmInt LmIoStandardTagFromName(const char *name);
+/* Tags for named groups (STL solids, OBJ groups): standard names map to their numbers, "" to 0, a
+   lone non-standard name to 0, other names to LM_IO_TAG_CUSTOM0... (equal names share a tag).
+   Output gtag[ngroups]; names are added to tags. */
+PETSC_INTERN PetscErrorCode LmIoGroupTags(int ngroups, const char (*names)[LM_TAG_NAME_LEN], LmInt *gtag, LmTagTable *tags);
 /* Name of tag id (table name, standard name, or "tag_N"; "untagged" for 0) into buf. */
 PETSC_INTERN void LmIoTagName(const LmTagTable *t, LmInt id, char *buf, size_t n);
 
@@ -129,6 +133,10 @@ PETSC_INTERN PetscErrorCode LmSurfaceReadMSH(const char *path, LmSurface *s);
 PETSC_INTERN PetscErrorCode LmVolumeReadMSH(const char *path, LmVolume *v);
 PETSC_INTERN PetscErrorCode LmSurfaceWriteMSH(LmSurface s, const char *path, PetscBool binary);
 PETSC_INTERN PetscErrorCode LmVolumeWriteMSH(LmVolume v, const char *path, PetscBool binary);
+PETSC_INTERN PetscErrorCode LmSurfaceReadOBJ(const char *path, LmSurface *s);
+PETSC_INTERN PetscErrorCode LmSurfaceWriteOBJ(LmSurface s, const char *path);
+PETSC_INTERN PetscErrorCode LmSurfaceReadPLY(const char *path, LmSurface *s);
+PETSC_INTERN PetscErrorCode LmSurfaceWritePLY(LmSurface s, const char *path, PetscBool ascii);
 PETSC_INTERN PetscErrorCode LmSurfaceReadMedit(const char *path, LmSurface *s);
 PETSC_INTERN PetscErrorCode LmVolumeReadMedit(const char *path, LmVolume *v);
 PETSC_INTERN PetscErrorCode LmSurfaceWriteMedit(LmSurface s, const char *path);

@@ -177,3 +177,26 @@ PetscErrorCode LmSurfaceMergeExactPoints(LmSurface s, LmInt *nmerged)
   PetscCall(LmSurfaceInvalidate(s));
   PetscFunctionReturn(0);
 }
+
+PetscErrorCode LmIoGroupTags(int ngroups, const char (*names)[LM_TAG_NAME_LEN], LmInt *gtag, LmTagTable *tags)
+{
+  LmInt next = LM_IO_TAG_CUSTOM0;
+  int   nnamed = 0;
+
+  PetscFunctionBegin;
+  for (int k = 0; k < ngroups; k++) nnamed += names[k][0] != 0;
+  for (int k = 0; k < ngroups; k++) {
+    LmInt tag = names[k][0] ? LmIoStandardTagFromName(names[k]) : LM_TAG_NONE;
+    if (tag < 0 && nnamed > 1) {
+      tag = LmTagTableFind(tags, names[k]);
+      if (tag < 0) {
+        tag = next++;
+        PetscCall(LmTagTableSet(tags, tag, names[k]));
+      }
+    }
+    if (tag < 0) tag = LM_TAG_NONE;
+    if (tag > 0 && !LmTagTableName(tags, tag)) PetscCall(LmTagTableSet(tags, tag, names[k]));
+    gtag[k] = tag;
+  }
+  PetscFunctionReturn(0);
+}

@@ -25,7 +25,9 @@ PETSC_EXTERN PetscErrorCode LmVolumeRead(const char *path, LmVolume *v);
 PETSC_EXTERN PetscErrorCode LmVolumeWrite(LmVolume v, const char *path);
 
 /* Write options, read from the options database by the writers: -msh_binary (MSH 4.1 binary instead
-   of ASCII), -stl_ascii (ASCII STL instead of binary). */
+   of ASCII), -stl_ascii (ASCII STL instead of binary), -ply_ascii (ASCII PLY instead of
+   binary_little_endian), -io_fsync (fsync before the rename).  Read option: -stl_merge 0 (keep the
+   STL triangle soup unmerged). */
 
 /* Per-vertex solutions, medit .sol (SolAtVertices, one field), as mmg reads and writes them.
    ncomp = 1 (scalar, .sol type 1: e.g. an isotropic size), 3 (vector, type 2) or 6 (symmetric 3x3

@@ -513,7 +513,13 @@ static PetscErrorCode nodemap_build(const char *path, MshData *d, NodeMap *nm, L
   qsort(pr, d->nn, 2 * sizeof(uint64_t), cmp_u64pair);
   PetscCall(PetscMalloc1(d->nn + 1, &nm->tag));
   for (size_t i = 0; i < d->nn; i++) {
-    PetscCheck(i == 0 || pr[2 * i] != pr[2 * i - 2], PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: node tag %llu appears twice", path, (unsigned long long)pr[2 * i]);
+    if (i > 0 && pr[2 * i] == pr[2 * i - 2]) {
+      unsigned long long dup = (unsigned long long)pr[2 * i];
+      PetscCall(PetscFree(pr));
+      PetscCall(PetscFree(nm->tag));
+      PetscCall(PetscFree(*order));
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: node tag %llu appears twice", path, dup);
+    }
     nm->tag[i]  = pr[2 * i];
     (*order)[i] = (LmInt)pr[2 * i + 1];
   }
@@ -610,16 +616,18 @@ static PetscErrorCode msh_load(const char *path, MshData *d, NodeMap *nm, LmInt 
 
 static PetscErrorCode fill_cells(const char *path, MshData *d, const NodeMap *nm, int kind, LmInt *cells, LmInt *tags, int dim)
 {
-  size_t *ord;
+  size_t        *ord;
+  PetscErrorCode ierr = 0;
 
   PetscFunctionBegin;
   PetscCall(elem_order(d, kind, &ord));
-  for (size_t i = 0; i < d->ne[kind]; i++) {
+  for (size_t i = 0; i < d->ne[kind] && !ierr; i++) {
     size_t e = ord[i];
-    for (int c = 0; c < kind_nv[kind]; c++) PetscCall(nodemap_find(path, nm, d->enode[kind][kind_nv[kind] * e + c], kind_name[kind], (size_t)d->etag[kind][e], &cells[kind_nv[kind] * i + c]));
+    for (int c = 0; c < kind_nv[kind] && !ierr; c++) ierr = nodemap_find(path, nm, d->enode[kind][kind_nv[kind] * e + c], kind_name[kind], (size_t)d->etag[kind][e], &cells[kind_nv[kind] * i + c]);
     tags[i] = elem_tag(d, d->edim[kind][e] ? d->edim[kind][e] : dim, d->eent[kind][e]);
   }
   PetscCall(PetscFree(ord));
+  PetscCall(ierr);
   PetscFunctionReturn(0);
 }
 
