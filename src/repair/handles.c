@@ -168,43 +168,48 @@ static int cmp_we_desc(const void *x, const void *y)
   return (a->w < b->w) - (a->w > b->w);
 }
 
-/* candidate loops shorter than maxlen from bases of a net of spacing delta */
+/* candidate loops shorter than maxlen from bases of a net of spacing delta.  Each search is local: the
+   Dijkstra tree is cut at radius delta + maxlen/2 (a loop shorter than maxlen passing within delta of the base
+   lies inside), and the triangles not inside the ball are one node of the dual graph, so loops parallel to
+   the ball's rim are not generators.  Loops that are separating on the whole surface (around a thin tube)
+   can still come out; cut_loop() rejects them. */
 static PetscErrorCode find_candidates(LmSurface s, const LmInt *twin, const Graph *G, double maxlen, Cand **cand_out, LmInt *ncand_out, LmInt **cv_out)
 {
   double *dist, *cover;
-  LmInt  *pe, *touched, ntouched, *uf, *depth;
+  LmInt  *pe, *touched, ntouched, *uf, *depth, *vstart, *corner, *ltri, *stamp, S = s->ntri;
   Heap    H = {0, 0, NULL, NULL};
   WE     *we;
   Cand   *cand = NULL;
   LmInt   ncand = 0, candcap = 0, *cv = NULL, ncv = 0, cvcap = 0, nbase = 0;
-  double  delta = maxlen / 4;
+  double  delta = maxlen / 4, R;
   char   *intree;
 
   PetscFunctionBegin;
   PetscCall(PetscMalloc4((size_t)G->nv, &dist, (size_t)G->nv, &cover, (size_t)G->nv, &pe, (size_t)G->nv, &touched));
   PetscCall(PetscMalloc3((size_t)s->ntri + 1, &uf, (size_t)G->ne + 1, &we, (size_t)G->ne + 1, &intree));
-  PetscCall(PetscMalloc1((size_t)G->nv + 1, &depth));
+  PetscCall(PetscMalloc3((size_t)G->nv + 1, &depth, (size_t)s->ntri + 1, &ltri, (size_t)s->ntri + 1, &stamp));
+  PetscCall(LmRepairVertexCorners(s, &vstart, &corner));
   for (LmInt v = 0; v < G->nv; v++) {
     dist[v]  = PETSC_MAX_REAL;
     cover[v] = PETSC_MAX_REAL;
   }
+  for (LmInt e = 0; e < G->ne; e++) intree[e] = 0;
+  for (LmInt t = 0; t < s->ntri; t++) stamp[t] = -1;
   {
-    /* bound the number of bases: total edge length / (area per base) estimate */
     double area = 0;
     for (LmInt t = 0; t < s->ntri; t++) area += LmRepairTriangleArea(s, t);
-    while (area / (delta * delta * 2.5) > 600) delta *= 1.4;
+    while (area / (delta * delta * 2.5) > 20000) delta *= 1.4;
   }
+  R = delta + 0.5 * maxlen;
   for (LmInt b = 0; b < G->nv; b++) {
+    LmInt nlt = 0, nwe = 0;
     if (cover[b] <= delta || G->vstart[b] == G->vstart[b + 1]) continue;
     nbase++;
-    /* the full tree from b */
-    PetscCall(dijkstra(G, b, PETSC_MAX_REAL, dist, pe, &H, touched, &ntouched));
+    PetscCall(dijkstra(G, b, R, dist, pe, &H, touched, &ntouched));
     for (LmInt i = 0; i < ntouched; i++) {
       LmInt v = touched[i];
       if (dist[v] < cover[v]) cover[v] = dist[v];
     }
-    /* depth in the tree (for the lowest common ancestor): vertices sorted by distance = touched order is not
-       sorted, so compute depth lazily by walking */
     for (LmInt i = 0; i < ntouched; i++) depth[touched[i]] = -1;
     depth[b] = 0;
     for (LmInt i = 0; i < ntouched; i++) {
@@ -222,21 +227,35 @@ static PetscErrorCode find_candidates(LmSurface s, const LmInt *twin, const Grap
         w        = G->ev[2 * e] == w ? G->ev[2 * e + 1] : G->ev[2 * e];
       }
     }
-    /* dual maximum spanning tree over non-tree edges, Kruskal */
-    for (LmInt e = 0; e < G->ne; e++) intree[e] = 0;
-    for (LmInt i = 0; i < ntouched; i++)
-      if (pe[touched[i]] >= 0) intree[pe[touched[i]]] = 1;
-    LmInt nwe = 0;
-    for (LmInt e = 0; e < G->ne; e++) {
-      LmInt u = G->ev[2 * e], w = G->ev[2 * e + 1];
-      if (intree[e] || dist[u] == PETSC_MAX_REAL || dist[w] == PETSC_MAX_REAL || twin[G->e_he[e]] < 0) continue;
-      we[nwe].w   = dist[u] + dist[w] + G->el[e];
-      we[nwe++].e = e;
+    /* the ball's triangles (all three points reached) */
+    for (LmInt i = 0; i < ntouched; i++) {
+      LmInt v = touched[i];
+      if (pe[v] >= 0) intree[pe[v]] = 1;
+      for (LmInt k = vstart[v]; k < vstart[v + 1]; k++) {
+        LmInt t = corner[k] / 3;
+        if (stamp[t] == b) continue;
+        stamp[t] = b;
+        if (dist[s->tri[3 * t]] < PETSC_MAX_REAL && dist[s->tri[3 * t + 1]] < PETSC_MAX_REAL && dist[s->tri[3 * t + 2]] < PETSC_MAX_REAL) ltri[nlt++] = t;
+      }
+    }
+    for (LmInt i = 0; i < nlt; i++) uf[ltri[i]] = ltri[i];
+    uf[S] = S;
+    /* non-tree edges inside the ball, by decreasing based-loop length: dual maximum spanning tree */
+    for (LmInt i = 0; i < ntouched; i++) {
+      LmInt v = touched[i];
+      for (LmInt k = G->vstart[v]; k < G->vstart[v + 1]; k++) {
+        LmInt e = G->adj[k], u = G->ev[2 * e], w = G->ev[2 * e + 1];
+        if (u != v || intree[e] || dist[w] == PETSC_MAX_REAL || twin[G->e_he[e]] < 0) continue;
+        we[nwe].w   = dist[u] + dist[w] + G->el[e];
+        we[nwe++].e = e;
+      }
     }
     qsort(we, (size_t)nwe, sizeof(WE), cmp_we_desc);
-    for (LmInt t = 0; t < s->ntri; t++) uf[t] = t;
     for (LmInt i = 0; i < nwe; i++) {
-      LmInt e = we[i].e, h = G->e_he[e], t1 = LmUFFind(uf, h / 3), t2 = LmUFFind(uf, twin[h] / 3);
+      LmInt e = we[i].e, h = G->e_he[e], n1 = h / 3, n2 = twin[h] / 3;
+      n1 = (n1 == S || (dist[s->tri[3 * n1]] < PETSC_MAX_REAL && dist[s->tri[3 * n1 + 1]] < PETSC_MAX_REAL && dist[s->tri[3 * n1 + 2]] < PETSC_MAX_REAL)) ? n1 : S;
+      n2 = (dist[s->tri[3 * n2]] < PETSC_MAX_REAL && dist[s->tri[3 * n2 + 1]] < PETSC_MAX_REAL && dist[s->tri[3 * n2 + 2]] < PETSC_MAX_REAL) ? n2 : S;
+      LmInt t1 = LmUFFind(uf, n1), t2 = LmUFFind(uf, n2);
       if (t1 != t2) {
         uf[t1] = t2;
         continue;
@@ -251,26 +270,25 @@ static PetscErrorCode find_candidates(LmSurface s, const LmInt *twin, const Grap
       }
       double len = we[i].w - 2 * dist[a];
       if (!(len < maxlen) || depth[u] - depth[a] + depth[w] - depth[a] + 1 < 3) continue;
-      /* the cycle: lca -> ... -> u, w -> ... -> lca */
       LmInt nloop = depth[u] - depth[a] + depth[w] - depth[a] + 1;
       if (ncv + nloop > cvcap) {
-        LmInt *n2;
+        LmInt *n2v;
         cvcap = 2 * (ncv + nloop) + 256;
-        PetscCall(PetscMalloc1((size_t)cvcap, &n2));
-        if (ncv) PetscCall(PetscArraycpy(n2, cv, ncv));
+        PetscCall(PetscMalloc1((size_t)cvcap, &n2v));
+        if (ncv) PetscCall(PetscArraycpy(n2v, cv, ncv));
         PetscCall(PetscFree(cv));
-        cv = n2;
+        cv = n2v;
       }
       if (ncand == candcap) {
-        Cand *n2;
+        Cand *n2c;
         candcap = 2 * candcap + 64;
-        PetscCall(PetscMalloc1((size_t)candcap, &n2));
-        if (ncand) PetscCall(PetscArraycpy(n2, cand, ncand));
+        PetscCall(PetscMalloc1((size_t)candcap, &n2c));
+        if (ncand) PetscCall(PetscArraycpy(n2c, cand, ncand));
         PetscCall(PetscFree(cand));
-        cand = n2;
+        cand = n2c;
       }
       LmInt k = depth[u] - depth[a], x = u;
-      for (LmInt j = k; j >= 0; j--) { /* u up to lca, stored reversed: lca first */
+      for (LmInt j = k; j >= 0; j--) { /* lca first */
         cv[ncv + j] = x;
         if (j) x = G->ev[2 * pe[x]] == x ? G->ev[2 * pe[x] + 1] : G->ev[2 * pe[x]];
       }
@@ -285,12 +303,18 @@ static PetscErrorCode find_candidates(LmSurface s, const LmInt *twin, const Grap
       ncand++;
       ncv += nloop;
     }
-    for (LmInt i = 0; i < ntouched; i++) dist[touched[i]] = PETSC_MAX_REAL;
+    for (LmInt i = 0; i < ntouched; i++) {
+      LmInt v = touched[i];
+      if (pe[v] >= 0) intree[pe[v]] = 0;
+      dist[v] = PETSC_MAX_REAL;
+    }
   }
   PetscCall(PetscInfo(NULL, "handles: %d bases (net spacing %g), %d candidate loops\n", (int)nbase, delta, (int)ncand));
   PetscCall(PetscFree4(dist, cover, pe, touched));
   PetscCall(PetscFree3(uf, we, intree));
-  PetscCall(PetscFree(depth));
+  PetscCall(PetscFree3(depth, ltri, stamp));
+  PetscCall(PetscFree(vstart));
+  PetscCall(PetscFree(corner));
   PetscCall(PetscFree2(H.k, H.v));
   if (ncand) qsort(cand, (size_t)ncand, sizeof(Cand), cmp_cand);
   *cand_out  = cand;
@@ -307,44 +331,78 @@ static LmInt find_he(LmSurface s, const LmInt *vstart, const LmInt *corner, LmIn
   return -1;
 }
 
-/* try to cut along cycle v[0..n): returns whether it was non-separating and is now cut and capped */
-static PetscErrorCode cut_loop(LmSurface s, LmInt n, const LmInt *v, PetscBool *done)
+/* adjacency of the current surface, rebuilt after each cut */
+typedef struct {
+  PetscBool valid;
+  LmInt    *twin, *vstart, *corner, *side, *queue, *newid;
+  char     *oncut, *seen;
+  LmInt     cap;
+} CutCtx;
+
+static PetscErrorCode ctx_free(CutCtx *c)
 {
-  LmInt *twin, *vstart, *corner, *side, *queue, *newid, nh = 3 * s->ntri;
-  char  *oncut;
+  PetscFunctionBegin;
+  PetscCall(PetscFree(c->twin));
+  PetscCall(PetscFree(c->vstart));
+  PetscCall(PetscFree(c->corner));
+  PetscCall(PetscFree(c->side));
+  PetscCall(PetscFree(c->queue));
+  PetscCall(PetscFree(c->oncut));
+  PetscCall(PetscFree(c->seen));
+  c->valid = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ctx_build(LmSurface s, CutCtx *c)
+{
+  PetscFunctionBegin;
+  if (c->valid) PetscFunctionReturn(0);
+  PetscCall(ctx_free(c));
+  PetscCall(LmRepairHalfEdges(s, &c->twin, NULL));
+  PetscCall(LmRepairVertexCorners(s, &c->vstart, &c->corner));
+  PetscCall(PetscCalloc1(3 * (size_t)s->ntri + 1, &c->side));
+  PetscCall(PetscCalloc1(3 * (size_t)s->ntri + 1, &c->oncut));
+  PetscCall(PetscCalloc1((size_t)s->ntri + 1, &c->seen));
+  PetscCall(PetscMalloc1((size_t)s->ntri + 1, &c->queue));
+  c->valid = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+/* try to cut along cycle v[0..n): *done when it was non-separating and is now cut, pulled apart and capped */
+static PetscErrorCode cut_loop(LmSurface s, CutCtx *C, LmInt n, const LmInt *v, PetscBool *done)
+{
+  LmInt    *twin, *vstart, *corner, *side, *queue, nmark = 0, *marked, qh = 0, qt = 0, h0 = -1, target = -1;
+  char     *oncut, *seen;
+  PetscBool ok = PETSC_TRUE, reached = PETSC_FALSE;
 
   PetscFunctionBegin;
   *done = PETSC_FALSE;
-  PetscCall(LmRepairHalfEdges(s, &twin, NULL));
-  PetscCall(LmRepairVertexCorners(s, &vstart, &corner));
-  PetscCall(PetscCalloc1((size_t)nh + 1, &oncut));
-  PetscCall(PetscMalloc3((size_t)nh + 1, &side, (size_t)s->ntri + 1, &queue, (size_t)n, &newid));
-  for (LmInt i = 0; i < nh; i++) side[i] = 0;
-  /* the cycle's half-edges and, at each vertex, the corners on its left */
-  PetscBool ok = PETSC_TRUE;
+  PetscCall(ctx_build(s, C));
+  twin   = C->twin;
+  vstart = C->vstart;
+  corner = C->corner;
+  side   = C->side;
+  queue  = C->queue;
+  oncut  = C->oncut;
+  seen   = C->seen;
+  PetscCall(PetscMalloc1(4 * (size_t)n + 64, &marked));
   for (LmInt i = 0; i < n && ok; i++) {
-    LmInt a = v[i], b = v[(i + 1) % n], c = v[(i + n - 1) % n], h = find_he(s, vstart, corner, a, b);
-    if (h < 0 || twin[h] < 0) {
+    LmInt a = v[i], b = v[(i + 1) % n], h = find_he(s, vstart, corner, a, b);
+    if (h < 0 || twin[h] < 0 || oncut[h]) {
       ok = PETSC_FALSE;
       break;
     }
     oncut[h] = oncut[twin[h]] = 1;
-    for (LmInt guard = 0; guard < vstart[a + 1] - vstart[a] + 1; guard++) {
-      side[h] = 1;
-      if (s->tri[LmHePrev(h)] == c) break;
-      h = twin[LmHePrev(h)];
-      if (h < 0) {
-        ok = PETSC_FALSE;
-        break;
-      }
+    if (nmark + 2 > 4 * n + 64) {
+      ok = PETSC_FALSE;
+      break;
     }
+    marked[nmark++] = h;
+    marked[nmark++] = twin[h];
+    if (i == 0) h0 = h;
   }
   if (ok) {
-    /* non-separating: the left side of one cut edge reaches its right side without crossing the cycle */
-    LmInt  h0 = find_he(s, vstart, corner, v[0], v[1]), qh = 0, qt = 0, target = twin[h0] / 3;
-    char  *seen;
-    PetscBool reached = PETSC_FALSE;
-    PetscCall(PetscCalloc1((size_t)s->ntri + 1, &seen));
+    target       = twin[h0] / 3;
     seen[h0 / 3] = 1;
     queue[qt++]  = h0 / 3;
     while (qh < qt && !reached) {
@@ -357,30 +415,72 @@ static PetscErrorCode cut_loop(LmSurface s, LmInt n, const LmInt *v, PetscBool *
         queue[qt++] = g / 3;
       }
     }
-    PetscCall(PetscFree(seen));
-    if (reached) {
-      LmRepairLoops L;
-      for (LmInt i = 0; i < n; i++) {
-        double x[3];
-        PetscCall(PetscArraycpy(x, &s->xyz[3 * (size_t)v[i]], 3));
-        PetscCall(LmSurfaceAddPoint(s, x, &newid[i]));
+    for (LmInt i = 0; i < qt; i++) seen[queue[i]] = 0;
+  }
+  for (LmInt i = 0; i < nmark; i++) oncut[marked[i]] = 0;
+  PetscCall(PetscFree(marked));
+  if (!ok || !reached) PetscFunctionReturn(0);
+  /* corners on the left of the directed cycle at each of its vertices */
+  for (LmInt i = 0; i < n && ok; i++) {
+    LmInt a = v[i], b = v[(i + 1) % n], c = v[(i + n - 1) % n], h = find_he(s, vstart, corner, a, b);
+    for (LmInt guard = 0; guard < vstart[a + 1] - vstart[a] + 1; guard++) {
+      side[h] = 1;
+      if (s->tri[LmHePrev(h)] == c) break;
+      h = twin[LmHePrev(h)];
+      if (h < 0) {
+        ok = PETSC_FALSE;
+        break;
       }
-      for (LmInt i = 0; i < n; i++) /* vertex i's left corners get the copy */
-        for (LmInt k = vstart[v[i]]; k < vstart[v[i] + 1]; k++)
-          if (side[corner[k]]) s->tri[corner[k]] = newid[i];
-      PetscCall(LmSurfaceInvalidate(s));
-      /* the two rims are the only boundary loops of the (closed) surface now */
-      PetscCall(LmRepairFindLoops(s, &L));
-      PetscCall(LmRepairTriangulateLoops(s, &L, NULL, NULL, PETSC_TRUE, NULL, NULL, NULL, NULL));
-      PetscCall(LmRepairLoopsDestroy(&L));
-      *done = PETSC_TRUE;
     }
   }
-  PetscCall(PetscFree3(side, queue, newid));
-  PetscCall(PetscFree(oncut));
-  PetscCall(PetscFree(vstart));
-  PetscCall(PetscFree(corner));
-  PetscCall(PetscFree(twin));
+  if (ok) {
+    LmRepairLoops L;
+    LmInt        *newid;
+    double       *shift;
+    PetscCall(PetscMalloc2((size_t)n, &newid, 6 * (size_t)n, &shift));
+    for (LmInt i = 0; i < n; i++) {
+      double x[3];
+      PetscCall(PetscArraycpy(x, &s->xyz[3 * (size_t)v[i]], 3));
+      PetscCall(LmSurfaceAddPoint(s, x, &newid[i]));
+    }
+    /* pull the two rims apart: each copy moves 20% towards the centroid of its side's one-ring, so the
+       two caps do not coincide (formats without indices, like STL, would weld them again) */
+    for (LmInt i = 0; i < n; i++) {
+      double cl[3] = {0, 0, 0}, cr[3] = {0, 0, 0};
+      LmInt  nl = 0, nr = 0;
+      for (LmInt k = vstart[v[i]]; k < vstart[v[i] + 1]; k++) {
+        LmInt h = corner[k], p = LmHeTo(s, h), q = s->tri[LmHePrev(h)];
+        for (int d = 0; d < 3; d++) {
+          if (side[h]) cl[d] += s->xyz[3 * (size_t)p + d] + s->xyz[3 * (size_t)q + d];
+          else cr[d] += s->xyz[3 * (size_t)p + d] + s->xyz[3 * (size_t)q + d];
+        }
+        if (side[h]) nl += 2;
+        else nr += 2;
+      }
+      for (int d = 0; d < 3; d++) {
+        shift[6 * i + d]     = nl ? 0.2 * (cl[d] / nl - s->xyz[3 * (size_t)v[i] + d]) : 0;
+        shift[6 * i + 3 + d] = nr ? 0.2 * (cr[d] / nr - s->xyz[3 * (size_t)v[i] + d]) : 0;
+      }
+    }
+    for (LmInt i = 0; i < n; i++) {
+      for (int d = 0; d < 3; d++) {
+        s->xyz[3 * (size_t)newid[i] + d] += shift[6 * i + d];
+        s->xyz[3 * (size_t)v[i] + d] += shift[6 * i + 3 + d];
+      }
+      for (LmInt k = vstart[v[i]]; k < vstart[v[i] + 1]; k++)
+        if (side[corner[k]]) s->tri[corner[k]] = newid[i];
+    }
+    PetscCall(PetscFree2(newid, shift));
+    PetscCall(LmSurfaceInvalidate(s));
+    C->valid = PETSC_FALSE;
+    /* the two rims are the only boundary loops of the (closed) surface now */
+    PetscCall(LmRepairFindLoops(s, &L));
+    PetscCall(LmRepairTriangulateLoops(s, &L, NULL, NULL, PETSC_TRUE, NULL, NULL, NULL, NULL));
+    PetscCall(LmRepairLoopsDestroy(&L));
+    *done = PETSC_TRUE;
+  } else {
+    for (LmInt i = 0; i < 3 * s->ntri; i++) side[i] = 0;
+  }
   PetscFunctionReturn(0);
 }
 
@@ -408,11 +508,14 @@ PetscErrorCode LmRepairRemoveHandles(LmSurface s, double maxlen, LmRepairHandle 
     PetscCall(graph_destroy(&G));
     PetscCall(PetscFree(twin));
     PetscCall(PetscCalloc1((size_t)s->np + 1, &used));
+    CutCtx C;
+    PetscCall(PetscMemzero(&C, sizeof(C)));
     for (LmInt k = 0; k < ncand; k++) {
       PetscBool clash = PETSC_FALSE, done;
       for (LmInt i = 0; i < cand[k].n && !clash; i++) clash = used[cv[cand[k].start + i]] != 0;
       if (clash) continue;
-      PetscCall(cut_loop(s, cand[k].n, &cv[cand[k].start], &done));
+      if (k > 0 && cand[k].len == cand[k - 1].len && cand[k].n == cand[k - 1].n && cv[cand[k].start] == cv[cand[k - 1].start]) continue; /* same loop again */
+      PetscCall(cut_loop(s, &C, cand[k].n, &cv[cand[k].start], &done));
       if (!done) continue;
       ncut++;
       for (LmInt i = 0; i < cand[k].n; i++) used[cv[cand[k].start + i]] = 1;
@@ -432,6 +535,7 @@ PetscErrorCode LmRepairRemoveHandles(LmSurface s, double maxlen, LmRepairHandle 
       }
       nhs++;
     }
+    PetscCall(ctx_free(&C));
     PetscCall(PetscFree(used));
     PetscCall(PetscFree(cand));
     PetscCall(PetscFree(cv));

@@ -6,7 +6,8 @@
  * a half-disc, since every edge now joins at most two triangles).  The first fan keeps the point, every
  * other fan gets a copy.  Afterwards no edge (as a pair of point indices) has more than two triangles:
  * two triangles on a cut edge can only share both copies if they are the two ends of the same fans, and
- * a fan has two ends.  O(n). */
+ * a fan has two ends.  Each copy is moved by 1% of the way towards the centroid of its fan's other
+ * points, so the fans stay apart in formats without point indices (STL readers weld equal points).  O(n). */
 #include "repair_impl.h"
 
 PetscErrorCode LmRepairSplitNonManifold(LmSurface s, LmInt *nedges_out, LmInt *nsplit_out)
@@ -48,9 +49,24 @@ PetscErrorCode LmRepairSplitNonManifold(LmSurface s, LmInt *nedges_out, LmInt *n
       }
     }
   }
-  for (LmInt h = 0; h < nh; h++) {
-    LmInt r = LmUFFind(uf, h);
-    if (newv[r] >= 0) s->tri[h] = newv[r];
+  {
+    double *acc;
+    LmInt  *cnt;
+    PetscCall(PetscCalloc2(3 * (size_t)nsplit + 3, &acc, (size_t)nsplit + 1, &cnt));
+    for (LmInt h = 0; h < nh; h++) {
+      LmInt r = LmUFFind(uf, h);
+      if (newv[r] < 0) continue;
+      LmInt k = newv[r] - np0, p = LmHeTo(s, h), q = s->tri[LmHePrev(h)];
+      for (int d = 0; d < 3; d++) acc[3 * k + d] += s->xyz[3 * (size_t)p + d] + s->xyz[3 * (size_t)q + d];
+      cnt[k] += 2;
+    }
+    for (LmInt h = 0; h < nh; h++) {
+      LmInt r = LmUFFind(uf, h);
+      if (newv[r] >= 0) s->tri[h] = newv[r];
+    }
+    for (LmInt k = 0; k < nsplit; k++)
+      for (int d = 0; d < 3 && cnt[k]; d++) s->xyz[3 * (size_t)(np0 + k) + d] += 0.01 * (acc[3 * k + d] / cnt[k] - s->xyz[3 * (size_t)(np0 + k) + d]);
+    PetscCall(PetscFree2(acc, cnt));
   }
   PetscCall(PetscFree(newv));
   PetscCall(PetscFree(vstart));

@@ -1,2 +1,4 @@
-# tests of repair: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
-# test('repair_x', e, env : test_env, suite : ['repair', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)
+# tests of repair: synthetic cases per operation (quick, also under ASan) and every shared case with
+# lumen's own topology and the independent meshcheck.py
+e = executable('test_repair_ops', 'test_repair_ops.c', dependencies : lumen_dep, include_directories : test_inc)
+test('repair_ops', e, env : test_env, suite : ['repair', 'asan'], timeout : 300)
