@@ -210,3 +210,56 @@ double LmRepairWallTime(void)
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+
+/* Fast topology of a surface from its half-edge twins (O(n)): boundary and non-manifold edges, used points,
+   components, Euler characteristic, genus (closed manifold only, else -1), area and enclosed volume. */
+PetscErrorCode LmRepairTopology(LmSurface s, LmRepairTopo *T)
+{
+  LmInt *twin, nnm, *uf, nh = 3 * s->ntri, nint = 0;
+  char  *used;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(T, sizeof(*T)));
+  PetscCall(LmRepairHalfEdges(s, &twin, &nnm));
+  PetscCall(PetscMalloc1((size_t)s->ntri + 1, &uf));
+  PetscCall(PetscCalloc1((size_t)s->np + 1, &used));
+  for (LmInt t = 0; t < s->ntri; t++) uf[t] = t;
+  for (LmInt h = 0; h < nh; h++) {
+    used[s->tri[h]] = 1;
+    if (twin[h] == -1) T->nboundary++;
+    else if (twin[h] >= 0) {
+      nint++;
+      if (s->tri[twin[h]] == s->tri[h]) T->ninconsistent++;
+      LmInt a = LmUFFind(uf, h / 3), b = LmUFFind(uf, twin[h] / 3);
+      if (a != b) uf[a] = b;
+    }
+  }
+  T->ninconsistent /= 2;
+  T->nnonmanifold = nnm;
+  for (LmInt v = 0; v < s->np; v++) T->nused += used[v];
+  for (LmInt t = 0; t < s->ntri; t++) T->ncomponents += uf[t] == t;
+  /* edges: interior pairs, boundary ones, and the non-manifold ones (counted once each) */
+  T->euler = T->nused - (nint / 2 + T->nboundary + nnm) + s->ntri;
+  T->genus = -1;
+  if (nnm == 0 && T->nboundary == 0) T->genus = (2 * T->ncomponents - T->euler) / 2;
+  else if (nnm == 0) {
+    LmRepairLoops L;
+    PetscCall(LmRepairFindLoops(s, &L));
+    if (L.start[L.n] == T->nboundary) T->genus = (2 * T->ncomponents - T->euler - L.n) / 2;
+    PetscCall(LmRepairLoopsDestroy(&L));
+  }
+  for (LmInt t = 0; t < s->ntri; t++) {
+    const double *a = &s->xyz[3 * (size_t)s->tri[3 * t]], *b = &s->xyz[3 * (size_t)s->tri[3 * t + 1]], *c = &s->xyz[3 * (size_t)s->tri[3 * t + 2]];
+    double        u[3], w[3], n[3];
+    LmSub3(b, a, u);
+    LmSub3(c, a, w);
+    LmCross3(u, w, n);
+    T->area += 0.5 * LmNorm3(n);
+    LmCross3(b, c, n);
+    T->volume += LmDot3(a, n) / 6.0;
+  }
+  PetscCall(PetscFree(used));
+  PetscCall(PetscFree(uf));
+  PetscCall(PetscFree(twin));
+  PetscFunctionReturn(0);
+}

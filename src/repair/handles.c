@@ -488,7 +488,7 @@ PetscErrorCode LmRepairRemoveHandles(LmSurface s, double maxlen, LmRepairHandle 
 {
   LmRepairHandle   *hs  = NULL;
   LmInt             nhs = 0, hcap = 0;
-  LmSurfaceTopology topo;
+  LmRepairTopo      topo;
 
   PetscFunctionBegin;
   PetscCheck(maxlen >= 0 && isfinite(maxlen), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "maximum handle length %g must be finite and >= 0", maxlen);
@@ -500,8 +500,8 @@ PetscErrorCode LmRepairRemoveHandles(LmSurface s, double maxlen, LmRepairHandle 
     Cand  *cand = NULL;
     Graph  G;
     char  *used;
-    PetscCall(LmSurfaceComputeTopology(s, &topo));
-    if (topo.genus <= 0 || topo.nboundary_edges) break;
+    PetscCall(LmRepairTopology(s, &topo));
+    if (topo.genus <= 0 || topo.nboundary) break;
     PetscCall(LmRepairHalfEdges(s, &twin, NULL));
     PetscCall(graph_build(s, twin, &G));
     PetscCall(find_candidates(s, twin, &G, maxlen, &cand, &ncand, &cv));

@@ -76,7 +76,7 @@ PetscErrorCode LmRepairApply(LmRepair r, LmSurface s)
   LmRepairReport   *rep = &r->report;
   const LmRepairOptions *o = &r->opt;
   double            t0 = LmRepairWallTime(), diag, bbox[6];
-  LmSurfaceTopology topo;
+  LmRepairTopo      topo;
   LmInt             n1, n2, n3;
 
   PetscFunctionBegin;
@@ -89,19 +89,26 @@ PetscErrorCode LmRepairApply(LmRepair r, LmSurface s)
   PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL));
   PetscCall(LmSurfaceBoundingBox(s, bbox, &diag));
   PetscCall(LmRepairWeld(s, o->weld_tol * diag, &rep->nwelded));
+  PetscCall(PetscInfo(NULL, "LmRepairWeld: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   PetscCall(LmRepairRemoveDegenerate(s, &rep->nrepeated, &rep->ncollinear_fixed, &rep->ncollinear_dropped, &rep->nduplicate));
+  PetscCall(PetscInfo(NULL, "LmRepairRemoveDegenerate: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   PetscCheck(s->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing is left after removing degenerate triangles (all %d were degenerate)", nm(s), (int)rep->ntri_in);
   PetscCall(LmRepairSplitNonManifold(s, &rep->nnonmanifold_edges, &rep->nsplit_vertices));
+  PetscCall(PetscInfo(NULL, "LmRepairSplitNonManifold: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   PetscCall(LmRepairRemoveSmallComponents(s, o->min_component, &rep->ncomponents_removed, &rep->ntri_components_removed));
+  PetscCall(PetscInfo(NULL, "LmRepairRemoveSmallComponents: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   PetscCheck(s->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing is left after removing small components", nm(s));
   PetscCall(LmRepairOrient(s, &rep->nflipped, &rep->nflipped_components, &rep->nnonorientable));
+  PetscCall(PetscInfo(NULL, "LmRepairOrient: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   PetscCall(LmRepairFillHoles(s, o->max_hole, PETSC_FALSE, &rep->nholes, &rep->nhole_triangles));
+  PetscCall(PetscInfo(NULL, "LmRepairFillHoles: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   PetscCall(LmRepairCapOpenEnds(s, o, &rep->caps, &rep->ncaps));
+  PetscCall(PetscInfo(NULL, "LmRepairCapOpenEnds: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   /* safety net: whatever is still open or non-manifold is split and filled (caps only) */
   for (int it = 0; it < 3 && o->cap; it++) {
-    PetscCall(LmSurfaceComputeTopology(s, &topo));
-    if (!topo.nboundary_edges && !topo.nnonmanifold_edges) break;
-    PetscCall(PetscInfo(NULL, "repair pass %d: %d boundary, %d non-manifold edges left; splitting and filling\n", it, (int)topo.nboundary_edges, (int)topo.nnonmanifold_edges));
+    PetscCall(LmRepairTopology(s, &topo));
+    if (!topo.nboundary && !topo.nnonmanifold) break;
+    PetscCall(PetscInfo(NULL, "repair pass %d: %d boundary, %d non-manifold edges left; splitting and filling\n", it, (int)topo.nboundary, (int)topo.nnonmanifold));
     PetscCall(LmRepairSplitNonManifold(s, &n1, &n2));
     rep->nnonmanifold_edges += n1;
     rep->nsplit_vertices += n2;
@@ -110,11 +117,11 @@ PetscErrorCode LmRepairApply(LmRepair r, LmSurface s)
     rep->nholes += n1;
     rep->nhole_triangles += n2;
   }
-  PetscCall(LmSurfaceComputeTopology(s, &topo));
+  PetscCall(LmRepairTopology(s, &topo));
   rep->genus_in = topo.genus;
   if (o->max_handle > 0) PetscCall(LmRepairRemoveHandles(s, o->max_handle, &rep->handles, &rep->nhandles));
   PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL));
-  PetscCall(LmSurfaceComputeTopology(s, &topo));
+  PetscCall(LmRepairTopology(s, &topo));
   rep->genus_out       = topo.genus;
   rep->euler_out       = topo.euler;
   rep->ncomponents_out = topo.ncomponents;

@@ -17,6 +17,11 @@ PetscErrorCode LmRepairVertexCorners(LmSurface s, LmInt **start, LmInt **corner)
 /* remove triangles with del[t] != 0 (compacting tri and tag). */
 PetscErrorCode LmRepairDeleteTriangles(LmSurface s, const char *del);
 double         LmRepairTriangleArea(LmSurface s, LmInt t);
+typedef struct {
+  LmInt  nboundary, nnonmanifold, ninconsistent, nused, ncomponents, euler, genus;
+  double area, volume;
+} LmRepairTopo;
+PetscErrorCode LmRepairTopology(LmSurface s, LmRepairTopo *T);
 /* union-find */
 static inline LmInt LmUFFind(LmInt *p, LmInt x)
 {

@@ -9,11 +9,16 @@
 #include <math.h>
 
 typedef struct {
-  double   org[3], h;
-  uint64_t mask;
-  LmInt   *table; /* head representative per slot, -1 empty */
-  int64_t *cell;  /* 3 cell coordinates per slot */
+  double        org[3], h;
+  uint64_t      mask;
+  LmInt        *table; /* head representative per slot, -1 empty; its cell is recomputed from its point */
+  const double *xyz;
 } Grid;
+
+static inline void cell_of(const Grid *g, const double *x, int64_t c[3])
+{
+  for (int d = 0; d < 3; d++) c[d] = (int64_t)floor((x[d] - g->org[d]) / g->h);
+}
 
 static inline uint64_t hash3(int64_t i, int64_t j, int64_t k)
 {
@@ -28,8 +33,12 @@ static inline uint64_t hash3(int64_t i, int64_t j, int64_t k)
 static inline uint64_t slot_of(const Grid *g, int64_t i, int64_t j, int64_t k)
 {
   uint64_t sl = hash3(i, j, k) & g->mask;
-  while (g->table[sl] >= 0 && !(g->cell[3 * sl] == i && g->cell[3 * sl + 1] == j && g->cell[3 * sl + 2] == k)) sl = (sl + 1) & g->mask;
-  return sl;
+  for (;; sl = (sl + 1) & g->mask) {
+    int64_t c[3];
+    if (g->table[sl] < 0) return sl;
+    cell_of(g, &g->xyz[3 * (size_t)g->table[sl]], c);
+    if (c[0] == i && c[1] == j && c[2] == k) return sl;
+  }
 }
 
 PetscErrorCode LmRepairWeld(LmSurface s, double tol, LmInt *nmerged)
@@ -51,7 +60,7 @@ PetscErrorCode LmRepairWeld(LmSurface s, double tol, LmInt *nmerged)
   while (nslot < 2 * (size_t)s->np) nslot *= 2;
   g.mask = nslot - 1;
   PetscCall(PetscMalloc1(nslot, &g.table));
-  PetscCall(PetscMalloc1(3 * nslot, &g.cell));
+  g.xyz = s->xyz;
   for (size_t i = 0; i < nslot; i++) g.table[i] = -1;
   PetscCall(PetscMalloc1((size_t)s->np, &map));
   PetscCall(PetscMalloc1((size_t)s->np, &next));
@@ -62,7 +71,7 @@ PetscErrorCode LmRepairWeld(LmSurface s, double tol, LmInt *nmerged)
     LmInt         found = -1;
     for (int d = 0; d < 3; d++) {
       double f = (x[d] - g.org[d]) / g.h;
-      c[d]     = (int64_t)floor(f);
+      c[d]     = (int64_t)floor(f); /* the same expression as cell_of() */
       double r = (f - (double)c[d]) * g.h; /* distance to the lower face */
       lo[d]    = (r <= tol) ? -1 : 0;
       hi[d]    = (g.h - r <= tol) ? 1 : 0;
@@ -86,12 +95,7 @@ PetscErrorCode LmRepairWeld(LmSurface s, double tol, LmInt *nmerged)
     } else {
       uint64_t sl = slot_of(&g, c[0], c[1], c[2]);
       map[p]      = p;
-      if (g.table[sl] < 0) {
-        g.cell[3 * sl] = c[0];
-        g.cell[3 * sl + 1] = c[1];
-        g.cell[3 * sl + 2] = c[2];
-        next[p]            = -1;
-      } else next[p] = g.table[sl];
+      next[p]     = g.table[sl];
       g.table[sl] = p;
     }
   }
@@ -99,7 +103,6 @@ PetscErrorCode LmRepairWeld(LmSurface s, double tol, LmInt *nmerged)
   PetscCall(PetscFree(map));
   PetscCall(PetscFree(next));
   PetscCall(PetscFree(g.table));
-  PetscCall(PetscFree(g.cell));
   PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL));
   PetscCall(LmSurfaceInvalidate(s));
   if (nmerged) *nmerged = nm;

@@ -2,3 +2,7 @@
 # lumen's own topology and the independent meshcheck.py
 e = executable('test_repair_ops', 'test_repair_ops.c', dependencies : lumen_dep, include_directories : test_inc)
 test('repair_ops', e, env : test_env, suite : ['repair', 'asan'], timeout : 300)
+e = executable('test_repair_cases', 'test_repair_cases.c', dependencies : lumen_dep, include_directories : test_inc)
+test('repair_cases', e, env : test_env, suite : ['repair'], timeout : 300)
+# benchmark program (bench/repair_bench.sh runs it; not a test)
+repair_bench = executable('repair_bench', 'repair_bench.c', dependencies : lumen_dep, include_directories : test_inc)
