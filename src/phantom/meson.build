@@ -1,1 +1,3 @@
-# sources of src/phantom (append to lumen_sources)
+# src/phantom: synthetic segmentation-like vessel surfaces (one public header: lmphantom.h)
+lumen_sources += files('phantom.c', 'centerline.c', 'implicit.c', 'noise.c', 'voxelize.c', 'clip.c',
+                       'components.c', 'arch.c', 'pipe.c', 'bifurcation.c', 'aneurysm.c', 'mc_vtk.cxx')
