@@ -1,2 +1,3 @@
-# tests of adapt: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
-# test('adapt_x', e, env : test_env, suite : ['adapt', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)
+# tests of adapt (suite 'adapt')
+e = executable('test_adapt_cube', 'test_adapt_cube.c', dependencies : lumen_dep, include_directories : test_inc)
+# test('adapt_cube', e, env : test_env, suite : ['adapt'], timeout : 300)

@@ -1,0 +1,258 @@
+/* LmAdapt: the adaptation driver.  Each iteration sweeps the tets with
+ *   split    - the longest edge of a tet if longer than -adapt_lmax (sqrt 2) in the metric,
+ *   collapse - the shortest edge of a tet if shorter than -adapt_lmin (1/sqrt 2),
+ *   swap     - 2-3 face swaps and edge removals around tets of poor quality,
+ *   smooth   - metric-space vertex relocation,
+ * a tet changed in a sweep is left for the next one (stamps), until no split or collapse applies
+ * (the scheme of MMG3D and MAdLib: Dobrzynski & Frey 2008, Compère et al. 2010). */
+#include "adaptimpl.h"
+#include <math.h>
+
+struct _p_LmAdapt {
+  PetscInt         maxit;
+  PetscReal        qfloor, lmax, lmin, lcollmax, ridge_angle, bdy_angle, qswap;
+  LmMetricInterp   interp;
+  PetscBool        smooth, swap, verbose;
+  LmAdaptProjectFn proj;
+  void            *projctx;
+  LmAdaptMetricFn  mfn;
+  void            *mctx;
+  LmAdaptReport    rep;
+};
+
+PetscErrorCode LmAdaptCreate(LmAdapt *ad)
+{
+  LmAdapt a;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&a));
+  a->maxit       = 30;
+  a->qfloor      = 0.1;
+  a->lmax        = PetscSqrtReal(2.0);
+  a->lmin        = 1.0 / PetscSqrtReal(2.0);
+  a->lcollmax    = 1.3;
+  a->ridge_angle = 45;
+  a->bdy_angle   = 10;
+  a->qswap       = 0.45;
+  a->interp      = LM_METRIC_INTERP_LOG;
+  a->smooth      = PETSC_TRUE;
+  a->swap        = PETSC_TRUE;
+  *ad            = a;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptDestroy(LmAdapt *ad)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree(*ad));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptSetFromOptions(LmAdapt a)
+{
+  const char *interps[] = {"log", "linear", "LmMetricInterp", "LM_METRIC_INTERP_", NULL};
+  PetscEnum   e = (PetscEnum)a->interp;
+  PetscBool   nosmooth = PETSC_FALSE, noswap = PETSC_FALSE;
+
+  PetscFunctionBegin;
+  PetscOptionsBegin(PETSC_COMM_SELF, NULL, "Mesh adaptation (lumen adapt)", NULL);
+  PetscCall(PetscOptionsInt("-adapt_maxit", "maximum split/collapse/swap/smooth iterations", NULL, a->maxit, &a->maxit, NULL));
+  PetscCall(PetscOptionsReal("-adapt_qfloor", "metric radius ratio below which no operation may go", NULL, a->qfloor, &a->qfloor, NULL));
+  PetscCall(PetscOptionsReal("-adapt_lmax", "split edges longer than this (metric length)", NULL, a->lmax, &a->lmax, NULL));
+  PetscCall(PetscOptionsReal("-adapt_lmin", "collapse edges shorter than this (metric length)", NULL, a->lmin, &a->lmin, NULL));
+  PetscCall(PetscOptionsReal("-adapt_lcollapse", "longest edge a collapse may create", NULL, a->lcollmax, &a->lcollmax, NULL));
+  PetscCall(PetscOptionsReal("-adapt_ridge_angle", "dihedral angle (degrees) above which a boundary edge is a ridge", NULL, a->ridge_angle, &a->ridge_angle, NULL));
+  PetscCall(PetscOptionsReal("-adapt_bdy_angle", "largest rotation (degrees) of a boundary triangle by an operation", NULL, a->bdy_angle, &a->bdy_angle, NULL));
+  PetscCall(PetscOptionsReal("-adapt_qswap", "try swaps around tets of quality below this", NULL, a->qswap, &a->qswap, NULL));
+  PetscCall(PetscOptionsEnum("-adapt_interp", "metric interpolation", "LmMetricInterpolate", interps, e, &e, NULL));
+  PetscCall(PetscOptionsBool("-adapt_nosmooth", "no vertex smoothing", NULL, nosmooth, &nosmooth, NULL));
+  PetscCall(PetscOptionsBool("-adapt_noswap", "no swaps", NULL, noswap, &noswap, NULL));
+  PetscCall(PetscOptionsBool("-adapt_verbose", "print each iteration", NULL, a->verbose, &a->verbose, NULL));
+  PetscOptionsEnd();
+  a->interp = (LmMetricInterp)e;
+  if (nosmooth) a->smooth = PETSC_FALSE;
+  if (noswap) a->swap = PETSC_FALSE;
+  PetscCheck(a->maxit >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_maxit %d must be >= 0", (int)a->maxit);
+  PetscCheck(a->lmax > 1.0 && a->lmin < 1.0 && a->lmin > 0 && a->lmax > 2 * a->lmin - 1e-12, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_lmin %g / -adapt_lmax %g: need 0 < lmin < 1 < lmax and lmax >= 2 lmin", a->lmin, a->lmax);
+  PetscCheck(a->qfloor >= 0 && a->qfloor < 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_qfloor %g must be in [0,1)", a->qfloor);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptSetProjection(LmAdapt a, LmAdaptProjectFn fn, void *ctx)
+{
+  PetscFunctionBegin;
+  a->proj    = fn;
+  a->projctx = ctx;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptSetMetricFunction(LmAdapt a, LmAdaptMetricFn fn, void *ctx)
+{
+  PetscFunctionBegin;
+  a->mfn  = fn;
+  a->mctx = ctx;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptSetVerbose(LmAdapt a, PetscBool v)
+{
+  PetscFunctionBegin;
+  a->verbose = v;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptGetReport(LmAdapt a, LmAdaptReport *rep)
+{
+  PetscFunctionBegin;
+  *rep = a->rep;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptReportPrint(const LmAdaptReport *r)
+{
+  PetscFunctionBegin;
+  PetscCall(LmMeshMetricStatsPrint(&r->before, "adapt: input "));
+  PetscCall(LmMeshMetricStatsPrint(&r->after, "adapt: output"));
+  PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: %d iterations, %.3g s (%.0f output tets/s): %d splits, %d collapses, %d 3-2 swaps, %d edge swaps, %d 2-3 swaps, %d smoothings, %d refused\n", (int)r->iterations, r->seconds, r->seconds > 0 ? r->ntet_out / r->seconds : 0.0, (int)r->nsplit, (int)r->ncollapse, (int)r->nswap32, (int)r->nswapedge, (int)r->nswap23, (int)r->nsmooth, (int)r->nrejected));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode sweep_split(LmAMesh *M, LmInt *count)
+{
+  LmInt nt = M->nt, c0 = M->rep->nsplit;
+
+  PetscFunctionBegin;
+  M->curstamp++;
+  for (LmInt t = 0; t < nt; t++) {
+    LmInt    *c = &M->tet[4 * t];
+    double    lbest = M->lmax;
+    int       ebest = -1;
+    PetscBool done;
+    if (c[0] < 0 || M->stamp[t] == M->curstamp) continue;
+    for (int e = 0; e < 6; e++) {
+      double l = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]);
+      if (l > lbest) lbest = l, ebest = e;
+    }
+    if (ebest < 0) continue;
+    PetscCall(LmAdaptSplitEdge(M, t, c[LmAEdge[ebest][0]], c[LmAEdge[ebest][1]], &done));
+  }
+  *count = M->rep->nsplit - c0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode sweep_collapse(LmAMesh *M, LmInt *count)
+{
+  LmInt nt = M->nt, c0 = M->rep->ncollapse;
+
+  PetscFunctionBegin;
+  M->curstamp++;
+  for (LmInt t = 0; t < nt; t++) {
+    LmInt    *c = &M->tet[4 * t], a, b;
+    double    lbest = M->lmin;
+    int       ebest = -1;
+    PetscBool done = PETSC_FALSE;
+    if (c[0] < 0 || M->stamp[t] == M->curstamp) continue;
+    for (int e = 0; e < 6; e++) {
+      double l = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]);
+      if (l < lbest) lbest = l, ebest = e;
+    }
+    if (ebest < 0) continue;
+    a = c[LmAEdge[ebest][0]], b = c[LmAEdge[ebest][1]];
+    PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
+    if (!done && M->tet[4 * t] >= 0) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
+  }
+  *count = M->rep->ncollapse - c0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode sweep_swap(LmAMesh *M, double qswap, LmInt *count)
+{
+  LmInt nt = M->nt, c0 = M->rep->nswap23 + M->rep->nswap32 + M->rep->nswapedge;
+
+  PetscFunctionBegin;
+  M->curstamp++;
+  for (LmInt t = 0; t < nt; t++) {
+    PetscBool done = PETSC_FALSE;
+    if (M->tet[4 * t] < 0 || M->stamp[t] == M->curstamp || M->qual[t] >= qswap) continue;
+    for (int e = 0; e < 6 && !done; e++) PetscCall(LmAdaptSwapEdge(M, t, M->tet[4 * t + LmAEdge[e][0]], M->tet[4 * t + LmAEdge[e][1]], qswap, &done));
+    for (int f = 0; f < 4 && !done; f++) PetscCall(LmAdaptSwapFace(M, t, f, &done));
+  }
+  *count = M->rep->nswap23 + M->rep->nswap32 + M->rep->nswapedge - c0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode sweep_smooth(LmAMesh *M, double qsmooth, LmInt *count)
+{
+  LmInt np = M->np, c0 = M->rep->nsmooth, G;
+
+  PetscFunctionBegin;
+  M->curstamp++;
+  /* vertices of tets below qsmooth */
+  M->vgen++;
+  G = M->vgen;
+  for (LmInt t = 0; t < M->nt; t++)
+    if (M->tet[4 * t] >= 0 && M->qual[t] < qsmooth)
+      for (int k = 0; k < 4; k++) M->vmark[M->tet[4 * t + k]] = -G;
+  for (LmInt v = 0; v < np; v++) {
+    PetscBool done;
+    if (M->vmark[v] != -G) continue;
+    PetscCall(LmAdaptSmoothVertex(M, v, &done));
+  }
+  *count = M->rep->nsmooth - c0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume *out, double **metout)
+{
+  LmAMesh        M;
+  PetscLogDouble t0, t1;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(&a->rep, sizeof(a->rep)));
+  PetscCall(LmMeshComputeMetricStats(in, met, &a->rep.before));
+  PetscCall(PetscTime(&t0));
+  a->rep.np_in   = in->np;
+  a->rep.ntet_in = in->ntet;
+  PetscCall(LmAMeshCreate(in, met, cos(a->ridge_angle * PETSC_PI / 180.0), &M));
+  M.rep      = &a->rep;
+  M.interp   = a->interp;
+  M.proj     = a->proj;
+  M.projctx  = a->projctx;
+  M.mfn      = a->mfn;
+  M.mctx     = a->mctx;
+  M.qfloor   = a->qfloor;
+  M.lmax     = a->lmax;
+  M.lmin     = a->lmin;
+  M.lcollmax = a->lcollmax;
+  M.cos_bdy  = cos(a->bdy_angle * PETSC_PI / 180.0);
+  LmInt best = LM_INT_MAX, stall = 0;
+  for (LmInt it = 0; it < a->maxit; it++) {
+    LmInt ns = 0, nc = 0, nw = 0, nm = 0;
+    PetscCall(sweep_split(&M, &ns));
+    PetscCall(sweep_collapse(&M, &nc));
+    if (a->swap) PetscCall(sweep_swap(&M, a->qswap, &nw));
+    if (a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
+    a->rep.iterations = it + 1;
+    if (a->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: iteration %d: %d tets, %d splits, %d collapses, %d swaps, %d smoothings\n", (int)it, (int)M.nalive, (int)ns, (int)nc, (int)nw, (int)nm));
+    /* stop when nothing changes, when the remaining work is a small fraction, or when it stalls
+       (the same few edges split and collapse in turn) */
+    if (ns + nc < best) best = ns + nc, stall = 0;
+    else stall++;
+    if (ns + nc == 0 || (it >= 3 && ns + nc < 0.002 * M.nalive) || stall >= 3) break;
+  }
+  for (int k = 0; k < 3; k++) { /* final improvement */
+    LmInt nw = 0, nm = 0;
+    if (a->swap) PetscCall(sweep_swap(&M, a->qswap, &nw));
+    if (a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
+    if (nw + nm == 0) break;
+  }
+  PetscCall(LmAMeshExport(&M, in, out, metout));
+  PetscCall(PetscTime(&t1));
+  a->rep.seconds  = t1 - t0;
+  a->rep.np_out   = (*out)->np;
+  a->rep.ntet_out = (*out)->ntet;
+  PetscCall(LmAMeshDestroy(&M));
+  if (metout) PetscCall(LmMeshComputeMetricStats(*out, *metout, &a->rep.after));
+  else PetscCall(PetscMemzero(&a->rep.after, sizeof(a->rep.after)));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,110 @@
+/* Private to adapt/: the working mesh of the adapter and the local operations on it.
+ *
+ * Tets live in slots (dead slots have tet[4t] = -1 and sit on a free list).  Face f of a tet is the
+ * face opposite its vertex f; adj[4t+f] = 4u+g when face f of t is face g of u, -1 on the boundary.
+ * ftag[4t+f] is the face tag: for a boundary face its LM_TAG_*, for an interior face 0 (or the tag of
+ * an internal interface).  Faces shared with prisms carry LM_AFACE_FROZEN and are never touched. */
+#ifndef LUMEN_ADAPTIMPL_H
+#define LUMEN_ADAPTIMPL_H
+
+#include "lmadapt.h"
+#include "predicates.h"
+
+#define LM_AFACE_FROZEN (INT32_MAX - 1)
+
+/* vertex flags */
+#define LM_AV_BDY    1  /* on a boundary face (smooth surface point unless RIDGE/CORNER) */
+#define LM_AV_RIDGE  2  /* on exactly two ridge edges */
+#define LM_AV_CORNER 4  /* never moved nor removed */
+#define LM_AV_DEAD   8
+#define LM_AV_FIXED  (LM_AV_CORNER)
+
+typedef struct {
+  LmInt  key[3];
+  LmInt  val;  /* >= 0: 4*i+f of a new tet; <= -2: -(external face index)-2 */
+  LmInt  gen;
+  LmInt  used; /* matched */
+} LmAFaceSlot;
+
+typedef struct {
+  /* vertices */
+  LmInt   np, pcap;
+  double *xyz, *met;
+  LmInt  *vflag, *vtag, *v2t, *vmark;
+  LmInt   vgen;
+  /* tets */
+  LmInt   nt, tcap, nalive;
+  LmInt  *tet, *adj, *ftag, *region, *stamp, *mark;
+  double *qual;
+  LmInt   mgen, curstamp;
+  LmInt   nfree, freecap, *freelist;
+  /* planar patches: tag -> plane (n, d) */
+  LmInt   nplane;
+  LmInt  *plane_tag;
+  double *plane;
+  PetscBool *plane_ok;
+  LmInt   nkeep, *keep; /* input boundary triangles that are not tet faces */
+  /* scratch for balls, shells and cavities */
+  LmInt   bcap, *ball, *ball2;
+  LmInt  *tv, *th, *tr; /* 4*bcap new tet vertices, 4*bcap face hints, bcap regions */
+  double *tq;           /* bcap qualities */
+  LmInt   hcap;
+  LmAFaceSlot *hash;
+  LmInt   hgen;
+  LmInt   ecap, *ext;  /* 3 per external face: encoded outer (adj value), tag, old tet face (4t+f) */
+  LmInt  *extv;        /* 3 sorted vertices per external face */
+  LmInt   ncap, *nslot; /* slots for new tets */
+  LmInt  *nlink;        /* 4 per new tet: link (encoded) */
+  LmInt  *nltag;
+  /* settings */
+  LmMetricInterp   interp;
+  LmAdaptProjectFn proj;
+  void            *projctx;
+  LmAdaptMetricFn  mfn;
+  void            *mctx;
+  double qfloor, lmax, lmin, lcollmax, cos_ridge, cos_bdy;
+  LmAdaptReport *rep;
+} LmAMesh;
+
+static const int LmAFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}}; /* outward faces */
+static const int LmAEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+
+/* topology.c */
+PetscErrorCode LmAMeshCreate(LmVolume v, const double *met, double cos_ridge, LmAMesh *M);
+/* face adjacency of the tets of v (4 per tet, 4u+g or -1) */
+PetscErrorCode LmAdaptTetAdjacency(LmVolume v, LmInt **adj);
+PetscErrorCode LmAMeshDestroy(LmAMesh *M);
+PetscErrorCode LmAMeshExport(LmAMesh *M, LmVolume in, LmVolume *out, double **metout);
+PetscErrorCode LmAMeshAddVertex(LmAMesh *M, const double x[3], const double m[6], LmInt flag, LmInt tag, LmInt *id);
+PetscErrorCode LmAMeshReserveScratch(LmAMesh *M, LmInt n);
+/* ball of vertex v (tets containing it) into M->ball (count *n); uses M->mark. */
+PetscErrorCode LmAMeshBall(LmAMesh *M, LmInt v, LmInt *n, LmInt *ball);
+/* shell of edge (a,b) from tet t: tets in rotation order with (a,b,ring[i],ring[i+1]) positive;
+   *open true when the shell ends on the boundary (then ring has n+1 vertices, else n). */
+PetscErrorCode LmAMeshShell(LmAMesh *M, LmInt t, LmInt a, LmInt b, LmInt *n, LmInt *shell, LmInt *ring, PetscBool *open);
+/* replace the old tets by the new ones (4*nnew vertices, hint[4*nnew]: tag of a face that is not an
+   external face of the cavity, -1 when such a face must not appear), region per new tet, quality.
+   *ok false (and nothing changed) when the new faces do not close the cavity conformingly. */
+PetscErrorCode LmAMeshReplace(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nnew, const LmInt *nv, const LmInt *hint, const LmInt *reg, const double *q, PetscBool *ok);
+double         LmAMeshTetQuality(LmAMesh *M, const LmInt c[4]);
+double         LmAMeshOrient(LmAMesh *M, const LmInt c[4]);
+double         LmAMeshEdgeLength(LmAMesh *M, LmInt a, LmInt b);
+/* metric at x, interpolated between vertices (w weights) or from the analytic metric */
+PetscErrorCode LmAMeshMetricAt(LmAMesh *M, const double x[3], int n, const LmInt *vs, const double *w, double m[6]);
+/* project x onto the patch tag (no-op when no projection is known) */
+PetscErrorCode LmAMeshProject(LmAMesh *M, LmInt tag, double x[3]);
+PetscBool      LmAMeshCanProject(LmAMesh *M, LmInt tag);
+/* outward normal (unnormalised) of face f of tet t */
+void           LmAMeshFaceNormal(LmAMesh *M, LmInt t, int f, double n[3]);
+/* is the boundary edge with end faces (encoded 4t+f) fa, fb a ridge */
+PetscBool      LmAMeshIsRidge(LmAMesh *M, LmInt fa, LmInt fb);
+static inline int LmALocal(const LmInt *c, LmInt v) { return c[0] == v ? 0 : c[1] == v ? 1 : c[2] == v ? 2 : c[3] == v ? 3 : -1; }
+
+/* local operations: each returns *done true when applied */
+PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool *done);
+PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool *done);
+PetscErrorCode LmAdaptSwapEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, double qtarget, PetscBool *done);
+PetscErrorCode LmAdaptSwapFace(LmAMesh *M, LmInt t, int f, PetscBool *done);
+PetscErrorCode LmAdaptSmoothVertex(LmAMesh *M, LmInt v, PetscBool *done);
+
+#endif

@@ -1,0 +1,98 @@
+/* Edge collapse: vertex a is merged into b along the edge (a,b); the tets of the shell of (a,b)
+ * vanish and every other tet of the ball of a has a replaced by b.  Allowed moves keep the geometry:
+ * an interior a collapses anywhere, a smooth surface vertex only along a boundary edge of its patch,
+ * a ridge vertex only along a ridge, a corner never.  The link condition (the common neighbours of a
+ * and b are exactly the ring of (a,b)) keeps the mesh a manifold; the new tets must be positive
+ * (LmOrient3d), reach min(floor, worst of the ball) in metric radius ratio, create no edge longer
+ * than -adapt_lcollapse in the metric and bend no boundary triangle by more than -adapt_bdy_angle. */
+#include "adaptimpl.h"
+
+PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool *done)
+{
+  LmInt     n, sh[64], ring[66], nb, nbb, nn = 0, G;
+  PetscBool open, ok;
+  double    oldmin = 1e300, newmin = 1e300;
+  LmInt    *ball = M->ball, *ball2 = M->ball2;
+
+  PetscFunctionBegin;
+  *done = PETSC_FALSE;
+  if (M->vflag[a] & (LM_AV_CORNER | LM_AV_DEAD)) PetscFunctionReturn(0);
+  PetscCall(LmAMeshShell(M, t, a, b, &n, sh, ring, &open));
+  if (n <= 0) PetscFunctionReturn(0);
+  if (M->vflag[a] & LM_AV_BDY) {
+    LmInt f0, f1;
+    if (!open) PetscFunctionReturn(0);
+    f0 = 4 * sh[0] + LmALocal(&M->tet[4 * sh[0]], ring[1]);
+    f1 = 4 * sh[n - 1] + LmALocal(&M->tet[4 * sh[n - 1]], ring[n - 1]);
+    if (M->ftag[f0] == LM_AFACE_FROZEN || M->ftag[f1] == LM_AFACE_FROZEN) PetscFunctionReturn(0);
+    if (M->vflag[a] & LM_AV_RIDGE) {
+      if (!(M->vflag[b] & (LM_AV_RIDGE | LM_AV_CORNER)) || !LmAMeshIsRidge(M, f0, f1)) PetscFunctionReturn(0);
+    } else if (M->ftag[f0] != M->ftag[f1] || M->ftag[f0] != M->vtag[a]) PetscFunctionReturn(0);
+    for (LmInt i = 1; i < n; i++)
+      if (M->vflag[ring[i]] & LM_AV_BDY) PetscFunctionReturn(0);
+  } else if (open) PetscFunctionReturn(0);
+  for (LmInt i = 0; i < n; i++) {
+    LmInt *c = &M->tet[4 * sh[i]];
+    int    fa = LmALocal(c, a), fb = LmALocal(c, b);
+    if (M->adj[4 * sh[i] + fa] < 0 || M->adj[4 * sh[i] + fb] < 0 || M->ftag[4 * sh[i] + fa] || M->ftag[4 * sh[i] + fb]) PetscFunctionReturn(0);
+  }
+  PetscCall(LmAMeshBall(M, a, &nb, ball));
+  if (nb < 0) PetscFunctionReturn(0);
+  PetscCall(LmAMeshBall(M, b, &nbb, ball2));
+  if (nbb < 0) PetscFunctionReturn(0);
+  /* link condition on vertices */
+  M->vgen += 3;
+  G = M->vgen;
+  for (LmInt i = 0; i < nbb; i++)
+    for (int k = 0; k < 4; k++) M->vmark[M->tet[4 * ball2[i] + k]] = G;
+  for (LmInt i = 0; i < (open ? n + 1 : n); i++) M->vmark[ring[i]] = G + 1;
+  for (LmInt i = 0; i < nb; i++) {
+    LmInt *c = &M->tet[4 * ball[i]];
+    if (M->region[ball[i]] != M->region[ball[0]]) PetscFunctionReturn(0);
+    for (int k = 0; k < 4; k++)
+      if (c[k] != a && c[k] != b && M->vmark[c[k]] == G) PetscFunctionReturn(0);
+    oldmin = PetscMin(oldmin, M->qual[ball[i]]);
+  }
+  if (nb > M->bcap / 4) PetscFunctionReturn(0);
+  for (LmInt i = 0; i < nb; i++) {
+    LmInt *c = &M->tet[4 * ball[i]], *nv = &M->tv[4 * nn], *hi = &M->th[4 * nn];
+    int    ia = LmALocal(c, a);
+    if (LmALocal(c, b) >= 0) continue;
+    for (int k = 0; k < 4; k++) nv[k] = c[k], hi[k] = M->ftag[4 * ball[i] + k];
+    nv[ia] = b;
+    if (LmAMeshOrient(M, nv) <= 0) goto reject;
+    M->tq[nn] = LmAMeshTetQuality(M, nv);
+    if (M->tq[nn] < PetscMin(M->qfloor, oldmin)) goto reject;
+    newmin    = PetscMin(newmin, M->tq[nn]);
+    M->tr[nn] = M->region[ball[i]];
+    /* new edges (b, w) */
+    for (int k = 0; k < 4; k++) {
+      LmInt w = nv[k];
+      if (w == b || M->vmark[w] == G + 2) continue;
+      M->vmark[w] = G + 2;
+      if (LmAMeshEdgeLength(M, b, w) > M->lcollmax) goto reject;
+    }
+    /* boundary faces keep their orientation (no folds on curved walls) */
+    for (int f = 0; f < 4; f++) {
+      double n0[3], n1[3], x0[3];
+      if (f == ia || M->adj[4 * ball[i] + f] >= 0) continue;
+      LmAMeshFaceNormal(M, ball[i], f, n0);
+      for (int k = 0; k < 3; k++) x0[k] = M->xyz[3 * a + k], M->xyz[3 * a + k] = M->xyz[3 * b + k];
+      LmAMeshFaceNormal(M, ball[i], f, n1);
+      for (int k = 0; k < 3; k++) M->xyz[3 * a + k] = x0[k];
+      if (LmDot3(n0, n1) < M->cos_bdy * LmNorm3(n0) * LmNorm3(n1)) goto reject;
+    }
+    nn++;
+  }
+  (void)newmin;
+  PetscCall(LmAMeshReplace(M, nb, ball, nn, M->tv, M->th, M->tr, M->tq, &ok));
+  if (!ok) goto reject;
+  M->vflag[a] |= LM_AV_DEAD;
+  M->v2t[a] = -1;
+  M->rep->ncollapse++;
+  *done = PETSC_TRUE;
+  PetscFunctionReturn(0);
+reject:
+  M->rep->nrejected++;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,90 @@
+/* Vertex smoothing in metric space: each neighbour w of v proposes the point at unit metric
+ * distance from w along (w, v), x_w + (x_v - x_w) / L_M(w,v); v moves towards the mean proposal
+ * (step 1, 1/2, 1/4) and the move is kept when every tet of its ball stays positive (LmOrient3d)
+ * and the worst metric radius ratio of the ball does not drop (and the worst or the mean improves).
+ * A surface vertex uses only its surface neighbours and is projected back onto its patch; ridge
+ * vertices and corners do not move. */
+#include "adaptimpl.h"
+
+PetscErrorCode LmAdaptSmoothVertex(LmAMesh *M, LmInt v, PetscBool *done)
+{
+  LmInt     n, *ball = M->ball, G, cnt = 0;
+  double    x0[3], target[3] = {0, 0, 0}, m0[6], oldmin = 1e300, oldmean = 0;
+  PetscBool bdy = (M->vflag[v] & LM_AV_BDY) ? PETSC_TRUE : PETSC_FALSE;
+
+  PetscFunctionBegin;
+  *done = PETSC_FALSE;
+  if (M->vflag[v] & (LM_AV_CORNER | LM_AV_RIDGE | LM_AV_DEAD)) PetscFunctionReturn(0);
+  if (bdy && !LmAMeshCanProject(M, M->vtag[v])) PetscFunctionReturn(0);
+  PetscCall(LmAMeshBall(M, v, &n, ball));
+  if (n <= 0 || 4 * n > M->bcap) PetscFunctionReturn(0);
+  M->vgen++;
+  G = M->vgen;
+  M->vmark[v] = G;
+  for (LmInt i = 0; i < n; i++) {
+    LmInt *c = &M->tet[4 * ball[i]];
+    int    lv = LmALocal(c, v);
+    oldmin = PetscMin(oldmin, M->qual[ball[i]]);
+    oldmean += M->qual[ball[i]];
+    for (int f = 0; f < 4; f++) {
+      if (f == lv) continue;
+      if (bdy && (M->adj[4 * ball[i] + f] >= 0)) continue; /* surface neighbours only */
+      for (int j = 0; j < 3; j++) {
+        LmInt w = c[LmAFace[f][j]];
+        double l;
+        if (M->vmark[w] == G) continue;
+        M->vmark[w] = G;
+        l = LmAMeshEdgeLength(M, v, w);
+        if (!(l > 0)) continue;
+        for (int k = 0; k < 3; k++) target[k] += M->xyz[3 * w + k] + (M->xyz[3 * v + k] - M->xyz[3 * w + k]) / l;
+        cnt++;
+      }
+    }
+  }
+  if (!cnt) PetscFunctionReturn(0);
+  oldmean /= n;
+  for (int k = 0; k < 3; k++) target[k] /= cnt, x0[k] = M->xyz[3 * v + k];
+  for (int k = 0; k < 6; k++) m0[k] = M->met[6 * v + k];
+  for (double om = 1.0; om > 0.2; om *= 0.5) {
+    double    x[3], newmin = 1e300, newmean = 0;
+    PetscBool good = PETSC_TRUE;
+    for (int k = 0; k < 3; k++) x[k] = x0[k] + om * (target[k] - x0[k]);
+    if (bdy) PetscCall(LmAMeshProject(M, M->vtag[v], x));
+    for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
+    if (M->mfn) PetscCall(M->mfn(M->mctx, x, &M->met[6 * v]));
+    for (LmInt i = 0; i < n && good; i++) {
+      LmInt *c = &M->tet[4 * ball[i]];
+      if (LmAMeshOrient(M, c) <= 0) good = PETSC_FALSE;
+      else {
+        M->tq[i] = LmAMeshTetQuality(M, c);
+        newmin   = PetscMin(newmin, M->tq[i]);
+        newmean += M->tq[i];
+      }
+      if (good && bdy) { /* surface triangles do not fold */
+        int lv = LmALocal(c, v);
+        for (int f = 0; f < 4; f++) {
+          double n0[3], n1[3];
+          if (f == lv || M->adj[4 * ball[i] + f] >= 0) continue;
+          LmAMeshFaceNormal(M, ball[i], f, n1);
+          for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x0[k];
+          LmAMeshFaceNormal(M, ball[i], f, n0);
+          for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
+          if (LmDot3(n0, n1) < M->cos_bdy * LmNorm3(n0) * LmNorm3(n1)) good = PETSC_FALSE;
+        }
+      }
+    }
+    newmean /= n;
+    if (good && newmin >= oldmin && (newmin > oldmin || newmean > oldmean + 1e-6)) {
+      for (LmInt i = 0; i < n; i++) {
+        M->qual[ball[i]]  = M->tq[i];
+        M->stamp[ball[i]] = M->curstamp;
+      }
+      M->rep->nsmooth++;
+      *done = PETSC_TRUE;
+      PetscFunctionReturn(0);
+    }
+  }
+  for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x0[k];
+  for (int k = 0; k < 6; k++) M->met[6 * v + k] = m0[k];
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,133 @@
+/* Edge swap (edge removal) and face swap.
+ *
+ * Edge removal (Shewchuk, "Two discrete optimization algorithms for the topological improvement of
+ * tetrahedral meshes", 2002): the n tets around an interior edge (a,b) with ring r_0..r_{n-1} are
+ * replaced by the 2(n-2) tets (r_i,r_j,r_k,b), (r_i,r_k,r_j,a) of a triangulation of the ring; the
+ * triangulation maximising the worst metric quality is found by dynamic programming over sub-polygons
+ * (Klincsek's algorithm), O(n^3).  n = 3 is the 3-2 swap, n = 4 the 4-4, n = 5 the 5-6 and so on.
+ * A boundary edge between two coplanar-enough triangles of one tag has an open shell r_0..r_n; the
+ * same triangulation of the closed polygon r_0..r_n flips the boundary edge (a,b) to (r_0,r_n).
+ * Face swap 2-3: two tets (a,b,c,d), (a,b,c,e) across an interior face become three around (d,e).
+ * A swap is accepted only when every new tet is positive and the worst quality strictly improves. */
+#include "adaptimpl.h"
+
+#define MAXP 10
+
+PetscErrorCode LmAdaptSwapEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, double qtarget, PetscBool *done)
+{
+  LmInt     n, sh[64], ring[66], m, nn = 0, tag = -1, stack[2 * MAXP], ns = 0;
+  PetscBool open, ok;
+  double    oldmin = 1e300, best[MAXP][MAXP], q3[MAXP][MAXP][MAXP];
+  int       arg[MAXP][MAXP];
+
+  PetscFunctionBegin;
+  *done = PETSC_FALSE;
+  PetscCall(LmAMeshShell(M, t, a, b, &n, sh, ring, &open));
+  if (n <= 0) PetscFunctionReturn(0);
+  m = open ? n + 1 : n;
+  if (m < 3 || m > 7) PetscFunctionReturn(0);
+  for (LmInt i = 0; i < n; i++) {
+    LmInt *c = &M->tet[4 * sh[i]];
+    if (M->region[sh[i]] != M->region[sh[0]]) PetscFunctionReturn(0);
+    for (int f = 0; f < 4; f++)
+      if (c[f] != a && c[f] != b && M->adj[4 * sh[i] + f] >= 0 && M->ftag[4 * sh[i] + f]) PetscFunctionReturn(0);
+    oldmin = PetscMin(oldmin, M->qual[sh[i]]);
+  }
+  if (oldmin >= qtarget) PetscFunctionReturn(0);
+  if (open) {
+    LmInt  f0 = 4 * sh[0] + LmALocal(&M->tet[4 * sh[0]], ring[1]);
+    LmInt  f1 = 4 * sh[n - 1] + LmALocal(&M->tet[4 * sh[n - 1]], ring[n - 1]);
+    double n0[3], n1[3];
+    if (M->ftag[f0] != M->ftag[f1] || M->ftag[f0] == LM_AFACE_FROZEN) PetscFunctionReturn(0);
+    if ((M->vflag[a] & M->vflag[b] & (LM_AV_RIDGE | LM_AV_CORNER)) && LmAMeshIsRidge(M, f0, f1)) PetscFunctionReturn(0);
+    LmAMeshFaceNormal(M, f0 / 4, f0 % 4, n0);
+    LmAMeshFaceNormal(M, f1 / 4, f1 % 4, n1);
+    if (LmDot3(n0, n1) < M->cos_bdy * LmNorm3(n0) * LmNorm3(n1)) PetscFunctionReturn(0);
+    tag = M->ftag[f0];
+  }
+  /* qualities of every candidate triangle (i<j<k) */
+  for (int i = 0; i < m; i++)
+    for (int j = i + 1; j < m; j++)
+      for (int k = j + 1; k < m; k++) {
+        LmInt  t1[4] = {ring[i], ring[j], ring[k], b}, t2[4] = {ring[i], ring[k], ring[j], a};
+        double q = -1;
+        if (LmAMeshOrient(M, t1) > 0 && LmAMeshOrient(M, t2) > 0) q = PetscMin(LmAMeshTetQuality(M, t1), LmAMeshTetQuality(M, t2));
+        q3[i][j][k] = q;
+      }
+  for (int i = 0; i + 1 < m; i++) best[i][i + 1] = 1e300;
+  for (int len = 2; len < m; len++)
+    for (int i = 0; i + len < m; i++) {
+      int j = i + len;
+      best[i][j] = -1;
+      arg[i][j]  = -1;
+      for (int k = i + 1; k < j; k++) {
+        double v = PetscMin(PetscMin(best[i][k], best[k][j]), q3[i][k][j]);
+        if (v > best[i][j]) best[i][j] = v, arg[i][j] = k;
+      }
+    }
+  if (!(best[0][m - 1] > oldmin * 1.001 + 1e-9) || arg[0][m - 1] < 0) PetscFunctionReturn(0);
+  /* triangles of the optimal triangulation */
+  stack[ns++] = 0, stack[ns++] = m - 1;
+  while (ns) {
+    int j = stack[--ns], i = stack[--ns], k;
+    if (j - i < 2) continue;
+    k = arg[i][j];
+    for (int h = 0; h < 2; h++) {
+      LmInt *nv = &M->tv[4 * nn], *hi = &M->th[4 * nn];
+      if (h == 0) nv[0] = ring[i], nv[1] = ring[k], nv[2] = ring[j], nv[3] = b;
+      else nv[0] = ring[i], nv[1] = ring[j], nv[2] = ring[k], nv[3] = a;
+      for (int f = 0; f < 4; f++) hi[f] = -1;
+      if (open && i == 0 && j == m - 1) hi[LmALocal(nv, ring[k])] = tag; /* the new boundary triangle */
+      M->tq[nn] = LmAMeshTetQuality(M, nv);
+      M->tr[nn] = M->region[sh[0]];
+      nn++;
+    }
+    stack[ns++] = i, stack[ns++] = k;
+    stack[ns++] = k, stack[ns++] = j;
+  }
+  PetscCall(LmAMeshReplace(M, n, sh, nn, M->tv, M->th, M->tr, M->tq, &ok));
+  if (!ok) {
+    M->rep->nrejected++;
+    PetscFunctionReturn(0);
+  }
+  if (n == 3 && !open) M->rep->nswap32++;
+  else M->rep->nswapedge++;
+  *done = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptSwapFace(LmAMesh *M, LmInt t, int f, PetscBool *done)
+{
+  LmInt     nb = M->adj[4 * t + f], u, e, old[2], nn = 0;
+  PetscBool ok;
+  double    oldmin, newmin = 1e300;
+
+  PetscFunctionBegin;
+  *done = PETSC_FALSE;
+  if (nb < 0 || M->ftag[4 * t + f]) PetscFunctionReturn(0);
+  u = nb >> 2;
+  if (M->region[u] != M->region[t]) PetscFunctionReturn(0);
+  e      = M->tet[4 * u + (nb & 3)];
+  oldmin = PetscMin(M->qual[t], M->qual[u]);
+  for (int p = 0; p < 4; p++) {
+    LmInt *nv = &M->tv[4 * nn], *hi = &M->th[4 * nn];
+    if (p == f) continue;
+    for (int k = 0; k < 4; k++) nv[k] = M->tet[4 * t + k], hi[k] = -1;
+    nv[p] = e;
+    if (LmAMeshOrient(M, nv) <= 0) PetscFunctionReturn(0);
+    M->tq[nn] = LmAMeshTetQuality(M, nv);
+    M->tr[nn] = M->region[t];
+    newmin    = PetscMin(newmin, M->tq[nn]);
+    nn++;
+  }
+  if (!(newmin > oldmin * 1.001 + 1e-9)) PetscFunctionReturn(0);
+  old[0] = t, old[1] = u;
+  PetscCall(LmAMeshReplace(M, 2, old, nn, M->tv, M->th, M->tr, M->tq, &ok));
+  if (!ok) {
+    M->rep->nrejected++;
+    PetscFunctionReturn(0);
+  }
+  M->rep->nswap23++;
+  *done = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
