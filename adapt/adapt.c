@@ -30,7 +30,7 @@ PetscErrorCode LmAdaptCreate(LmAdapt *ad)
   a->qfloor      = 0.1;
   a->lmax        = PetscSqrtReal(2.0);
   a->lmin        = 1.0 / PetscSqrtReal(2.0);
-  a->lcollmax    = 1.3;
+  a->lcollmax    = 1.4;
   a->ridge_angle = 45;
   a->bdy_angle   = 10;
   a->qswap       = 0.45;
@@ -202,6 +202,42 @@ static PetscErrorCode sweep_smooth(LmAMesh *M, double qsmooth, LmInt *count)
   PetscFunctionReturn(0);
 }
 
+/* sliver removal: tets below qbad lose an edge by a collapse judged on quality alone, or get
+   their longest edge split and the new vertex smoothed */
+static PetscErrorCode sweep_bad(LmAMesh *M, double qbad, LmInt *count)
+{
+  LmInt nt = M->nt, c0 = M->rep->ncollapse + M->rep->nsplit;
+
+  PetscFunctionBegin;
+  M->curstamp++;
+  M->relax = PETSC_TRUE;
+  for (LmInt t = 0; t < nt; t++) {
+    PetscBool done = PETSC_FALSE;
+    if (M->tet[4 * t] < 0 || M->stamp[t] == M->curstamp || M->qual[t] >= qbad) continue;
+    for (int e = 0; e < 6 && !done; e++) {
+      LmInt a = M->tet[4 * t + LmAEdge[e][0]], b = M->tet[4 * t + LmAEdge[e][1]];
+      PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
+      if (!done) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
+    }
+    if (!done) { /* split the longest edge, then relocate the new vertex */
+      LmInt *c = &M->tet[4 * t];
+      double lbest = 0;
+      int    ebest = 0;
+      for (int e = 0; e < 6; e++) {
+        double l = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]);
+        if (l > lbest) lbest = l, ebest = e;
+      }
+      if (lbest > 1.0) {
+        PetscCall(LmAdaptSplitEdge(M, t, c[LmAEdge[ebest][0]], c[LmAEdge[ebest][1]], &done));
+        if (done) PetscCall(LmAdaptSmoothVertex(M, M->np - 1, &done));
+      }
+    }
+  }
+  M->relax = PETSC_FALSE;
+  *count = M->rep->ncollapse + M->rep->nsplit - c0;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume *out, double **metout)
 {
   LmAMesh        M;
@@ -241,10 +277,11 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (ns + nc == 0 || (it >= 3 && ns + nc < 0.002 * M.nalive) || stall >= 3) break;
   }
   for (int k = 0; k < 3; k++) { /* final improvement */
-    LmInt nw = 0, nm = 0;
+    LmInt nw = 0, nm = 0, nb = 0;
+    PetscCall(sweep_bad(&M, 2 * a->qfloor, &nb));
     if (a->swap) PetscCall(sweep_swap(&M, a->qswap, &nw));
     if (a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
-    if (nw + nm == 0) break;
+    if (nw + nm + nb == 0) break;
   }
   PetscCall(LmAMeshExport(&M, in, out, metout));
   PetscCall(PetscTime(&t1));

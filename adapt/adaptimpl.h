@@ -63,6 +63,7 @@ typedef struct {
   LmAdaptMetricFn  mfn;
   void            *mctx;
   double qfloor, lmax, lmin, lcollmax, cos_ridge, cos_bdy;
+  PetscBool relax; /* sliver removal: collapses judged on the worst quality only */
   LmAdaptReport *rep;
 } LmAMesh;
 

@@ -28,8 +28,17 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
     if (M->vflag[a] & LM_AV_RIDGE) {
       if (!(M->vflag[b] & (LM_AV_RIDGE | LM_AV_CORNER)) || !LmAMeshIsRidge(M, f0, f1)) PetscFunctionReturn(0);
     } else if (M->ftag[f0] != M->ftag[f1] || M->ftag[f0] != M->vtag[a]) PetscFunctionReturn(0);
+    /* an inner ring vertex r joined to both a and b by boundary edges would pinch the surface */
     for (LmInt i = 1; i < n; i++)
-      if (M->vflag[ring[i]] & LM_AV_BDY) PetscFunctionReturn(0);
+      if (M->vflag[ring[i]] & LM_AV_BDY) {
+        LmInt     n2, sh2[64], ring2[66];
+        PetscBool open2, open3;
+        PetscCall(LmAMeshShell(M, sh[i], a, ring[i], &n2, sh2, ring2, &open2));
+        if (n2 <= 0) PetscFunctionReturn(0);
+        if (!open2) continue;
+        PetscCall(LmAMeshShell(M, sh[i], b, ring[i], &n2, sh2, ring2, &open3));
+        if (n2 <= 0 || open3) PetscFunctionReturn(0);
+      }
   } else if (open) PetscFunctionReturn(0);
   for (LmInt i = 0; i < n; i++) {
     LmInt *c = &M->tet[4 * sh[i]];
@@ -62,7 +71,7 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
     nv[ia] = b;
     if (LmAMeshOrient(M, nv) <= 0) goto reject;
     M->tq[nn] = LmAMeshTetQuality(M, nv);
-    if (M->tq[nn] < PetscMin(M->qfloor, oldmin)) goto reject;
+    if (M->relax ? M->tq[nn] <= oldmin * 1.01 : M->tq[nn] < PetscMin(M->qfloor, oldmin)) goto reject;
     newmin    = PetscMin(newmin, M->tq[nn]);
     M->tr[nn] = M->region[ball[i]];
     /* new edges (b, w) */
@@ -70,7 +79,7 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
       LmInt w = nv[k];
       if (w == b || M->vmark[w] == G + 2) continue;
       M->vmark[w] = G + 2;
-      if (LmAMeshEdgeLength(M, b, w) > M->lcollmax) goto reject;
+      if (LmAMeshEdgeLength(M, b, w) > (M->relax ? 2.0 : M->lcollmax)) goto reject;
     }
     /* boundary faces keep their orientation (no folds on curved walls) */
     for (int f = 0; f < 4; f++) {

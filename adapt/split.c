@@ -64,7 +64,7 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
   }
   /* a much too long edge is split whenever valid (its tets are poor anyway); otherwise the worst
      quality may not fall below min(floor, worst of the shell) */
-  if (LmAMeshEdgeLength(M, a, b) < 2.0 * M->lmax && newmin < PetscMin(M->qfloor, oldmin)) goto reject;
+  if (LmAMeshEdgeLength(M, a, b) < 2.0 * M->lmax && newmin < (M->relax ? 0.5 * oldmin : PetscMin(M->qfloor, oldmin))) goto reject;
   if (newmin < 1e-3) goto reject;
   PetscCall(LmAMeshReplace(M, n, sh, nn, M->tv, M->th, M->tr, M->tq, &ok));
   if (!ok) goto reject;

@@ -9,7 +9,7 @@
 #include <math.h>
 
 /* structured tets of the box [0,1]^3 mapped by map(); boundary faces tagged by tagfn(centroid) */
-static PetscErrorCode tm_structured(LmInt n, LmInt nz, void (*map)(const double *, double *), LmInt (*tagfn)(const double *), LmVolume *vout)
+static inline PetscErrorCode tm_structured(LmInt n, LmInt nz, void (*map)(const double *, double *), LmInt (*tagfn)(const double *), LmVolume *vout)
 {
   LmVolume v;
   LmInt   *adj;
@@ -64,7 +64,7 @@ static PetscErrorCode tm_structured(LmInt n, LmInt nz, void (*map)(const double 
   PetscFunctionReturn(0);
 }
 
-static LmInt tm_cube_tag(const double *g)
+static inline LmInt tm_cube_tag(const double *g)
 {
   const double e = 1e-9;
   if (g[0] < e) return 11;
@@ -75,27 +75,27 @@ static LmInt tm_cube_tag(const double *g)
   return 16;
 }
 
-static PetscErrorCode tm_cube(LmInt n, LmVolume *v) { return tm_structured(n, n, NULL, tm_cube_tag, v); }
+static inline PetscErrorCode tm_cube(LmInt n, LmVolume *v) { return tm_structured(n, n, NULL, tm_cube_tag, v); }
 
 /* cylinder of radius TM_R around the z axis, z in [0, TM_L] */
 #define TM_R 0.5
 #define TM_L 1.0
-static void tm_cyl_map(const double *u, double *x)
+static inline void tm_cyl_map(const double *u, double *x)
 {
   double a = 2 * u[0] - 1, b = 2 * u[1] - 1;
   x[0] = TM_R * a * sqrt(1 - b * b / 2);
   x[1] = TM_R * b * sqrt(1 - a * a / 2);
   x[2] = TM_L * u[2];
 }
-static LmInt tm_cyl_tag(const double *g)
+static inline LmInt tm_cyl_tag(const double *g)
 {
   if (g[2] < 1e-9) return 2;
   if (g[2] > TM_L - 1e-9) return 3;
   return 1;
 }
-static PetscErrorCode tm_cylinder(LmInt n, LmInt nz, LmVolume *v) { return tm_structured(n, nz, tm_cyl_map, tm_cyl_tag, v); }
+static inline PetscErrorCode tm_cylinder(LmInt n, LmInt nz, LmVolume *v) { return tm_structured(n, nz, tm_cyl_map, tm_cyl_tag, v); }
 /* projection onto the cylinder wall (tag 1); caps are planar and handled by the adapter */
-static PetscErrorCode tm_cyl_project(void *ctx, LmInt tag, const double x[3], double y[3])
+static inline PetscErrorCode tm_cyl_project(void *ctx, LmInt tag, const double x[3], double y[3])
 {
   double r = sqrt(x[0] * x[0] + x[1] * x[1]), z = x[2];
   if (tag == 1 && r > 0) {
@@ -113,7 +113,7 @@ typedef struct {
   double       h0, hmax, delta, ht, r0;
 } TmMetric;
 
-static PetscErrorCode tm_metric_fn(void *ctx, const double x[3], double m[6])
+static inline PetscErrorCode tm_metric_fn(void *ctx, const double x[3], double m[6])
 {
   const TmMetric *p = (const TmMetric *)ctx;
   if (p->kind == TM_ISO) {
@@ -136,7 +136,7 @@ static PetscErrorCode tm_metric_fn(void *ctx, const double x[3], double m[6])
   return 0;
 }
 
-static PetscErrorCode tm_sample(LmVolume v, TmMetric *p, double **met)
+static inline PetscErrorCode tm_sample(LmVolume v, TmMetric *p, double **met)
 {
   PetscFunctionBegin;
   PetscCall(PetscFree(*met));
@@ -152,7 +152,7 @@ typedef struct {
   double volume, tagarea[16];
 } TmCheck;
 
-static PetscErrorCode tm_check(LmVolume v, LmInt ntags, const LmInt *tags, TmCheck *c)
+static inline PetscErrorCode tm_check(LmVolume v, LmInt ntags, const LmInt *tags, TmCheck *c)
 {
   LmSurface         s;
   LmSurfaceTopology topo;

@@ -1,3 +1,3 @@
 # tests of adapt (suite 'adapt')
 e = executable('test_adapt_cube', 'test_adapt_cube.c', dependencies : lumen_dep, include_directories : test_inc)
-# test('adapt_cube', e, env : test_env, suite : ['adapt'], timeout : 300)
+test('adapt_cube', e, env : test_env, suite : ['adapt'], timeout : 300)

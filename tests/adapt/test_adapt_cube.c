@@ -35,6 +35,20 @@ static PetscErrorCode run_case(const char *name, TmMetric *mp, LmInt n0, int *fa
     PetscCall(LmMeshMetricStatsPrint(&st, name));
     if (st.frac_unit >= 0.9 && st.qmin >= 0.1 && pass >= 1) break;
   }
+  if (getenv("TM_DIAG")) {
+    for (LmInt t = 0; t < v->ntet; t++) {
+      const LmInt *q = &v->tet[4 * t];
+      double m[6] = {0}, qq;
+      for (int k = 0; k < 4; k++) for (int j = 0; j < 6; j++) m[j] += 0.25 * met[6 * q[k] + j];
+      qq = LmMetricRadiusRatio(&v->xyz[3*q[0]], &v->xyz[3*q[1]], &v->xyz[3*q[2]], &v->xyz[3*q[3]], m);
+      if (qq < 0.1) {
+        printf("bad tet %d q %g:", (int)t, qq);
+        for (int k = 0; k < 4; k++) printf(" (%.4f %.4f %.4f)", v->xyz[3*q[k]], v->xyz[3*q[k]+1], v->xyz[3*q[k]+2]);
+        for (int e = 0; e < 6; e++) printf(" L%d=%.2f", e, LmMetricEdgeLength(&v->xyz[3*q[LmAEdge[e][0]]], &v->xyz[3*q[LmAEdge[e][1]]], &met[6*q[LmAEdge[e][0]]], &met[6*q[LmAEdge[e][1]]]));
+        printf("\n");
+      }
+    }
+  }
   LM_EXPECT(st.frac_unit >= 0.9, "%s: %.1f%% of edges in [1/sqrt2, sqrt2]", name, 100 * st.frac_unit);
   LM_EXPECT(st.qmin >= 0.1, "%s: worst metric radius ratio %.3g (%d below 0.1)", name, st.qmin, (int)st.nbad);
   LM_EXPECT(st.ninverted == 0, "%s: %d tets not positive", name, (int)st.ninverted);
