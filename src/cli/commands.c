@@ -3,8 +3,11 @@
 
 PetscErrorCode LmCmdInfo(int, char **);
 extern const char LmCmdInfoUsage[];
+PetscErrorCode LmCmdQuality(int, char **);
+extern const char LmCmdQualityUsage[];
 
 const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
+  {"quality", LmCmdQuality, "element quality and validity of a surface or volume mesh", LmCmdQualityUsage},
   {NULL, NULL, NULL, NULL}
 };

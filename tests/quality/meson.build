@@ -1,2 +1,2 @@
-# tests of quality: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
-# test('quality_x', e, env : test_env, suite : ['quality', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)
+e = executable('test_quality', 'test_quality.c', dependencies : lumen_dep, include_directories : test_inc)
+test('quality_meshcheck', e, env : test_env, suite : ['quality', 'geom'], timeout : 300)
