@@ -201,12 +201,28 @@ static int MakeDiffs(int dim, int npts, const double *const *p, const double *o,
   return exact;
 }
 
+/* x + y == a * b exactly */
+static inline void TwoProduct(double a, double b, double *x, double *y)
+{
+  double bhi, blo;
+  Split(b, &bhi, &blo);
+  TwoProductPresplit(a, b, bhi, blo, x, y);
+}
+
 /* 2x2 minor p*s - q*r of expansions (lengths <= 2): up to 16 components */
 static int Minor2(const Diff *p, const Diff *s, const Diff *q, const Diff *r, double *h)
 {
   double a[8], b[8], w1[4], w2[8];
-  int    na = ExpMul(p->n, p->v, s->n, s->v, a, w1, w2);
-  int    nb = ExpMul(q->n, q->v, r->n, r->v, b, w1, w2);
+  int    na, nb;
+  if (p->n == 1 && s->n == 1 && q->n == 1 && r->n == 1) { /* exact differences: two Two-Products */
+    TwoProduct(p->v[0], s->v[0], &a[1], &a[0]);
+    TwoProduct(q->v[0], r->v[0], &b[1], &b[0]);
+    b[0] = -b[0];
+    b[1] = -b[1];
+    return ExpSum(2, a, 2, b, h);
+  }
+  na = ExpMul(p->n, p->v, s->n, s->v, a, w1, w2);
+  nb = ExpMul(q->n, q->v, r->n, r->v, b, w1, w2);
   ExpNegate(nb, b);
   return ExpSum(na, a, nb, b, h);
 }

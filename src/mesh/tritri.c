@@ -200,6 +200,16 @@ PetscBool LmTriTriIntersectAdjacent(const double *const a[3], const LmInt ia[3],
     int iv = sa[0] >= 0 ? 0 : (sa[1] >= 0 ? 1 : 2), jv = sa[iv];
     int s1 = O3(a[0], a[1], a[2], b[(jv + 1) % 3]), s2 = O3(a[0], a[1], a[2], b[(jv + 2) % 3]);
     if (s1 == s2 && s1 != 0) return PETSC_FALSE; /* b meets a's plane only at the shared vertex */
+    if (s1 == 0 && s2 == 0) {                      /* coplanar: do the closed wedges at v overlap beyond v? */
+      const double *v = a[iv], *a1 = a[(iv + 1) % 3], *a2 = a[(iv + 2) % 3], *b1 = b[(jv + 1) % 3], *b2 = b[(jv + 2) % 3];
+      int           k = ProjAxis(a[0], a[1], a[2]), oa, ob;
+      if (k >= 0 && (oa = O2(v, a1, a2, k)) != 0 && (ob = O2(v, b1, b2, k)) != 0) {
+        /* x in the closed convex wedge (v; p1, p2) of orientation o: O2(v,p1,x) o >= 0 and O2(v,x,p2) o >= 0 */
+#define IN_WEDGE(p1, p2, o, x) (O2(v, p1, x, k) * (o) >= 0 && O2(v, x, p2, k) * (o) >= 0)
+        return (IN_WEDGE(a1, a2, oa, b1) || IN_WEDGE(a1, a2, oa, b2) || IN_WEDGE(b1, b2, ob, a1) || IN_WEDGE(b1, b2, ob, a2)) ? PETSC_TRUE : PETSC_FALSE;
+#undef IN_WEDGE
+      }
+    }
     if (LmSegmentTriangleIntersect(a[(iv + 1) % 3], a[(iv + 2) % 3], b[0], b[1], b[2])) return PETSC_TRUE;
     if (LmSegmentTriangleIntersect(b[(jv + 1) % 3], b[(jv + 2) % 3], a[0], a[1], a[2])) return PETSC_TRUE;
     return PETSC_FALSE;

@@ -4,6 +4,7 @@
  * an N-triangle sphere (not part of the default run). */
 #include "aabb.h"
 #include "predicates.h"
+#include "lmio.h"
 #include "lmtest.h"
 
 #include <math.h>
@@ -110,6 +111,92 @@ static int RefTriTri(const double *const a[3], const double *const b[3])
   if (amb) return -1;
   if (dmin > 1e-6) return 0;
   return -1;
+}
+
+/* brute-force self-intersecting pairs (bounding-box prefilter), compared with the tree's list */
+static PetscErrorCode BruteCompare(LmSurface s, LmInt *np_tree, LmInt *np_brute, PetscBool *same)
+{
+  LmInt  np, *pairs, nb = 0;
+  double *loc, *bb;
+
+  PetscFunctionBegin;
+  PetscCall(LmSurfaceFindSelfIntersections(s, 0, &np, NULL, NULL));
+  PetscCall(PetscMalloc1(2 * (size_t)np + 2, &pairs));
+  PetscCall(PetscMalloc1(3 * (size_t)np + 3, &loc));
+  PetscCall(LmSurfaceFindSelfIntersections(s, np, &np, pairs, loc));
+  PetscCall(PetscMalloc1(6 * (size_t)s->ntri, &bb));
+  for (LmInt i = 0; i < s->ntri; i++)
+    for (int d = 0; d < 3; d++) {
+      bb[6 * i + d]     = PetscMin(P(s, i, 0)[d], PetscMin(P(s, i, 1)[d], P(s, i, 2)[d]));
+      bb[6 * i + 3 + d] = PetscMax(P(s, i, 0)[d], PetscMax(P(s, i, 1)[d], P(s, i, 2)[d]));
+    }
+  *same = PETSC_TRUE;
+  for (LmInt i = 0; i < s->ntri; i++)
+    for (LmInt j = i + 1; j < s->ntri; j++) {
+      const double *X[3], *Y[3];
+      if (bb[6 * i] > bb[6 * j + 3] || bb[6 * j] > bb[6 * i + 3] || bb[6 * i + 1] > bb[6 * j + 4] || bb[6 * j + 1] > bb[6 * i + 4] || bb[6 * i + 2] > bb[6 * j + 5] || bb[6 * j + 2] > bb[6 * i + 5]) continue;
+      for (int k = 0; k < 3; k++) {
+        X[k] = P(s, i, k);
+        Y[k] = P(s, j, k);
+      }
+      if (LmTriTriIntersectAdjacent(X, &s->tri[3 * i], Y, &s->tri[3 * j])) {
+        if (nb >= np || pairs[2 * nb] != i || pairs[2 * nb + 1] != j) *same = PETSC_FALSE;
+        nb++;
+      }
+    }
+  *same     = (PetscBool)(*same && nb == np);
+  *np_tree  = np;
+  *np_brute = nb;
+  PetscCall(PetscFree(pairs));
+  PetscCall(PetscFree(loc));
+  PetscCall(PetscFree(bb));
+  PetscFunctionReturn(0);
+}
+
+/* the boundary of a voxelised ball (radius r voxels): coplanar staircase faces, shared grid vertices */
+static PetscErrorCode VoxelBall(LmSurface s, int r)
+{
+  int n = 2 * r + 3;
+#define IN(i, j, k) ((i) >= 1 && (j) >= 1 && (k) >= 1 && (i) < n - 1 && (j) < n - 1 && (k) < n - 1 && ((i) - r - 1) * ((i) - r - 1) + ((j) - r - 1) * ((j) - r - 1) + ((k) - r - 1) * ((k) - r - 1) <= r * r)
+#define G(i, j, k) ((LmInt)(((k) * (n + 1) + (j)) * (n + 1) + (i)))
+  PetscFunctionBegin;
+  for (int k = 0; k <= n; k++)
+    for (int j = 0; j <= n; j++)
+      for (int i = 0; i <= n; i++) {
+        double x[3] = {i, j, 2.5 * k}; /* anisotropic, like a CT stack */
+        PetscCall(LmSurfaceAddPoint(s, x, NULL));
+      }
+  for (int k = 0; k < n; k++)
+    for (int j = 0; j < n; j++)
+      for (int i = 0; i < n; i++) {
+        if (!IN(i, j, k)) continue;
+        for (int d = 0; d < 3; d++)
+          for (int sg = -1; sg <= 1; sg += 2) {
+            int   o[3] = {i, j, k}, c[4][3], e1 = (d + 1) % 3, e2 = (d + 2) % 3;
+            LmInt v[4];
+            o[d] += sg;
+            if (IN(o[0], o[1], o[2])) continue;
+            for (int q = 0; q < 4; q++) {
+              c[q][0] = i, c[q][1] = j, c[q][2] = k;
+              c[q][d] += sg > 0;
+            }
+            c[1][e1]++;
+            c[2][e1]++, c[2][e2]++;
+            c[3][e2]++;
+            for (int q = 0; q < 4; q++) v[q] = G(c[q][0], c[q][1], c[q][2]);
+            if (sg > 0) {
+              PetscCall(LmSurfaceAddTriangle(s, v[0], v[1], v[2], 1, NULL));
+              PetscCall(LmSurfaceAddTriangle(s, v[0], v[2], v[3], 1, NULL));
+            } else {
+              PetscCall(LmSurfaceAddTriangle(s, v[0], v[2], v[1], 1, NULL));
+              PetscCall(LmSurfaceAddTriangle(s, v[0], v[3], v[2], 1, NULL));
+            }
+          }
+      }
+#undef IN
+#undef G
+  PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL));
+  PetscFunctionReturn(0);
 }
 
 int main(int argc, char **argv)
@@ -359,6 +446,34 @@ int main(int argc, char **argv)
       }
       LM_EXPECT(LmTriTriIntersectAdjacent(A, ia, A, ia), "duplicate triangle intersects");
     }
+    /* coplanar triangles sharing one vertex (the wedge test) against the edge-versus-triangle rule,
+       on small integer grids in a tilted plane x + 2y + 3z = 0, so that collinear and touching cases abound */
+    {
+      int bad = 0, yes = 0, no = 0;
+      for (int q = 0; q < 20000; q++) {
+        double        P6[5][3];
+        LmInt         ia[3] = {0, 1, 2}, ib[3] = {0, 3, 4};
+        const double *X[3] = {P6[0], P6[1], P6[2]}, *Y[3] = {P6[0], P6[3], P6[4]};
+        PetscBool     r, ref;
+        for (int i = 0; i < 5; i++) {
+          double u = floor(7 * Rand01(&seed)) - 3, w = floor(7 * Rand01(&seed)) - 3;
+          P6[i][0] = 3 * u + 2 * w;
+          P6[i][1] = -3 * u - w;
+          P6[i][2] = u; /* x + 2y + 3z = 3u + 2w - 6u - 2w + 3u = 0 */
+          if (i == 0) P6[i][0] = P6[i][1] = P6[i][2] = 0;
+        }
+        if (q % 2) { /* sometimes the second triangle's vertex order is reversed */
+          Y[1] = P6[4];
+          Y[2] = P6[3];
+        }
+        r   = LmTriTriIntersectAdjacent(X, ia, Y, ib);
+        ref = (LmSegmentTriangleIntersect(X[1], X[2], Y[0], Y[1], Y[2]) || LmSegmentTriangleIntersect(Y[1], Y[2], X[0], X[1], X[2])) ? PETSC_TRUE : PETSC_FALSE;
+        bad += r != ref;
+        yes += ref;
+        no += !ref;
+      }
+      LM_EXPECT(bad == 0 && yes > 1000 && no > 1000, "coplanar shared-vertex pairs: %d of 20000 differ from the edge rule (%d meet, %d apart)", bad, yes, no);
+    }
     /* random pairs vs a floating-point reference where it is unambiguous */
     {
       int bad = 0, decided = 0, yes = 0;
@@ -439,6 +554,40 @@ int main(int argc, char **argv)
         LM_EXPECT(nearfar > 0, "a location at the far side where the spike exits");
       }
     }
+  }
+  /* staircase surface (coplanar neighbours everywhere): clean, then with a vertex pushed inwards
+     through the opposite wall; tree vs brute force */
+  LM_TRY(LmSurfaceDestroy(&s));
+  LM_TRY(LmSurfaceCreate(&s));
+  {
+    LmInt             nt, nb;
+    PetscBool         same;
+    LmSurfaceTopology top;
+    LM_TRY(VoxelBall(s, 6));
+    LM_TRY(LmSurfaceComputeTopology(s, &top));
+    LM_EXPECT(top.nboundary_edges == 0 && top.volume > 0, "voxel ball is closed (%d boundary edges), volume %g", (int)top.nboundary_edges, top.volume);
+    LM_TRY(BruteCompare(s, &nt, &nb, &same));
+    LM_EXPECT(nt == 0 && nb == 0, "voxel ball: %d / %d self-intersections", (int)nt, (int)nb);
+    {
+      LmInt  v = 0;
+      double best = -PETSC_MAX_REAL;
+      for (LmInt i = 0; i < s->np; i++)
+        if (s->xyz[3 * i] > best) best = s->xyz[3 * i], v = i;
+      s->xyz[3 * v] -= 20; /* through the far wall */
+    }
+    LM_TRY(BruteCompare(s, &nt, &nb, &same));
+    LM_EXPECT(nt > 0 && same, "voxel ball with a spike: tree %d pairs, brute force %d, same list %d", (int)nt, (int)nb, (int)same);
+  }
+  /* real anatomy: tree vs brute force */
+  {
+    const char *f = LmTestSharedCase("carotid_bifurcation/bifurcation.stl");
+    LmInt       nt, nb;
+    PetscBool   same;
+    LM_TRY(LmSurfaceDestroy(&s));
+    LM_TRY(LmSurfaceRead(f, &s));
+    LM_TRY(BruteCompare(s, &nt, &nb, &same));
+    LM_EXPECT(same, "%s: tree %d pairs, brute force %d", f, (int)nt, (int)nb);
+    LM_TRY(PetscPrintf(PETSC_COMM_SELF, "%s: %d triangles, %d self-intersecting pairs (brute force agrees: %d)\n", f, (int)s->ntri, (int)nt, (int)same));
   }
   /* moderate size timing (the 2M-triangle figure comes from -aabb_bench 2000000) */
   LM_TRY(LmSurfaceDestroy(&s));
