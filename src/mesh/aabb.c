@@ -104,6 +104,56 @@ static inline LmInt SplitRange(const uint64_t *code, LmInt a, LmInt b)
   }
 }
 
+/* node boxes and tag masks from the triangle boxes, bottom-up (children have larger indices) */
+static void FitNodes(LmAABBTree t)
+{
+  LmSurface s = t->s;
+  for (LmInt nd = t->nnodes - 1; nd >= 0; nd--) {
+    float   *bx = &t->box[6 * (size_t)nd];
+    uint64_t tm = 0;
+    if (t->child[nd] < 0) {
+      for (int d = 0; d < 3; d++) {
+        bx[d]     = INFINITY;
+        bx[d + 3] = -INFINITY;
+      }
+      for (LmInt k = t->first[nd]; k < t->first[nd] + t->count[nd]; k++) {
+        const float *tb = &t->tribox[6 * (size_t)k];
+        for (int d = 0; d < 3; d++) {
+          bx[d]     = PetscMin(bx[d], tb[d]);
+          bx[d + 3] = PetscMax(bx[d + 3], tb[d + 3]);
+        }
+        tm |= 1ull << ((unsigned)s->tag[t->perm[k]] & 63u);
+      }
+    } else {
+      const float *l = &t->box[6 * (size_t)t->child[nd]], *r = l + 6;
+      for (int d = 0; d < 3; d++) {
+        bx[d]     = PetscMin(l[d], r[d]);
+        bx[d + 3] = PetscMax(l[d + 3], r[d + 3]);
+      }
+      tm = t->tagmask[t->child[nd]] | t->tagmask[t->child[nd] + 1];
+    }
+    t->tagmask[nd] = tm;
+  }
+}
+
+PetscErrorCode LmAABBTreeRefit(LmAABBTree t)
+{
+  LmSurface s = t->s;
+
+  PetscFunctionBegin;
+  PetscCheck(s->ntri == t->ntri, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "%s: %d triangles, but the AABB tree was built over %d: rebuild it", s->name, (int)s->ntri, (int)t->ntri);
+  for (LmInt k = 0; k < t->ntri; k++) {
+    const LmInt *v = &s->tri[3 * (size_t)t->perm[k]];
+    for (int d = 0; d < 3; d++) {
+      double a = s->xyz[3 * (size_t)v[0] + d], b = s->xyz[3 * (size_t)v[1] + d], c = s->xyz[3 * (size_t)v[2] + d];
+      t->tribox[6 * (size_t)k + d]     = FloatDown(PetscMin(a, PetscMin(b, c)));
+      t->tribox[6 * (size_t)k + 3 + d] = FloatUp(PetscMax(a, PetscMax(b, c)));
+    }
+  }
+  FitNodes(t);
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmAABBTreeCreate(LmSurface s, LmAABBTree *tree)
 {
   LmAABBTree t;
@@ -208,33 +258,7 @@ PetscErrorCode LmAABBTreeCreate(LmSurface s, LmAABBTree *tree)
   }
   t->nnodes = nn;
 
-  /* boxes and tag masks, bottom-up (children have larger indices) */
-  for (LmInt nd = nn - 1; nd >= 0; nd--) {
-    float   *bx = &t->box[6 * (size_t)nd];
-    uint64_t tm = 0;
-    if (t->child[nd] < 0) {
-      for (int d = 0; d < 3; d++) {
-        bx[d]     = INFINITY;
-        bx[d + 3] = -INFINITY;
-      }
-      for (LmInt k = t->first[nd]; k < t->first[nd] + t->count[nd]; k++) {
-        const float *tb = &t->tribox[6 * (size_t)k];
-        for (int d = 0; d < 3; d++) {
-          bx[d]     = PetscMin(bx[d], tb[d]);
-          bx[d + 3] = PetscMax(bx[d + 3], tb[d + 3]);
-        }
-        tm |= 1ull << ((unsigned)s->tag[t->perm[k]] & 63u);
-      }
-    } else {
-      const float *l = &t->box[6 * (size_t)t->child[nd]], *r = l + 6;
-      for (int d = 0; d < 3; d++) {
-        bx[d]     = PetscMin(l[d], r[d]);
-        bx[d + 3] = PetscMax(l[d + 3], r[d + 3]);
-      }
-      tm = t->tagmask[t->child[nd]] | t->tagmask[t->child[nd] + 1];
-    }
-    t->tagmask[nd] = tm;
-  }
+  FitNodes(t);
   PetscCall(PetscFree(code));
   PetscCall(PetscFree(tcode));
   PetscCall(PetscFree(tval));

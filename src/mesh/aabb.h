@@ -8,8 +8,8 @@
  *  - LmTriTriIntersect*: exact triangle-triangle intersection tests built on LmOrient3d/LmOrient2d.
  *  - LmSurfaceFindSelfIntersections: pairs of intersecting, non-adjacent triangles of a surface.
  *
- * The tree reads the surface's xyz/tri/tag arrays at query time (it does not copy them): rebuild it
- * after moving points or changing triangles.  None of these functions is collective; queries on one
+ * The tree reads the surface's xyz/tri/tag arrays at query time (it does not copy them): refit it
+ * (LmAABBTreeRefit) after moving points or changing tags, rebuild it after changing triangles.  None of these functions is collective; queries on one
  * tree from several threads are safe (they do not modify it). */
 #ifndef LUMEN_AABB_H
 #define LUMEN_AABB_H
@@ -43,6 +43,10 @@ typedef struct {
 /* LmAABBTreeCreate - builds the tree over all triangles of s (O(n log n)).  Input: s (kept by
    reference; must outlive the tree and not change).  Output: tree.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmAABBTreeCreate(LmSurface s, LmAABBTree *tree);
+/* LmAABBTreeRefit - refits the boxes after points of the surface moved or tags changed (same
+   triangles; the hierarchy is kept, so queries stay exact but slow down if points moved far).
+   Not collective. */
+PETSC_EXTERN PetscErrorCode LmAABBTreeRefit(LmAABBTree tree);
 /* LmAABBTreeDestroy - frees the tree and sets it to NULL.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmAABBTreeDestroy(LmAABBTree *tree);
 

@@ -392,6 +392,28 @@ int main(int argc, char **argv)
   }
   LM_TRY(LmAABBTreeDestroy(&tree));
 
+  /* refit after moving the points (a stretch and a shear) and retagging */
+  {
+    int bad = 0;
+    LM_TRY(LmAABBTreeCreate(s, &tree));
+    for (LmInt i = 0; i < s->np; i++) {
+      s->xyz[3 * i] = 1.7 * s->xyz[3 * i] + 0.4 * s->xyz[3 * i + 2];
+      s->xyz[3 * i + 1] -= 0.3;
+    }
+    for (LmInt t = 0; t < s->ntri; t++) s->tag[t] = 5 + (t % 2);
+    LM_TRY(LmAABBTreeRefit(tree));
+    for (int q = 0; q < 100; q++) {
+      double    x[3] = {5 * Rand01(&seed) - 2.5, 4 * Rand01(&seed) - 2, 4 * Rand01(&seed) - 2}, best = PETSC_MAX_REAL, qq[3], bc[3];
+      LmAABBHit h;
+      for (LmInt t = 0; t < s->ntri; t++)
+        if (s->tag[t] == 6) best = PetscMin(best, sqrt(LmClosestPointTriangle(x, P(s, t, 0), P(s, t, 1), P(s, t, 2), qq, bc)));
+      LM_TRY(LmAABBTreeClosestPoint(tree, x, 6, 0, &h));
+      bad += h.tri < 0 || h.dist != best;
+    }
+    LM_EXPECT(bad == 0, "refitted tree: %d of 100 tagged closest points differ from brute force", bad);
+    LM_TRY(LmAABBTreeDestroy(&tree));
+  }
+
   /* known triangle-triangle configurations */
   {
     double A0[3] = {0, 0, 0}, A1[3] = {2, 0, 0}, A2[3] = {0, 2, 0};
