@@ -1,13 +1,17 @@
-/* The command table.  Each command lives in cmd_<name>.c; add one line here per command. */
+/* The command table.  Each command lives in cmd_<name>.c; add one LM_COMMAND line per command
+ * (this file and src/cli/meson.build merge with git's union driver, see .gitattributes). */
 #include "cli.h"
 
-PetscErrorCode LmCmdInfo(int, char **);
-extern const char LmCmdInfoUsage[];
-PetscErrorCode LmCmdRepair(int, char **);
-extern const char LmCmdRepairUsage[];
+#define LM_DECLARE(fn) \
+  PetscErrorCode fn(int, char **); \
+  extern const char fn##Usage[];
+LM_DECLARE(LmCmdInfo)
+LM_DECLARE(LmCmdRepair)
+LM_DECLARE(LmCmdQuality)
 
 const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
   {"repair", LmCmdRepair, "weld, clean, orient, close and tag a segmented surface", LmCmdRepairUsage},
+  {"quality", LmCmdQuality, "element quality and validity of a surface or volume mesh", LmCmdQualityUsage},
   {NULL, NULL, NULL, NULL}
 };
