@@ -41,6 +41,11 @@ PetscErrorCode LmSurfaceRead(const char *path, LmSurface *s)
   case LM_FORMAT_OBJ:
     PetscCall(LmSurfaceReadOBJ(path, s));
     break;
+  case LM_FORMAT_VTP:
+  case LM_FORMAT_VTK:
+  case LM_FORMAT_VTU:
+    PetscCall(LmSurfaceReadVTK(path, s));
+    break;
   case LM_FORMAT_PLY:
     PetscCall(LmSurfaceReadPLY(path, s));
     break;
@@ -77,6 +82,11 @@ PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path)
   case LM_FORMAT_OBJ:
     PetscCall(LmSurfaceWriteOBJ(s, path));
     break;
+  case LM_FORMAT_VTP:
+    PetscCall(LmSurfaceWriteVTP(s, path, 0, NULL));
+    break;
+  case LM_FORMAT_VTK:
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: lumen writes VTK XML, not legacy .vtk: use .vtp for surfaces", path);
   case LM_FORMAT_PLY:
     PetscCall(PetscOptionsGetBool(NULL, NULL, "-ply_ascii", &ascii, NULL));
     PetscCall(LmSurfaceWritePLY(s, path, ascii));
@@ -103,6 +113,10 @@ PetscErrorCode LmVolumeRead(const char *path, LmVolume *v)
   case LM_FORMAT_MEDIT:
     PetscCall(LmVolumeReadMedit(path, v));
     break;
+  case LM_FORMAT_VTU:
+  case LM_FORMAT_VTK:
+    PetscCall(LmVolumeReadVTK(path, v));
+    break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
   default:
@@ -126,6 +140,11 @@ PetscErrorCode LmVolumeWrite(LmVolume v, const char *path)
   case LM_FORMAT_MEDIT:
     PetscCall(LmVolumeWriteMedit(v, path));
     break;
+  case LM_FORMAT_VTU:
+    PetscCall(LmVolumeWriteVTU(v, path, 0, NULL));
+    break;
+  case LM_FORMAT_VTK:
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: lumen writes VTK XML, not legacy .vtk: use .vtu for volumes", path);
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);
   default:

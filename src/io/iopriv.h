@@ -137,6 +137,8 @@ PETSC_INTERN PetscErrorCode LmSurfaceReadOBJ(const char *path, LmSurface *s);
 PETSC_INTERN PetscErrorCode LmSurfaceWriteOBJ(LmSurface s, const char *path);
 PETSC_INTERN PetscErrorCode LmSurfaceReadPLY(const char *path, LmSurface *s);
 PETSC_INTERN PetscErrorCode LmSurfaceWritePLY(LmSurface s, const char *path, PetscBool ascii);
+PETSC_INTERN PetscErrorCode LmSurfaceReadVTK(const char *path, LmSurface *s);
+PETSC_INTERN PetscErrorCode LmVolumeReadVTK(const char *path, LmVolume *v);
 PETSC_INTERN PetscErrorCode LmSurfaceReadMedit(const char *path, LmSurface *s);
 PETSC_INTERN PetscErrorCode LmVolumeReadMedit(const char *path, LmVolume *v);
 PETSC_INTERN PetscErrorCode LmSurfaceWriteMedit(LmSurface s, const char *path);

@@ -29,6 +29,27 @@ PETSC_EXTERN PetscErrorCode LmVolumeWrite(LmVolume v, const char *path);
    binary_little_endian), -io_fsync (fsync before the rename).  Read option: -stl_merge 0 (keep the
    STL triangle soup unmerged). */
 
+/* Named arrays for VTK output (the solver's velocity, pressure, WSS, ...): ncomp values per point
+   (cell = PETSC_FALSE; np tuples) or per cell (cell = PETSC_TRUE; one tuple per triangle for VTP,
+   per volume cell, tetrahedra then prisms, for VTU).  ncomp 1 = scalar, 3 = vector (ParaView shows
+   glyphs/streamlines), up to 9.  data is not copied beyond the call. */
+typedef struct {
+  const char   *name;
+  PetscInt      ncomp;
+  const double *data;
+  PetscBool     cell;
+} LmField;
+
+/* LmSurfaceWriteVTP - VTK XML PolyData: triangles, cell array "tag" (int), field data "tag_names"
+   ("ID:NAME" strings), plus nfields arrays.  Raw appended binary (doubles; bitwise exact).  Atomic.
+   LmSurfaceWrite(s, "x.vtp") calls this with no fields.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmSurfaceWriteVTP(LmSurface s, const char *path, PetscInt nfields, const LmField *fields);
+/* LmVolumeWriteVTU - VTK XML UnstructuredGrid: tetrahedra, prisms (VTK wedges) and, unless
+   -vtu_boundary 0, the boundary triangles and quads; cell arrays "region" (0 on faces) and "tag"
+   (0 on volume cells), field data "tag_names"/"region_names"; plus nfields arrays (cell arrays are
+   given per volume cell and written as 0 on faces).  Atomic.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmVolumeWriteVTU(LmVolume v, const char *path, PetscInt nfields, const LmField *fields);
+
 /* Per-vertex solutions, medit .sol (SolAtVertices, one field), as mmg reads and writes them.
    ncomp = 1 (scalar, .sol type 1: e.g. an isotropic size), 3 (vector, type 2) or 6 (symmetric 3x3
    tensor, type 3: an anisotropic metric).  In memory a tensor is stored per vertex as

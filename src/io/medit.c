@@ -177,15 +177,21 @@ PetscErrorCode LmSurfaceReadMedit(const char *path, LmSurface *out)
   PetscCall(medit_load(path, &d));
   PetscCall(LmSurfaceCreate(&s));
   PetscCall(PetscStrncpy(s->name, path, sizeof(s->name)));
-  if (!d.n[1]) {
+  if (!d.n[1] && !d.n[2]) {
     ierr = PETSC_ERR_FILE_UNEXPECTED;
-    (void)PetscError(PETSC_COMM_SELF, __LINE__, PETSC_FUNCTION_NAME, __FILE__, ierr, PETSC_ERROR_INITIAL, "%s: no triangles in this medit file", path);
+    (void)PetscError(PETSC_COMM_SELF, __LINE__, PETSC_FUNCTION_NAME, __FILE__, ierr, PETSC_ERROR_INITIAL, "%s: no triangles or quadrilaterals in this medit file", path);
   }
-  if (!ierr) ierr = LmSurfaceSetSize(s, d.n[0], d.n[1]);
+  if (!ierr) ierr = LmSurfaceSetSize(s, d.n[0], d.n[1] + 2 * d.n[2]);
   if (!ierr) {
-    PetscCall(PetscArraycpy(s->xyz, d.xyz, 3 * (size_t)d.n[0]));
-    PetscCall(PetscArraycpy(s->tri, d.cell[1], 3 * (size_t)d.n[1]));
-    PetscCall(PetscArraycpy(s->tag, d.ref[1], (size_t)d.n[1]));
+    if (d.n[0]) PetscCall(PetscArraycpy(s->xyz, d.xyz, 3 * (size_t)d.n[0]));
+    if (d.n[1]) PetscCall(PetscArraycpy(s->tri, d.cell[1], 3 * (size_t)d.n[1]));
+    if (d.n[1]) PetscCall(PetscArraycpy(s->tag, d.ref[1], (size_t)d.n[1]));
+    for (LmInt i = 0; i < d.n[2]; i++) { /* quadrilaterals: two triangles each */
+      const LmInt *q = &d.cell[2][4 * (size_t)i];
+      LmInt       *t = &s->tri[3 * ((size_t)d.n[1] + 2 * (size_t)i)];
+      t[0] = q[0], t[1] = q[1], t[2] = q[2], t[3] = q[0], t[4] = q[2], t[5] = q[3];
+      s->tag[d.n[1] + 2 * i] = s->tag[d.n[1] + 2 * i + 1] = d.ref[2][i];
+    }
     ierr = standard_face_names(&s->tags, s->tag, s->ntri);
     if (!ierr && (d.n[3] || d.n[4])) ierr = LmSurfaceRemoveUnusedPoints(s, NULL);
   }

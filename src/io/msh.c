@@ -642,13 +642,31 @@ static PetscErrorCode free_map(NodeMap *nm, LmInt **order)
 
 static PetscErrorCode surface_from(const char *path, MshData *d, NodeMap *nm, LmInt *order, LmSurface s)
 {
+  LmInt  *q, *qt;
+  size_t  nt = d->ne[0], nq = d->ne[1];
+
   PetscFunctionBegin;
-  PetscCheck(d->ne[0] > 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: no triangles in this MSH file (%zu quadrangles, %zu tetrahedra, %zu prisms)", path, d->ne[1], d->ne[2], d->ne[3]);
-  PetscCheck(d->ne[0] < (size_t)LM_INT_MAX, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: too many triangles", path);
-  PetscCall(LmSurfaceSetSize(s, (LmInt)d->nn, (LmInt)d->ne[0]));
+  PetscCheck(nt + nq > 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: no triangles or quadrangles in this MSH file (%zu tetrahedra, %zu prisms)", path, d->ne[2], d->ne[3]);
+  PetscCheck(nt + 2 * nq < (size_t)LM_INT_MAX, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: too many triangles", path);
+  PetscCall(LmSurfaceSetSize(s, (LmInt)d->nn, (LmInt)(nt + 2 * nq)));
   for (size_t i = 0; i < d->nn; i++)
     for (int c = 0; c < 3; c++) s->xyz[3 * i + c] = d->xyz[3 * (size_t)order[i] + c];
-  PetscCall(fill_cells(path, d, nm, 0, s->tri, s->tag, 2));
+  if (nt) PetscCall(fill_cells(path, d, nm, 0, s->tri, s->tag, 2));
+  if (nq) { /* quadrangles (prism sides, quad meshes): two triangles each */
+    PetscErrorCode ierr;
+    PetscCall(PetscMalloc1(4 * nq, &q));
+    PetscCall(PetscMalloc1(nq, &qt));
+    ierr = fill_cells(path, d, nm, 1, q, qt, 2);
+    for (size_t i = 0; i < nq && !ierr; i++) {
+      LmInt *t = &s->tri[3 * (nt + 2 * i)];
+      t[0] = q[4 * i], t[1] = q[4 * i + 1], t[2] = q[4 * i + 2];
+      t[3] = q[4 * i], t[4] = q[4 * i + 2], t[5] = q[4 * i + 3];
+      s->tag[nt + 2 * i] = s->tag[nt + 2 * i + 1] = qt[i];
+    }
+    PetscCall(PetscFree(q));
+    PetscCall(PetscFree(qt));
+    PetscCall(ierr);
+  }
   PetscCall(names_into(d, 2, &s->tags));
   if (d->ne[2] || d->ne[3]) PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL)); /* a volume file: its boundary */
   PetscFunctionReturn(0);

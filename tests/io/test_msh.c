@@ -41,7 +41,7 @@ int main(int argc, char **argv)
     LM_TRY(LmVolumeDestroy(&w));
     /* the volume read as a surface: its boundary triangles */
     LM_TRY(LmSurfaceRead(p, &r));
-    LM_EXPECT(r->ntri == v->nbtri, "boundary of the volume: %d triangles", (int)r->ntri);
+    LM_EXPECT(r->ntri == v->nbtri + 2 * v->nbquad, "boundary of the volume (quads split): %d triangles", (int)r->ntri);
     LM_TRY(LmSurfaceDestroy(&r));
     if (have_meshio) {
       snprintf(cmd, sizeof(cmd),
