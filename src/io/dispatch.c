@@ -85,6 +85,9 @@ PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path)
   case LM_FORMAT_VTP:
     PetscCall(LmSurfaceWriteVTP(s, path, 0, NULL));
     break;
+  case LM_FORMAT_VTU:
+    PetscCall(LmSurfaceWriteVTKXML(s, path, 0, NULL));
+    break;
   case LM_FORMAT_VTK:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: lumen writes VTK XML, not legacy .vtk: use .vtp for surfaces", path);
   case LM_FORMAT_PLY:
@@ -150,5 +153,52 @@ PetscErrorCode LmVolumeWrite(LmVolume v, const char *path)
   default:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: writing volume meshes in this format is not supported (yet)", path);
   }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmMeshRead(const char *path, LmSurface *s, LmVolume *v)
+{
+  LmFormat       f = LmFormatFromPath(path);
+  PetscErrorCode ierr;
+
+  PetscFunctionBegin;
+  *s = NULL;
+  *v = NULL;
+  if (f == LM_FORMAT_MSH || f == LM_FORMAT_MEDIT || f == LM_FORMAT_VTU || f == LM_FORMAT_VTK) {
+    /* try as a volume quietly; a file without volume cells is read as a surface, any other error is
+       raised again, loudly */
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    ierr = LmVolumeRead(path, v);
+    PetscCall(PetscPopErrorHandler());
+    if (!ierr) PetscFunctionReturn(0);
+    if (ierr != LM_IO_ERR_NOT_VOLUME) {
+      PetscCall(LmVolumeRead(path, v));
+      PetscFunctionReturn(0);
+    }
+  }
+  PetscCall(LmSurfaceRead(path, s));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmVolumeBoundaryTriangulated(LmVolume v, LmSurface *out)
+{
+  LmSurface s;
+
+  PetscFunctionBegin;
+  PetscCall(LmSurfaceCreate(&s));
+  PetscCall(PetscStrncpy(s->name, v->name, sizeof(s->name)));
+  PetscCall(LmSurfaceSetSize(s, v->np, v->nbtri + 2 * v->nbquad));
+  if (v->np) PetscCall(PetscArraycpy(s->xyz, v->xyz, 3 * (size_t)v->np));
+  if (v->nbtri) PetscCall(PetscArraycpy(s->tri, v->btri, 3 * (size_t)v->nbtri));
+  if (v->nbtri) PetscCall(PetscArraycpy(s->tag, v->btri_tag, (size_t)v->nbtri));
+  for (LmInt i = 0; i < v->nbquad; i++) {
+    const LmInt *q = &v->bquad[4 * (size_t)i];
+    LmInt       *t = &s->tri[3 * ((size_t)v->nbtri + 2 * (size_t)i)];
+    t[0] = q[0], t[1] = q[1], t[2] = q[2], t[3] = q[0], t[4] = q[2], t[5] = q[3];
+    s->tag[v->nbtri + 2 * i] = s->tag[v->nbtri + 2 * i + 1] = v->bquad_tag[i];
+  }
+  PetscCall(LmTagTableCopy(&v->face_tags, &s->tags));
+  PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL));
+  *out = s;
   PetscFunctionReturn(0);
 }

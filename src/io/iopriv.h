@@ -7,6 +7,10 @@
 #include <string.h>
 #include <strings.h>
 
+/* Error code of the volume readers when a file holds no tetrahedra or prisms (LmMeshRead then reads
+   it as a surface). */
+#define LM_IO_ERR_NOT_VOLUME PETSC_ERR_ARG_NOTSAMETYPE
+
 /* LmIoReadFile - the whole file in one buffer (NUL-terminated, *len bytes without the NUL).
    Errors name the file (missing, unreadable, a folder).  Caller frees *buf with PetscFree. */
 PETSC_INTERN PetscErrorCode LmIoReadFile(const char *path, char **buf, size_t *len);
@@ -137,6 +141,7 @@ PETSC_INTERN PetscErrorCode LmSurfaceReadOBJ(const char *path, LmSurface *s);
 PETSC_INTERN PetscErrorCode LmSurfaceWriteOBJ(LmSurface s, const char *path);
 PETSC_INTERN PetscErrorCode LmSurfaceReadPLY(const char *path, LmSurface *s);
 PETSC_INTERN PetscErrorCode LmSurfaceWritePLY(LmSurface s, const char *path, PetscBool ascii);
+PETSC_INTERN PetscErrorCode LmSurfaceWriteVTKXML(LmSurface s, const char *path, PetscInt nfields, const LmField *fields);
 PETSC_INTERN PetscErrorCode LmSurfaceReadVTK(const char *path, LmSurface *s);
 PETSC_INTERN PetscErrorCode LmVolumeReadVTK(const char *path, LmVolume *v);
 PETSC_INTERN PetscErrorCode LmSurfaceReadMedit(const char *path, LmSurface *s);

@@ -24,6 +24,15 @@ PETSC_EXTERN PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path);
 PETSC_EXTERN PetscErrorCode LmVolumeRead(const char *path, LmVolume *v);
 PETSC_EXTERN PetscErrorCode LmVolumeWrite(LmVolume v, const char *path);
 
+/* LmMeshRead - read a mesh file of any format as a volume when it holds tetrahedra or prisms (MSH,
+   medit, VTU, legacy VTK), else as a surface.  Output: exactly one of *s, *v is non-NULL (caller
+   destroys it).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmMeshRead(const char *path, LmSurface *s, LmVolume *v);
+/* LmVolumeBoundaryTriangulated - the boundary of v as a surface: its boundary triangles, then each
+   boundary quad as two triangles (a,b,c),(a,c,d), with their tags and tag names; unused points are
+   dropped (the order of the others is kept).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmVolumeBoundaryTriangulated(LmVolume v, LmSurface *s);
+
 /* Write options, read from the options database by the writers: -msh_binary (MSH 4.1 binary instead
    of ASCII), -stl_ascii (ASCII STL instead of binary), -ply_ascii (ASCII PLY instead of
    binary_little_endian), -io_fsync (fsync before the rename).  Read option: -stl_merge 0 (keep the

@@ -216,7 +216,7 @@ PetscErrorCode LmVolumeReadMedit(const char *path, LmVolume *out)
   PetscCall(LmVolumeCreate(&v));
   PetscCall(PetscStrncpy(v->name, path, sizeof(v->name)));
   if (!d.n[3] && !d.n[4]) {
-    ierr = PETSC_ERR_FILE_UNEXPECTED;
+    ierr = LM_IO_ERR_NOT_VOLUME;
     (void)PetscError(PETSC_COMM_SELF, __LINE__, PETSC_FUNCTION_NAME, __FILE__, ierr, PETSC_ERROR_INITIAL, "%s: no tetrahedra or prisms in this medit file (a surface mesh? %d triangles)", path, (int)d.n[1]);
   }
   if (!ierr) ierr = LmVolumeReserve(v, d.n[0], d.n[3], d.n[4], d.n[1], d.n[2]);

@@ -6,7 +6,8 @@
  * lumen's layout: one surface entity per face tag (physical group of dimension 2 = the tag, named
  * wall/inlet/outlet_k...), one volume entity per region tag (physical group of dimension 3 = the
  * region, named from region_tags, "fluid" by default), each volume entity bounded by all surface
- * entities.  Nodes are classified on the first surface entity (boundary nodes) or volume entity
+ * entities (tag 0 = untagged gets a free number and the physical name "untagged", read back as 0).
+ * Nodes are classified on the first surface entity (boundary nodes) or volume entity
  * (interior nodes) using them.  Element tags number triangles, quads, tetrahedra, prisms in this
  * order from 1, so reading sorts elements back into lumen's order.  The reader takes any MSH 4.1
  * file (as written by Gmsh 4.x): tags = first physical tag of the element's entity (or the entity
@@ -587,7 +588,7 @@ static PetscErrorCode names_into(const MshData *d, int dim, LmTagTable *t)
 {
   PetscFunctionBegin;
   for (size_t i = 0; i < d->npn; i++)
-    if (d->pn_dim[i] == dim && d->pn_name[i][0]) PetscCall(LmTagTableSet(t, d->pn_tag[i], d->pn_name[i]));
+    if (d->pn_dim[i] == dim && d->pn_name[i][0] && strcmp(d->pn_name[i], "untagged")) PetscCall(LmTagTableSet(t, d->pn_tag[i], d->pn_name[i]));
   PetscFunctionReturn(0);
 }
 
@@ -626,6 +627,11 @@ static PetscErrorCode fill_cells(const char *path, MshData *d, const NodeMap *nm
     for (int c = 0; c < kind_nv[kind] && !ierr; c++) ierr = nodemap_find(path, nm, d->enode[kind][kind_nv[kind] * e + c], kind_name[kind], (size_t)d->etag[kind][e], &cells[kind_nv[kind] * i + c]);
     tags[i] = elem_tag(d, d->edim[kind][e] ? d->edim[kind][e] : dim, d->eent[kind][e]);
   }
+  /* the physical group lumen names "untagged" holds tag 0 */
+  for (size_t k = 0; k < d->npn; k++)
+    if (d->pn_dim[k] == dim && !strcmp(d->pn_name[k], "untagged"))
+      for (size_t i = 0; i < d->ne[kind]; i++)
+        if (tags[i] == d->pn_tag[k]) tags[i] = 0;
   PetscCall(PetscFree(ord));
   PetscCall(ierr);
   PetscFunctionReturn(0);
@@ -699,7 +705,7 @@ PetscErrorCode LmSurfaceReadMSH(const char *path, LmSurface *out)
 static PetscErrorCode volume_from(const char *path, MshData *d, NodeMap *nm, LmInt *order, LmVolume v)
 {
   PetscFunctionBegin;
-  PetscCheck(d->ne[2] + d->ne[3] > 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: no tetrahedra or prisms in this MSH file (a surface mesh? %zu triangles)", path, d->ne[0]);
+  PetscCheck(d->ne[2] + d->ne[3] > 0, PETSC_COMM_SELF, LM_IO_ERR_NOT_VOLUME, "%s: no tetrahedra or prisms in this MSH file (a surface mesh? %zu triangles)", path, d->ne[0]);
   for (int k = 0; k < 4; k++) PetscCheck(d->ne[k] < (size_t)LM_INT_MAX, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: too many elements", path);
   PetscCall(LmVolumeReserve(v, (LmInt)d->nn, (LmInt)d->ne[2], (LmInt)d->ne[3], (LmInt)d->ne[0], (LmInt)d->ne[1]));
   for (size_t i = 0; i < d->nn; i++)
@@ -860,17 +866,16 @@ static PetscErrorCode msh_write_body(FILE *fp, const char *path, void *ctx)
   }
   fprintf(fp, "$EndMeshFormat\n");
   {
-    LmInt np = 0;
-    for (LmInt i = 0; i < nent; i++) np += ent[i].ltag > 0;
-    fprintf(fp, "$PhysicalNames\n%d\n", (int)np);
+    /* every entity gets a physical group; tag 0 (untagged) gets a free number named "untagged" */
+    fprintf(fp, "$PhysicalNames\n%d\n", (int)nent);
     for (LmInt i = 0; i < nent; i++) {
       char nm[LM_TAG_NAME_LEN];
-      if (ent[i].ltag <= 0) continue;
-      if (ent[i].dim == 2) LmIoTagName(o->face_names, ent[i].ltag, nm, sizeof(nm));
+      if (ent[i].ltag <= 0) snprintf(nm, sizeof(nm), "untagged");
+      else if (ent[i].dim == 2) LmIoTagName(o->face_names, ent[i].ltag, nm, sizeof(nm));
       else region_name(o->region_names, ent[i].ltag, nm, sizeof(nm));
       for (char *q = nm; *q; q++)
         if (*q == '"') *q = '\'';
-      fprintf(fp, "%d %d \"%s\"\n", ent[i].dim, (int)ent[i].ltag, nm);
+      fprintf(fp, "%d %d \"%s\"\n", ent[i].dim, (int)ent[i].etag, nm);
     }
     fprintf(fp, "$EndPhysicalNames\n");
   }
@@ -880,12 +885,12 @@ static PetscErrorCode msh_write_body(FILE *fp, const char *path, void *ctx)
     put_u64(fp, 0), put_u64(fp, 0), put_u64(fp, (uint64_t)nft), put_u64(fp, (uint64_t)nrt);
   } else fprintf(fp, "0 0 %d %d\n", (int)nft, (int)nrt);
   for (LmInt i = 0; i < nent; i++) {
-    int haveph = ent[i].ltag > 0;
+    int haveph = 1;
     if (bin) {
       put_i32(fp, ent[i].etag);
       for (int c = 0; c < 6; c++) put_f64(fp, ent[i].box[c]);
       put_u64(fp, (uint64_t)haveph);
-      if (haveph) put_i32(fp, ent[i].ltag);
+      if (haveph) put_i32(fp, ent[i].etag);
       if (ent[i].dim == 2) put_u64(fp, 0);
       else {
         put_u64(fp, (uint64_t)nft);
@@ -893,7 +898,7 @@ static PetscErrorCode msh_write_body(FILE *fp, const char *path, void *ctx)
       }
     } else {
       fprintf(fp, "%d %.17g %.17g %.17g %.17g %.17g %.17g %d", ent[i].etag, ent[i].box[0], ent[i].box[1], ent[i].box[2], ent[i].box[3], ent[i].box[4], ent[i].box[5], haveph);
-      if (haveph) fprintf(fp, " %d", (int)ent[i].ltag);
+      if (haveph) fprintf(fp, " %d", (int)ent[i].etag);
       if (ent[i].dim == 2) fprintf(fp, " 0\n");
       else {
         fprintf(fp, " %d", (int)nft);

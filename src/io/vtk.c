@@ -214,7 +214,7 @@ static PetscErrorCode volume_from(const char *path, LmVtkData *d, LmVolume v)
     n[0] += t == LM_VTK_TETRA, n[1] += t == LM_VTK_WEDGE, n[2] += t == LM_VTK_TRIANGLE, n[3] += t == LM_VTK_QUAD;
     PetscCheck(t == LM_VTK_TETRA || t == LM_VTK_WEDGE || t == LM_VTK_TRIANGLE || t == LM_VTK_QUAD || t <= LM_VTK_POLY_LINE, PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: cell %lld has VTK type %d: lumen takes tetrahedra, wedges, triangles and quads", path, (long long)c, t);
   }
-  PetscCheck(n[0] + n[1] > 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: no tetrahedra or wedges in this file (a surface mesh? %d triangles)", path, (int)n[2]);
+  PetscCheck(n[0] + n[1] > 0, PETSC_COMM_SELF, LM_IO_ERR_NOT_VOLUME, "%s: no tetrahedra or wedges in this file (a surface mesh? %d triangles)", path, (int)n[2]);
   PetscCall(LmVolumeReserve(v, (LmInt)d->np, n[0], n[1], n[2], n[3]));
   if (d->np) PetscCall(PetscArraycpy(v->xyz, d->xyz, 3 * (size_t)d->np));
   v->np = (LmInt)d->np;
@@ -322,6 +322,15 @@ static PetscErrorCode vtk_write(const char *path, int kind, int64_t np, const do
 
 PetscErrorCode LmSurfaceWriteVTP(LmSurface s, const char *path, PetscInt nfields, const LmField *fields)
 {
+  PetscFunctionBegin;
+  PetscCheck(LmFormatFromPath(path) == LM_FORMAT_VTP, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: LmSurfaceWriteVTP writes .vtp files", path);
+  PetscCall(LmSurfaceWriteVTKXML(s, path, nfields, fields));
+  PetscFunctionReturn(0);
+}
+
+/* a surface as VTP (PolyData) or VTU (UnstructuredGrid of triangles), by the extension */
+PetscErrorCode LmSurfaceWriteVTKXML(LmSurface s, const char *path, PetscInt nfields, const LmField *fields)
+{
   uint8_t    *type;
   int64_t    *off, *conn;
   LmVtkArray *arr;
@@ -329,7 +338,6 @@ PetscErrorCode LmSurfaceWriteVTP(LmSurface s, const char *path, PetscInt nfields
   int        *tag;
 
   PetscFunctionBegin;
-  PetscCheck(LmFormatFromPath(path) == LM_FORMAT_VTP, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: LmSurfaceWriteVTP writes .vtp files", path);
   PetscCall(LmSurfaceCheck(s));
   PetscCall(check_fields(path, nfields, fields, s->np, s->ntri));
   PetscCall(PetscMalloc1((size_t)s->ntri + 1, &type));
@@ -344,7 +352,7 @@ PetscErrorCode LmSurfaceWriteVTP(LmSurface s, const char *path, PetscInt nfields
   for (PetscInt k = 0; k < nfields; k++) arr[k + 1] = (LmVtkArray){fields[k].name, (int)fields[k].ncomp, fields[k].data, NULL, fields[k].cell ? 1 : 0};
   PetscCall(names_to(&s->tags, &tn));
   {
-    PetscErrorCode ierr = vtk_write(path, 0, s->np, s->xyz, s->ntri, type, off, conn, (int)nfields + 1, arr, tn, NULL);
+    PetscErrorCode ierr = vtk_write(path, LmFormatFromPath(path) == LM_FORMAT_VTU ? 2 : 0, s->np, s->xyz, s->ntri, type, off, conn, (int)nfields + 1, arr, tn, NULL);
     PetscCall(PetscFree(type));
     PetscCall(PetscFree(off));
     PetscCall(PetscFree(conn));
