@@ -3,11 +3,14 @@
 
 PetscErrorCode LmCmdInfo(int, char **);
 extern const char LmCmdInfoUsage[];
+PetscErrorCode LmCmdRepair(int, char **);
+extern const char LmCmdRepairUsage[];
 PetscErrorCode LmCmdConvert(int, char **);
 extern const char LmCmdConvertUsage[];
 
 const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
+  {"repair", LmCmdRepair, "weld, clean, orient, close and tag a segmented surface", LmCmdRepairUsage},
   {"convert", LmCmdConvert, "convert meshes between STL, OBJ, PLY, VTP/VTU/VTK, MSH 4.1, medit", LmCmdConvertUsage},
   {NULL, NULL, NULL, NULL}
 };
