@@ -549,7 +549,7 @@ static int cmp_cap(const void *x, const void *y)
 
 PetscErrorCode LmRepairCapOpenEnds(LmSurface s, const LmRepairOptions *opt, LmRepairCap **caps_out, LmInt *ncaps_out)
 {
-  LmInt        *cap, ncap = 0, ntri0 = s->ntri, *twin, *order;
+  LmInt        *cap, ncap = 0, ntri0 = s->ntri, *twin, *order, nloopcaps = 0, *nrimloop;
   LmInt         tagval[4096], ntagval = 0;
   LmRepairLoops L;
   LmRepairCap  *caps;
@@ -559,6 +559,7 @@ PetscErrorCode LmRepairCapOpenEnds(LmSurface s, const LmRepairOptions *opt, LmRe
   *ncaps_out = 0;
   PetscCall(LmRepairFindLoops(s, &L));
   PetscCall(PetscMalloc1((size_t)s->ntri + 1, &cap));
+  PetscCall(PetscMalloc1((size_t)L.n + 1, &nrimloop));
   /* 1. input cap patches: tags other than 0 and wall */
   for (LmInt t = 0; t < s->ntri; t++) {
     LmInt g = s->tag[t], k;
@@ -589,13 +590,16 @@ PetscErrorCode LmRepairCapOpenEnds(LmSurface s, const LmRepairOptions *opt, LmRe
       PetscCall(PetscFree(cap));
       cap = nc;
     }
+    for (LmInt k = 0; k < L.n; k++) nrimloop[k] = L.start[k + 1] - L.start[k];
     ncap += L.n;
+    nloopcaps = L.n;
     PetscCall(PetscFree2(tags, nt));
   }
   PetscCall(LmRepairLoopsDestroy(&L));
   /* 4. measures */
   PetscCall(PetscCalloc1((size_t)ncap + 1, &caps));
-  PetscCall(LmRepairHalfEdges(s, &twin, NULL));
+  if (ntri0 < s->ntri && nloopcaps == ncap) twin = NULL; /* only new caps: their rims are the loops */
+  else PetscCall(LmRepairHalfEdges(s, &twin, NULL));
   for (LmInt t = 0; t < s->ntri; t++) {
     LmInt k = cap[t];
     if (k < 0) continue;
@@ -612,12 +616,15 @@ PetscErrorCode LmRepairCapOpenEnds(LmSurface s, const LmRepairOptions *opt, LmRe
       caps[k].center[d] += ar * (a[d] + b[d] + c[d]) / 3;
       caps[k].normal[d] += 0.5 * n[d];
     }
-    for (int e = 0; e < 3; e++) {
+    for (int e = 0; e < 3 && twin; e++) {
       LmInt g = twin[3 * t + e];
       if (g < 0 || cap[g / 3] != k) caps[k].nrim++;
     }
   }
+  if (!twin)
+    for (LmInt k = 0; k < nloopcaps; k++) caps[k].nrim = nrimloop[k];
   PetscCall(PetscFree(twin));
+  PetscCall(PetscFree(nrimloop));
   for (LmInt k = 0; k < ncap; k++) {
     double l = LmNorm3(caps[k].normal);
     for (int d = 0; d < 3; d++) {

@@ -112,11 +112,21 @@ double LmRepairTriangleArea(LmSurface s, LmInt t)
    the orientation is consistent; a vertex with several (inconsistent input) ends its loop early. */
 PetscErrorCode LmRepairFindLoops(LmSurface s, LmRepairLoops *loops)
 {
-  LmInt *twin, *out, *seen, nb = 0, n = 0, nv = 0;
+  LmInt *twin;
+
+  PetscFunctionBegin;
+  PetscCall(LmRepairHalfEdges(s, &twin, NULL));
+  PetscCall(LmRepairFindLoopsTwin(s, twin, loops));
+  PetscCall(PetscFree(twin));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmRepairFindLoopsTwin(LmSurface s, const LmInt *twin, LmRepairLoops *loops)
+{
+  LmInt *out, *seen, nb = 0, n = 0, nv = 0;
 
   PetscFunctionBegin;
   PetscCall(PetscMemzero(loops, sizeof(*loops)));
-  PetscCall(LmRepairHalfEdges(s, &twin, NULL));
   PetscCall(PetscMalloc1((size_t)s->np + 1, &out));
   for (LmInt v = 0; v < s->np; v++) out[v] = -1;
   for (LmInt h = 0; h < 3 * s->ntri; h++)
@@ -146,7 +156,6 @@ PetscErrorCode LmRepairFindLoops(LmSurface s, LmRepairLoops *loops)
   loops->n = n;
   PetscCall(PetscFree(seen));
   PetscCall(PetscFree(out));
-  PetscCall(PetscFree(twin));
   PetscFunctionReturn(0);
 }
 
@@ -244,7 +253,7 @@ PetscErrorCode LmRepairTopology(LmSurface s, LmRepairTopo *T)
   if (nnm == 0 && T->nboundary == 0) T->genus = (2 * T->ncomponents - T->euler) / 2;
   else if (nnm == 0) {
     LmRepairLoops L;
-    PetscCall(LmRepairFindLoops(s, &L));
+    PetscCall(LmRepairFindLoopsTwin(s, twin, &L));
     if (L.start[L.n] == T->nboundary) T->genus = (2 * T->ncomponents - T->euler - L.n) / 2;
     PetscCall(LmRepairLoopsDestroy(&L));
   }

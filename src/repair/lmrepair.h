@@ -51,8 +51,8 @@ typedef struct {
 } LmRepairHandle;
 
 typedef struct {
-  double a[3], b[3];   /* centroids of two intersecting triangles */
-  LmInt  ta, tb;       /* their indices in the output surface */
+  LmInt  ta, tb;       /* two intersecting triangles (indices in the output surface), ta < tb */
+  double x[3];         /* where: centroid of their crossing points */
 } LmRepairIntersection;
 
 typedef struct {

@@ -51,8 +51,8 @@ PetscErrorCode LmRepairOrient(LmSurface s, LmInt *nflipped_out, LmInt *ncomp_out
       s->tri[3 * t + 2] = tmp;
       nflip++;
     }
-  PetscCall(PetscFree(twin));
   PetscCall(LmSurfaceInvalidate(s));
+  if (nflip) PetscCall(PetscFree(twin)); /* flipping renumbers half-edges */
   /* outward */
   PetscCall(PetscCalloc1((size_t)nc + 1, &vol));
   for (LmInt t = 0; t < s->ntri; t++) {
@@ -62,7 +62,9 @@ PetscErrorCode LmRepairOrient(LmSurface s, LmInt *nflipped_out, LmInt *ncomp_out
   {
     LmRepairLoops L;
     LmInt        *vcomp;
-    PetscCall(LmRepairFindLoops(s, &L));
+    if (twin) PetscCall(LmRepairFindLoopsTwin(s, twin, &L));
+    else PetscCall(LmRepairFindLoops(s, &L));
+    PetscCall(PetscFree(twin));
     PetscCall(PetscMalloc1((size_t)s->np + 1, &vcomp));
     for (LmInt t = 0; t < s->ntri; t++)
       for (int i = 0; i < 3; i++) vcomp[s->tri[3 * t + i]] = comp[t];

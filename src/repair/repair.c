@@ -105,9 +105,8 @@ PetscErrorCode LmRepairApply(LmRepair r, LmSurface s)
   PetscCall(LmRepairCapOpenEnds(s, o, &rep->caps, &rep->ncaps));
   PetscCall(PetscInfo(NULL, "LmRepairCapOpenEnds: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   /* safety net: whatever is still open or non-manifold is split and filled (caps only) */
-  for (int it = 0; it < 3 && o->cap; it++) {
-    PetscCall(LmRepairTopology(s, &topo));
-    if (!topo.nboundary && !topo.nnonmanifold) break;
+  PetscCall(LmRepairTopology(s, &topo));
+  for (int it = 0; it < 3 && o->cap && (topo.nboundary || topo.nnonmanifold); it++) {
     PetscCall(PetscInfo(NULL, "repair pass %d: %d boundary, %d non-manifold edges left; splitting and filling\n", it, (int)topo.nboundary, (int)topo.nnonmanifold));
     PetscCall(LmRepairSplitNonManifold(s, &n1, &n2));
     rep->nnonmanifold_edges += n1;
@@ -116,12 +115,18 @@ PetscErrorCode LmRepairApply(LmRepair r, LmSurface s)
     PetscCall(LmRepairFillHoles(s, 1, PETSC_TRUE, &n1, &n2));
     rep->nholes += n1;
     rep->nhole_triangles += n2;
+    PetscCall(LmRepairTopology(s, &topo));
   }
-  PetscCall(LmRepairTopology(s, &topo));
   rep->genus_in = topo.genus;
-  if (o->max_handle > 0) PetscCall(LmRepairRemoveHandles(s, o->max_handle, &rep->handles, &rep->nhandles));
-  PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL));
-  PetscCall(LmRepairTopology(s, &topo));
+  if (o->max_handle > 0) {
+    PetscCall(LmRepairRemoveHandles(s, o->max_handle, &rep->handles, &rep->nhandles));
+    if (rep->nhandles) PetscCall(LmRepairTopology(s, &topo));
+  }
+  {
+    LmInt nunused;
+    PetscCall(LmSurfaceRemoveUnusedPoints(s, &nunused));
+    if (nunused) PetscCall(LmRepairTopology(s, &topo));
+  }
   rep->genus_out       = topo.genus;
   rep->euler_out       = topo.euler;
   rep->ncomponents_out = topo.ncomponents;
@@ -161,7 +166,7 @@ PetscErrorCode LmRepairReportView(LmRepair r, FILE *fp)
   if (p->nselfintersections < 0) PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  self-intersections: not checked\n"));
   else {
     PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  self-intersections %d\n", (int)p->nselfintersections));
-    for (LmInt k = 0; k < p->nintersections_listed; k++) PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "    triangles %d and %d near (%.4g, %.4g, %.4g)\n", (int)p->intersections[k].ta, (int)p->intersections[k].tb, 0.5 * (p->intersections[k].a[0] + p->intersections[k].b[0]), 0.5 * (p->intersections[k].a[1] + p->intersections[k].b[1]), 0.5 * (p->intersections[k].a[2] + p->intersections[k].b[2])));
+    for (LmInt k = 0; k < p->nintersections_listed; k++) PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "    triangles %d and %d at (%.4g, %.4g, %.4g)\n", (int)p->intersections[k].ta, (int)p->intersections[k].tb, p->intersections[k].x[0], p->intersections[k].x[1], p->intersections[k].x[2]));
   }
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  output: genus %d, Euler characteristic %d, %d component(s), area %.6g, volume %.6g\n", (int)p->genus_out, (int)p->euler_out, (int)p->ncomponents_out, p->area_out, p->volume_out));
   PetscFunctionReturn(0);

@@ -64,15 +64,17 @@ int main(int argc, char **argv)
     PetscCall(LmSurfaceWrite(s, path));
     PetscCall(LmSurfaceDestroy(&s));
   }
-  t0 = now();
+  clock_t c0 = clock();
+  t0         = now();
   PetscCall(LmSurfaceRead(path, &s));
   t1 = now();
   PetscCall(LmRepairCreate(&r));
   PetscCall(LmRepairSetFromOptions(r));
   PetscCall(LmRepairApply(r, s));
-  t2 = now();
+  t2        = now();
+  clock_t c2 = clock();
   PetscCall(LmRepairReportView(r, NULL));
-  PetscCall(PetscPrintf(PETSC_COMM_SELF, "read %.3f s, repair %.3f s, read + repair %.3f s for %d triangles: %.3g triangles/s (target: < 5 s)\n", t1 - t0, t2 - t1, t2 - t0, (int)r->report.ntri_in, r->report.ntri_in / (t2 - t0)));
+  PetscCall(PetscPrintf(PETSC_COMM_SELF, "read %.3f s, repair %.3f s, read + repair %.3f s wall (%.3f s CPU) for %d triangles: %.3g triangles/s (target: < 5 s)\n", t1 - t0, t2 - t1, t2 - t0, (double)(c2 - c0) / CLOCKS_PER_SEC, (int)r->report.ntri_in, r->report.ntri_in / (t2 - t0)));
   PetscCall(LmRepairDestroy(&r));
   PetscCall(LmSurfaceDestroy(&s));
   if (!has_in) unlink(path);
