@@ -87,7 +87,7 @@ PetscErrorCode LmPhBuildArch(const LmPhantomOptions *o, double h, LmPhantomModel
   PetscCall(LmPhAddScaledVessel(m, o, h, n, c, 0, LM_PH_END_OPEN, LM_PH_END_OPEN));
   /* supra-aortic branches: innominate, left common carotid, left subclavian */
   {
-    const double d_inn[3] = {-0.25, 1.0, 0.35}, d_lcca[3] = {0.02, 1.0, -0.08}, d_lsa[3] = {0.35, 1.0, -0.3};
+    const double d_inn[3] = {-0.15, 1.0, 0.28}, d_lcca[3] = {0.02, 1.0, -0.08}, d_lsa[3] = {0.22, 1.0, -0.22};
     PetscCall(branch(m, o, h, &F, 120, d_inn, 6.2, 6.0, 40, 3.0));
     PetscCall(branch(m, o, h, &F, 93, d_lcca, 3.9, 3.7, 45, 2.0));
     PetscCall(branch(m, o, h, &F, 66, d_lsa, 5.0, 4.7, 40, 2.5));

@@ -4,13 +4,14 @@
  * (ECA, x < 0, slightly anterior) diameter 4.5, 45 mm long; about 50 deg between the two.
  * -phantom_crotch round blends the daughters with 2 mm fillets; sharp joins the ECA with a hard union
  * (a crease at the flow divider).  -phantom_gap G > 0 bends the ICA back after the bulb so that from
- * z = 22 to the ends the two daughters run parallel with a wall-to-wall gap of G mm (boundary-layer
- * stress test); the gap is resolved by the voxels when G is above about 2 h. */
+ * z = 22 to the ends (ECA to z = 44, ICA to z = 50) the two daughters run parallel with a wall-to-wall
+ * gap of G mm (boundary-layer stress test); the fillets fade out between 8 and 12 mm from the apex so
+ * they do not bridge the gap, which the voxels resolve when G is above about 2 h. */
 #include "phantom_impl.h"
 
 PetscErrorCode LmPhBuildBifurcation(const LmPhantomOptions *o, double h, LmPhantomModel m)
 {
-  const double blend_ica = o->crotch_round ? 2.0 : 1.0, blend_eca = o->crotch_round ? 2.0 : 0.0;
+  const double blend_ica = o->crotch_round ? 2.0 : 1.0, blend_eca = o->crotch_round ? 2.0 : 0.0, jc[3] = {0, 0, 0};
   LmPhCtrl     cca[5] = {
     {{0, 0, -40}, 4.0},
     {{0, 0, -30}, 4.0},
@@ -24,27 +25,29 @@ PetscErrorCode LmPhBuildBifurcation(const LmPhantomOptions *o, double h, LmPhant
   if (o->gap <= 0) {
     LmPhCtrl ica[9] = {
       {{0, 0, -3},     3.6 },
-      {{1.6, 0, 2},    4.0 },
-      {{3.4, 0.6, 7},  4.5 },
-      {{4.6, 0.8, 12}, 4.3 },
-      {{5.4, 0.8, 17}, 3.4 },
-      {{5.8, 0.4, 23}, 2.85},
-      {{6.0, 0, 30},   2.75},
-      {{6.1, 0, 40},   2.75},
-      {{6.2, 0, 50},   2.75}
+      {{1.9, 0, 2},    4.0 },
+      {{4.0, 0.6, 7},  4.5 },
+      {{5.4, 0.8, 12}, 4.3 },
+      {{6.2, 0.8, 17}, 3.4 },
+      {{6.6, 0.4, 23}, 2.85},
+      {{6.8, 0, 30},   2.75},
+      {{6.9, 0, 40},   2.75},
+      {{7.0, 0, 50},   2.75}
     };
     LmPhCtrl eca[8] = {
       {{0, 0, -3},        3.0 },
-      {{-1.8, 0, 2},      2.6 },
-      {{-4.2, -0.3, 7},   2.35},
-      {{-7.0, -0.6, 13},  2.25},
-      {{-10.0, -1.0, 20}, 2.2 },
-      {{-13.0, -1.4, 27}, 2.2 },
-      {{-16.0, -1.8, 34}, 2.2 },
-      {{-19.0, -2.2, 41}, 2.2 }
+      {{-2.2, 0, 2},      2.6 },
+      {{-5.2, -0.3, 7},   2.35},
+      {{-8.8, -0.6, 13},  2.25},
+      {{-12.5, -1.0, 20}, 2.2 },
+      {{-16.2, -1.4, 27}, 2.2 },
+      {{-20.0, -1.8, 34}, 2.2 },
+      {{-23.8, -2.2, 41}, 2.2 }
     };
     PetscCall(LmPhAddScaledVessel(m, o, h, 9, ica, blend_ica, LM_PH_END_BURIED, LM_PH_END_OPEN));
+    LmPhModelLocalBlend(m, jc, 8 * o->scale, 12 * o->scale);
     PetscCall(LmPhAddScaledVessel(m, o, h, 8, eca, blend_eca, LM_PH_END_BURIED, LM_PH_END_OPEN));
+    LmPhModelLocalBlend(m, jc, 8 * o->scale, 12 * o->scale);
   } else {
     const double xe = -6.0, xi = xe + 2.75 + 2.25 + o->gap;
     LmPhCtrl     ica[9] = {
@@ -65,11 +68,13 @@ PetscErrorCode LmPhBuildBifurcation(const LmPhantomOptions *o, double h, LmPhant
       {{-5.6, 0, 13},  2.25},
       {{xe, 0, 20},    2.25},
       {{xe, 0, 30},    2.25},
-      {{xe, 0, 40},    2.25},
-      {{xe, 0, 48},    2.25}
+      {{xe, 0, 37},    2.25},
+      {{xe, 0, 44},    2.25}
     };
     PetscCall(LmPhAddScaledVessel(m, o, h, 9, ica, blend_ica, LM_PH_END_BURIED, LM_PH_END_OPEN));
+    LmPhModelLocalBlend(m, jc, 8 * o->scale, 12 * o->scale);
     PetscCall(LmPhAddScaledVessel(m, o, h, 8, eca, blend_eca, LM_PH_END_BURIED, LM_PH_END_OPEN));
+    LmPhModelLocalBlend(m, jc, 8 * o->scale, 12 * o->scale);
   }
   PetscFunctionReturn(0);
 }

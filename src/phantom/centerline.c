@@ -23,6 +23,14 @@ static PetscErrorCode group_begin(LmPhantomModel m, double blend)
   PetscFunctionReturn(0);
 }
 
+void LmPhModelLocalBlend(LmPhantomModel m, const double jc[3], double r0, double r1)
+{
+  LmPhGroup *g = &m->group[m->ngroup - 1];
+  for (int d = 0; d < 3; d++) g->jc[d] = jc[d];
+  g->jr0 = r0;
+  g->jr1 = r1;
+}
+
 static void group_end(LmPhantomModel m) { m->group[m->ngroup - 1].n = m->nprim - m->group[m->ngroup - 1].first; }
 
 PetscErrorCode LmPhModelAddSphere(LmPhantomModel m, const double c[3], double r, double blend)

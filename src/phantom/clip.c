@@ -1,7 +1,8 @@
 /* Open ends: the closed marching-cubes surface, whose tubes run on past each end, is cut by the end's
  * plane (through the end point, perpendicular to the centerline).  Only triangles inside the end's
- * cylinder (radius 1.6 r + 3 h around the axis, from r + 3 h behind the plane to the far side of the
- * extension) are touched, so the plane cuts nothing else.  Triangles beyond the plane are dropped;
+ * cylinder (radius r + 2.5 h + noise around the axis -- the marching-cubes wall lies within 1.5 h of
+ * the model -- from r + 3 h behind the plane to 3 h past the extension) are touched, so the plane cuts
+ * nothing else, even a vessel running beside the end.  Triangles beyond the plane are dropped;
  * triangles crossing it are split (Sutherland-Hodgman clipping of each triangle by a half-space,
  * Sutherland and Hodgman, CACM 17, 1974) with one new vertex per cut edge, shared by both triangles of
  * that edge, so the result is manifold with one planar boundary loop per end.  If a vertex lies within
@@ -45,14 +46,14 @@ static LmInt cut_vertex(LmSurface s, CutEdge **E, LmInt *nE, LmInt *capE, LmInt 
   return id;
 }
 
-static PetscErrorCode clip_end(LmSurface s, const LmPhantomEnd *e, double h)
+static PetscErrorCode clip_end(LmSurface s, const LmPhantomEnd *e, double h, double ext, double noise)
 {
   double    *sd, q[3];
   char      *inr;
   LmInt      np0 = s->np, nt0 = s->ntri, nkeep = 0, nE = 0, capE = 0;
   LmInt     *ntri = NULL, *ntag = NULL, cap;
   CutEdge   *E    = NULL;
-  const double R = 1.6 * e->radius + 3 * h, back = e->radius + 3 * h;
+  const double R = e->radius + 2.5 * h + noise * h, back = e->radius + 3 * h, front = ext + 3 * h;
 
   PetscFunctionBegin;
   PetscCall(PetscMalloc2(np0, &sd, np0, &inr));
@@ -64,7 +65,7 @@ static PetscErrorCode clip_end(LmSurface s, const LmPhantomEnd *e, double h)
       LmSub3(&s->xyz[3 * v], q, w);
       ax = LmDot3(w, e->normal);
       for (int d = 0; d < 3; d++) rad[d] = w[d] - ax * e->normal[d];
-      inr[v] = (char)(ax > -back && LmNorm3(rad) < R);
+      inr[v] = (char)(ax > -back && ax < front && LmNorm3(rad) < R);
       sd[v]  = ax;
       if (inr[v] && PetscAbsReal(ax) < 1e-4 * h) bad = 1;
     }
@@ -135,10 +136,10 @@ static PetscErrorCode clip_end(LmSurface s, const LmPhantomEnd *e, double h)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPhClipEnds(LmSurface s, const LmPhantomEnd *ends, int nends, double h)
+PetscErrorCode LmPhClipEnds(LmSurface s, const LmPhantomEnd *ends, int nends, double h, double ext, double noise)
 {
   PetscFunctionBegin;
-  for (int k = 0; k < nends; k++) PetscCall(clip_end(s, &ends[k], h));
+  for (int k = 0; k < nends; k++) PetscCall(clip_end(s, &ends[k], h, ext, noise));
   PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL));
   PetscFunctionReturn(0);
 }

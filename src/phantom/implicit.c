@@ -6,7 +6,8 @@
  * the cones of one vessel is their minimum; vessels are joined with the polynomial smooth minimum
  *   smin_k(a, b) = min(a, b) - k/4 max(k - |a - b|, 0)^2 / k^2
  * (Quilez, "Smooth minimum", 2013), which adds a fillet of width ~k at a junction and equals min(a, b)
- * exactly when |a - b| >= k.  Both operations keep phi Lipschitz with the constant of its parts
+ * exactly when |a - b| >= k.  k may fade linearly to 0 away from the junction, so that vessels running
+ * close to each other further on are not bridged.  Both operations keep phi Lipschitz with the constant of its parts
  * (1 + max taper), which the sparse sampling (voxelize.c) relies on. */
 #include "phantom_impl.h"
 #include <math.h>
@@ -76,7 +77,12 @@ PetscErrorCode LmPhModelFinish(LmPhantomModel m)
       m->bbox[d + 3] = PetscMax(m->bbox[d + 3], PetscMax(p->a[d] + p->ra, p->b[d] + p->rb));
     }
   }
-  for (int g = 0; g < m->ngroup; g++) m->maxblend = PetscMax(m->maxblend, m->group[g].blend);
+  for (int g = 0; g < m->ngroup; g++) {
+    const LmPhGroup *G = &m->group[g];
+    m->maxblend        = PetscMax(m->maxblend, G->blend);
+    /* a blend width varying in space adds |d smin / dk| |grad k| <= blend / (4 (r1 - r0)) */
+    if (G->jr1 > 0) m->lipschitz = PetscMax(m->lipschitz, 1.0 + 0.25 * G->blend / (G->jr1 - G->jr0));
+  }
   m->lipschitz *= 1.02; /* rounding and the round-cone approximation */
   PetscFunctionReturn(0);
 }
@@ -133,7 +139,16 @@ double LmPhModelEvalList(LmPhantomModel m, const int *cand, int ncand, const dou
       any = G->n > 0;
     }
     if (!any) continue;
-    phi     = started ? smin(phi, dmin, G->blend) : dmin;
+    if (started) {
+      double k = G->blend;
+      if (G->jr1 > 0 && k > 0) {
+        double w[3], r;
+        LmSub3(x, G->jc, w);
+        r = LmNorm3(w);
+        k *= r <= G->jr0 ? 1.0 : (r >= G->jr1 ? 0.0 : (G->jr1 - r) / (G->jr1 - G->jr0));
+      }
+      phi = smin(phi, dmin, k);
+    } else phi = dmin;
     started = 1;
   }
   return phi;

@@ -47,3 +47,52 @@ double LmPhNoise(const double x[3], double cell, uint64_t seed)
 {
   return (2.0 * octave(x, cell, seed) + octave(x, 0.5 * cell, seed + 7919)) / 3.0;
 }
+
+/* one octave on a block: separable per-axis fade weights, lattice values cached for the block */
+static PetscErrorCode octave_block(const double o[3], double h, const PetscInt base[3], int n, double cell, uint64_t seed, double amp, double *out)
+{
+  int64_t *idx, lo[3], nl[3];
+  double  *u, *lat;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc2(3 * n, &idx, 3 * n, &u));
+  for (int d = 0; d < 3; d++) {
+    int64_t mn = INT64_MAX, mx = INT64_MIN;
+    for (int a = 0; a < n; a++) {
+      double x = o[d] + h * (double)(base[d] + a), q = x / cell, f = floor(q);
+      idx[d * n + a] = (int64_t)f;
+      u[d * n + a]   = fade(q - f);
+      mn             = PetscMin(mn, (int64_t)f);
+      mx             = PetscMax(mx, (int64_t)f);
+    }
+    lo[d] = mn;
+    nl[d] = mx - mn + 2;
+  }
+  PetscCall(PetscMalloc1(nl[0] * nl[1] * nl[2], &lat));
+  for (int64_t k = 0; k < nl[2]; k++)
+    for (int64_t j = 0; j < nl[1]; j++)
+      for (int64_t i = 0; i < nl[0]; i++) lat[(k * nl[1] + j) * nl[0] + i] = lattice(lo[0] + i, lo[1] + j, lo[2] + k, seed);
+  for (int c = 0, q = 0; c < n; c++)
+    for (int b = 0; b < n; b++)
+      for (int a = 0; a < n; a++, q++) {
+        const int64_t ii = idx[a] - lo[0], jj = idx[n + b] - lo[1], kk = idx[2 * n + c] - lo[2];
+        const double  ux = u[a], uy = u[n + b], uz = u[2 * n + c];
+        double        v = 0;
+        for (int e = 0; e < 8; e++) {
+          double w = ((e & 1) ? ux : 1 - ux) * (((e >> 1) & 1) ? uy : 1 - uy) * (((e >> 2) & 1) ? uz : 1 - uz);
+          v += w * lat[((kk + ((e >> 2) & 1)) * nl[1] + jj + ((e >> 1) & 1)) * nl[0] + ii + (e & 1)];
+        }
+        out[q] += amp * v;
+      }
+  PetscCall(PetscFree(lat));
+  PetscCall(PetscFree2(idx, u));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmPhNoiseBlock(const double o[3], double h, const PetscInt base[3], int n, double cell, uint64_t seed, double amp, double *out)
+{
+  PetscFunctionBegin;
+  PetscCall(octave_block(o, h, base, n, cell, seed, amp * 2.0 / 3.0, out));
+  PetscCall(octave_block(o, h, base, n, 0.5 * cell, seed + 7919, amp / 3.0, out));
+  PetscFunctionReturn(0);
+}

@@ -83,19 +83,23 @@ static PetscErrorCode check_options(const LmPhantomOptions *o)
 }
 
 double LmPhEndExtension(const LmPhantomOptions *o, double h) { return o->open ? PetscMax(2.0 * o->scale, 4 * h) : 0.0; }
-double LmPhSplineStep(const LmPhantomOptions *o, double h) { return PetscMin(0.5 * o->scale, PetscMax(h, 0.1 * o->scale)); }
 
 PetscErrorCode LmPhAddScaledVessel(LmPhantomModel m, const LmPhantomOptions *o, double h, int n, const LmPhCtrl *c, double blend, LmPhEndKind start, LmPhEndKind finish)
 {
   LmPhCtrl *d;
+  double    rmin = PETSC_MAX_REAL, ds;
 
   PetscFunctionBegin;
   PetscCall(PetscMalloc1(n, &d));
   for (int i = 0; i < n; i++) {
     for (int k = 0; k < 3; k++) d[i].x[k] = c[i].x[k] * o->scale;
     d[i].r = c[i].r * o->scale;
+    rmin   = PetscMin(rmin, d[i].r);
   }
-  PetscCall(LmPhModelAddVessel(m, n, d, blend * o->scale, start, finish, LmPhEndExtension(o, h), LmPhSplineStep(o, h)));
+  /* spline step: a quarter of the smallest radius, within [0.1, 2] mm: the chord error and the crease
+     between consecutive cones stay far below a voxel (curvature radii are >= 8 mm) */
+  ds = PetscMin(2.0 * o->scale, PetscMax(0.25 * rmin, 0.1 * o->scale));
+  PetscCall(LmPhModelAddVessel(m, n, d, blend * o->scale, start, finish, LmPhEndExtension(o, h), ds));
   PetscCall(PetscFree(d));
   PetscFunctionReturn(0);
 }
@@ -138,7 +142,7 @@ PetscErrorCode LmPhantomGenerate(const LmPhantomOptions *o, LmSurface *s, LmPhan
     PetscCall(LmPhantomModelCreate(o, &m));
     PetscCall(LmPhVoxelize(m, o, h, *s, &inf));
     PetscCheck((*s)->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "phantom %s: marching cubes found no surface", LmPhantomTypeName(o->type));
-    if (o->open) PetscCall(LmPhClipEnds(*s, m->end, m->nends, h));
+    if (o->open) PetscCall(LmPhClipEnds(*s, m->end, m->nends, h, LmPhEndExtension(o, h), o->noise));
     PetscCall(LmPhKeepLargestComponent(*s, &inf.ndropped));
     inf.nends = m->nends;
     for (int k = 0; k < m->nends; k++) inf.end[k] = m->end[k];

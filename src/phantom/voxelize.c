@@ -36,6 +36,7 @@ typedef struct {
   PetscInt       nmixed, mixcap;
   int           *candbuf;        /* per octree depth, nprim ints */
   double        *dbuf;           /* per octree depth, nprim doubles */
+  double         phibuf[BR * BR * BR];
 } Sampler;
 
 static inline float node_value(const Sampler *S, double phi)
@@ -49,8 +50,10 @@ static inline float node_value(const Sampler *S, double phi)
 
 static PetscErrorCode sample_brick(Sampler *S, PetscInt bx, PetscInt by, PetscInt bz, const int *cand, int ncand)
 {
-  float   *v;
-  PetscInt k;
+  float         *v;
+  PetscInt       k;
+  double        *phi = S->phibuf;
+  const PetscInt base[3] = {bx * BR, by * BR, bz * BR};
 
   PetscFunctionBegin;
   if (S->nmixed == S->mixcap) {
@@ -62,20 +65,20 @@ static PetscErrorCode sample_brick(Sampler *S, PetscInt bx, PetscInt by, PetscIn
     S->val    = w;
     S->mixcap = nc;
   }
-  k                                          = S->nmixed++;
+  k                                              = S->nmixed++;
   S->state[(bz * S->nb[1] + by) * S->nb[0] + bx] = 2 + (int)k;
-  v                                          = &S->val[(size_t)k * BR * BR * BR];
-  for (int c = 0; c < BR; c++)
+  v                                              = &S->val[(size_t)k * BR * BR * BR];
+  for (int c = 0, q = 0; c < BR; c++)
     for (int b = 0; b < BR; b++)
-      for (int a = 0; a < BR; a++) {
-        double x[3], phi;
-        x[0] = S->o[0] + S->h * (double)(bx * BR + a);
-        x[1] = S->o[1] + S->h * (double)(by * BR + b);
-        x[2] = S->o[2] + S->h * (double)(bz * BR + c);
-        phi  = LmPhModelEvalList(S->m, cand, ncand, x);
-        if (S->noise_amp > 0) phi += S->noise_amp * LmPhNoise(x, S->cell, S->seed);
-        v[(c * BR + b) * BR + a] = node_value(S, phi);
+      for (int a = 0; a < BR; a++, q++) {
+        double x[3];
+        x[0]   = S->o[0] + S->h * (double)(base[0] + a);
+        x[1]   = S->o[1] + S->h * (double)(base[1] + b);
+        x[2]   = S->o[2] + S->h * (double)(base[2] + c);
+        phi[q] = LmPhModelEvalList(S->m, cand, ncand, x);
       }
+  if (S->noise_amp > 0) PetscCall(LmPhNoiseBlock(S->o, S->h, base, BR, S->cell, S->seed, S->noise_amp, phi));
+  for (int q = 0; q < BR * BR * BR; q++) v[q] = node_value(S, phi[q]);
   PetscFunctionReturn(0);
 }
 
@@ -104,8 +107,18 @@ static PetscErrorCode descend(Sampler *S, PetscInt bx, PetscInt by, PetscInt bz,
     d[i] = LmPhPrimEval(&m->prim[cand[i]], c);
     if (d[i] < dmin) dmin = d[i];
   }
-  for (int i = 0; i < ncand; i++)
-    if (d[i] - LR <= dmin + LR + m->maxblend + 1e-9) kept[nk++] = cand[i];
+  /* within a group only its minimum matters; a group matters when it can come within the largest
+     blend of the overall minimum */
+  for (int i = 0, g = 0; i < ncand;) {
+    int    j;
+    double gmin = PETSC_MAX_REAL;
+    while (cand[i] >= m->group[g].first + m->group[g].n) g++;
+    for (j = i; j < ncand && cand[j] < m->group[g].first + m->group[g].n; j++) gmin = PetscMin(gmin, d[j]);
+    if (gmin - LR <= dmin + LR + m->maxblend + 1e-9)
+      for (int q = i; q < j; q++)
+        if (d[q] - LR <= gmin + LR + 1e-9) kept[nk++] = cand[q];
+    i = j;
+  }
   phi = LmPhModelEvalList(m, kept, nk, c);
   lo  = phi - LR - S->noise_bound;
   hi  = phi + LR + S->noise_bound;

@@ -1,2 +1,2 @@
-# tests of phantom: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
-# test('phantom_x', e, env : test_env, suite : ['phantom', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)
+e = executable('test_phantom', 'test_phantom.c', dependencies : lumen_dep, include_directories : test_inc)
+test('phantom_library', e, env : test_env, suite : ['phantom', 'asan'], timeout : 300)
