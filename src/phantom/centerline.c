@@ -16,6 +16,7 @@ static PetscErrorCode group_begin(LmPhantomModel m, double blend)
     PetscCall(PetscFree(m->group));
     m->group = g;
   }
+  PetscCall(PetscMemzero(&m->group[m->ngroup], sizeof(m->group[m->ngroup])));
   m->group[m->ngroup].first = m->nprim;
   m->group[m->ngroup].n     = 0;
   m->group[m->ngroup].blend = blend;
