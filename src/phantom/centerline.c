@@ -70,7 +70,7 @@ static PetscErrorCode add_end(LmPhantomModel m, const double e[3], const double 
     m->end[k].center[d] = e[d];
     m->end[k].normal[d] = n[d];
     q[d]                = e[d] + ext * n[d];
-    b[d]                = e[d] + (ext + r + 1.0) * n[d];
+    b[d]                = e[d] + (ext + 0.25 * r) * n[d]; /* past the plane, which cuts its round end */
   }
   m->end[k].radius = r;
   if (k == 0) PetscCall(PetscSNPrintf(m->end[k].name, sizeof(m->end[k].name), "inlet"));

@@ -322,8 +322,8 @@ PetscErrorCode LmPhVoxelize(LmPhantomModel m, const LmPhantomOptions *o, double 
   for (int d = 0; d < 3; d++) {
     double   lo = m->bbox[d] - margin, hi = m->bbox[d + 3] + margin;
     PetscInt n;
-    S.o[d] = h * (floor(lo / h) + frac[d] - 1.0);
-    n      = (PetscInt)ceil((hi - S.o[d]) / h) + 1;
+    S.o[d] = h * (floor(lo / h + 1e-7) + frac[d] - 1.0); /* 1e-7: the same grid for any -phantom_scale */
+    n      = (PetscInt)ceil((hi - S.o[d]) / h - 1e-7) + 1;
     S.nb[d] = (n + BR - 1) / BR;
     S.N[d]  = S.nb[d] * BR;
     PetscCheck((double)S.N[d] < 2e6, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "phantom: spacing %g mm gives %d voxels along an axis; use a larger -phantom_spacing", h, (int)S.N[d]);

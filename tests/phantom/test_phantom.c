@@ -129,6 +129,7 @@ int main(int argc, char **argv)
       zmax = PetscMax(zmax, s->xyz[3 * v + 2]);
     }
     LM_EXPECT(PetscAbsReal(sum / s->np - 5) < 0.5, "pipe mean radius %g", sum / s->np);
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "pipe mean radius %.4f (5 expected)\n", sum / s->np));
     LM_EXPECT(PetscAbsReal(zmin) < 0.01 && PetscAbsReal(zmax - 60) < 0.01, "pipe z range [%g, %g]", zmin, zmax);
   }
   LM_TRY(LmSurfaceDestroy(&s));
@@ -167,6 +168,7 @@ int main(int argc, char **argv)
       else ica = PetscMin(ica, x[0]);
     }
     LM_EXPECT(ica - eca > 0.5 && ica - eca < 1.5, "gap 1: measured gap %g mm", ica - eca);
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "bifurcation -phantom_gap 1: measured gap %.3f mm\n", ica - eca));
   }
   LM_TRY(LmSurfaceDestroy(&s));
   o.gap          = 0;
@@ -214,6 +216,20 @@ int main(int argc, char **argv)
   o.seed = 7;
   LM_TRY(LmPhantomGenerate(&o, &a, NULL));
   LM_EXPECT(same_surface(a, b), "no noise: the seed should not matter");
+  LM_TRY(LmSurfaceDestroy(&a));
+  LM_TRY(LmSurfaceDestroy(&b));
+
+  /* -phantom_scale: the same triangulation, scaled */
+  LM_TRY(LmPhantomOptionsDefault(LM_PHANTOM_PIPE, &o));
+  LM_TRY(LmPhantomGenerate(&o, &a, NULL));
+  o.scale = 0.1;
+  LM_TRY(LmPhantomGenerate(&o, &b, NULL));
+  {
+    double err = 0;
+    if (a->np == b->np && a->ntri == b->ntri)
+      for (LmInt k = 0; k < 3 * a->np; k++) err = PetscMax(err, PetscAbsReal(0.1 * a->xyz[k] - b->xyz[k]));
+    LM_EXPECT(a->np == b->np && a->ntri == b->ntri && err < 1e-9, "scale 0.1: %d/%d points, %d/%d triangles, coordinate error %g", (int)a->np, (int)b->np, (int)a->ntri, (int)b->ntri, err);
+  }
   LM_TRY(LmSurfaceDestroy(&a));
   LM_TRY(LmSurfaceDestroy(&b));
 
