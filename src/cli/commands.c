@@ -20,5 +20,10 @@ const LmCommand LmCommands[] = {
   {"repair", LmCmdRepair, "weld, clean, orient, close and tag a segmented surface", LmCmdRepairUsage},
   {"quality", LmCmdQuality, "element quality and validity of a surface or volume mesh", LmCmdQualityUsage},
   {"convert", LmCmdConvert, "convert meshes between STL, OBJ, PLY, VTP/VTU/VTK, MSH 4.1, medit", LmCmdConvertUsage},
+PetscErrorCode LmCmdPhantom(int, char **); extern const char LmCmdPhantomUsage[];
+
+const LmCommand LmCommands[] = {
+  {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
+  {"phantom", LmCmdPhantom, "synthetic segmentation-like vessel surface (arch, pipe, bifurcation, aneurysm)", LmCmdPhantomUsage},
   {NULL, NULL, NULL, NULL}
 };
