@@ -1,1 +1,3 @@
-# sources of src/sizefield (append to lumen_sources)
+lumen_sources += files('vdb_bridge.cxx')
+# OpenVDB's headers use Imath's half type: link it explicitly (Debian's libopenvdb does not pull it in)
+deps += dependency('Imath')

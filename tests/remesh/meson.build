@@ -1,2 +1,2 @@
-# tests of remesh: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
-# test('remesh_x', e, env : test_env, suite : ['remesh', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)
+e = executable('test_remesh', 'test_remesh.c', dependencies : lumen_dep, include_directories : test_inc)
+test('remesh_pipeline', e, env : test_env, suite : ['remesh', 'asan'], timeout : 300)

@@ -1,0 +1,273 @@
+/* Mesh improvement after the map back (the paper's planar meshers are followed by edge swaps and
+ * smoothing): edge swaps that raise the smaller kappa (eq. 7) of the two triangles sharing an edge,
+ * and tangential Laplacian smoothing; every moved vertex is put back onto the input surface by a local
+ * closest-point walk from its previous host triangle, so points never leave the input surface.
+ * Tag boundaries and open boundaries are never swapped; vertices on them (fixed[]) do not move. */
+#include "remeshimpl.h"
+#include <math.h>
+
+PetscErrorCode LmProjectorCreate(LmSurface in, LmProjector *pr)
+{
+  LmInt *fill;
+
+  PetscFunctionBegin;
+  pr->in = in;
+  PetscCall(PetscCalloc1((size_t)in->np + 1, &pr->vtstart));
+  for (LmInt k = 0; k < 3 * in->ntri; k++) pr->vtstart[in->tri[k] + 1]++;
+  for (LmInt v = 0; v < in->np; v++) pr->vtstart[v + 1] += pr->vtstart[v];
+  PetscCall(PetscMalloc1(3 * (size_t)in->ntri + 1, &pr->vt));
+  PetscCall(PetscMalloc1((size_t)in->np + 1, &fill));
+  PetscCall(PetscArraycpy(fill, pr->vtstart, in->np));
+  for (LmInt k = 0; k < 3 * in->ntri; k++) pr->vt[fill[in->tri[k]]++] = k / 3;
+  PetscCall(PetscFree(fill));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmProjectorFree(LmProjector *pr)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree(pr->vtstart));
+  PetscCall(PetscFree(pr->vt));
+  PetscFunctionReturn(0);
+}
+
+/* closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5) */
+static void closest_on_tri(const double *p, const double *a, const double *b, const double *c, double *out)
+{
+  double ab[3], ac[3], ap[3], bp[3], cp[3];
+  LmSub3(b, a, ab);
+  LmSub3(c, a, ac);
+  LmSub3(p, a, ap);
+  double d1 = LmDot3(ab, ap), d2 = LmDot3(ac, ap);
+  if (d1 <= 0 && d2 <= 0) {
+    for (int i = 0; i < 3; i++) out[i] = a[i];
+    return;
+  }
+  LmSub3(p, b, bp);
+  double d3 = LmDot3(ab, bp), d4 = LmDot3(ac, bp);
+  if (d3 >= 0 && d4 <= d3) {
+    for (int i = 0; i < 3; i++) out[i] = b[i];
+    return;
+  }
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    double v = d1 / (d1 - d3);
+    for (int i = 0; i < 3; i++) out[i] = a[i] + v * ab[i];
+    return;
+  }
+  LmSub3(p, c, cp);
+  double d5 = LmDot3(ab, cp), d6 = LmDot3(ac, cp);
+  if (d6 >= 0 && d5 <= d6) {
+    for (int i = 0; i < 3; i++) out[i] = c[i];
+    return;
+  }
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    double w = d2 / (d2 - d6);
+    for (int i = 0; i < 3; i++) out[i] = a[i] + w * ac[i];
+    return;
+  }
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    for (int i = 0; i < 3; i++) out[i] = b[i] + w * (c[i] - b[i]);
+    return;
+  }
+  double den = 1 / (va + vb + vc), v = vb * den, w = vc * den;
+  for (int i = 0; i < 3; i++) out[i] = a[i] + ab[i] * v + ac[i] * w;
+}
+
+void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, double out[3])
+{
+  const LmSurface s = pr->in;
+  LmInt           t = *host;
+  double          best = PETSC_MAX_REAL, x[3];
+
+  closest_on_tri(q, s->xyz + 3 * s->tri[3 * t], s->xyz + 3 * s->tri[3 * t + 1], s->xyz + 3 * s->tri[3 * t + 2], out);
+  best = LmDist3(q, out);
+  for (int it = 0; it < 64; it++) {
+    LmInt bt = t;
+    for (int k = 0; k < 3; k++) {
+      LmInt v = s->tri[3 * t + k];
+      for (LmInt j = pr->vtstart[v]; j < pr->vtstart[v + 1]; j++) {
+        LmInt u = pr->vt[j];
+        if (u == t) continue;
+        closest_on_tri(q, s->xyz + 3 * s->tri[3 * u], s->xyz + 3 * s->tri[3 * u + 1], s->xyz + 3 * s->tri[3 * u + 2], x);
+        double d = LmDist3(q, x);
+        if (d < best - 1e-15 * (1 + d)) {
+          best = d;
+          bt   = u;
+          for (int i = 0; i < 3; i++) out[i] = x[i];
+        }
+      }
+    }
+    if (bt == t) break;
+    t = bt;
+  }
+  *host = t;
+}
+
+static void tri_normal(const double *a, const double *b, const double *c, double n[3])
+{
+  double e1[3], e2[3];
+  LmSub3(b, a, e1);
+  LmSub3(c, a, e2);
+  LmCross3(e1, e2, n);
+  double l = LmNorm3(n);
+  if (l > 0)
+    for (int i = 0; i < 3; i++) n[i] /= l;
+}
+
+/* is d a neighbour of c?  walk c's fan through nbr */
+static int has_edge(LmSurface s, LmInt t0, LmInt c, LmInt d)
+{
+  for (int dir = 0; dir < 2; dir++) {
+    LmInt t = t0;
+    for (int k = 0; k < 1000 && t >= 0; k++) {
+      int kc = -1;
+      for (int i = 0; i < 3; i++) {
+        if (s->tri[3 * t + i] == d) return 1;
+        if (s->tri[3 * t + i] == c) kc = i;
+      }
+      if (kc < 0) break;
+      t = s->nbr[3 * t + (dir ? kc : (kc + 2) % 3)];
+      if (t == t0) break;
+    }
+  }
+  return 0;
+}
+
+static void set_back(LmSurface s, LmInt X, LmInt from, LmInt to)
+{
+  if (X < 0) return;
+  for (int i = 0; i < 3; i++)
+    if (s->nbr[3 * X + i] == from) s->nbr[3 * X + i] = to;
+}
+
+static PetscErrorCode swap_pass(LmSurface s, LmInt *nsw)
+{
+  PetscFunctionBegin;
+  *nsw = 0;
+  for (LmInt t = 0; t < s->ntri; t++)
+    for (int e = 0; e < 3; e++) {
+      LmInt u = s->nbr[3 * t + e];
+      if (u < 0 || u < t || s->tag[u] != s->tag[t]) continue;
+      LmInt a = s->tri[3 * t + e], b = s->tri[3 * t + (e + 1) % 3], c = s->tri[3 * t + (e + 2) % 3];
+      int   f = -1;
+      for (int i = 0; i < 3; i++)
+        if (s->tri[3 * u + i] == b && s->tri[3 * u + (i + 1) % 3] == a) f = i;
+      if (f < 0) continue;
+      LmInt         d = s->tri[3 * u + (f + 2) % 3];
+      const double *A = s->xyz + 3 * a, *B = s->xyz + 3 * b, *C = s->xyz + 3 * c, *D = s->xyz + 3 * d;
+      double        k0 = PetscMin(LmTriKappa(A, B, C), LmTriKappa(B, A, D));
+      double        k1 = PetscMin(LmTriKappa(A, D, C), LmTriKappa(D, B, C));
+      if (!(k1 > k0 + 1e-4)) continue;
+      double n0[3], n1[3], m0[3], m1[3];
+      tri_normal(A, B, C, n0);
+      tri_normal(B, A, D, n1);
+      tri_normal(A, D, C, m0);
+      tri_normal(D, B, C, m1);
+      /* a (nearly) flat old triangle has no reliable normal: use its neighbour's */
+      double ka = LmTriKappa(A, B, C), kb = LmTriKappa(B, A, D);
+      if (ka < 0.05 && kb >= 0.05)
+        for (int i = 0; i < 3; i++) n0[i] = n1[i];
+      if (kb < 0.05 && ka >= 0.05)
+        for (int i = 0; i < 3; i++) n1[i] = n0[i];
+      double dold = LmDot3(n0, n1), dnew = LmDot3(m0, m1);
+      if (dnew < 0.5 || dnew < dold - 0.03) continue; /* the swap would fold or crease the surface */
+      if (LmDot3(m0, n0) < 0.5 || LmDot3(m1, n1) < 0.5) continue;
+      if (has_edge(s, t, c, d)) continue;
+      LmInt Nbc = s->nbr[3 * t + (e + 1) % 3], Nca = s->nbr[3 * t + (e + 2) % 3];
+      LmInt Nad = s->nbr[3 * u + (f + 1) % 3], Ndb = s->nbr[3 * u + (f + 2) % 3];
+      /* t' = (a, d, c), u' = (d, b, c) */
+      s->tri[3 * t] = a, s->tri[3 * t + 1] = d, s->tri[3 * t + 2] = c;
+      s->nbr[3 * t] = Nad, s->nbr[3 * t + 1] = u, s->nbr[3 * t + 2] = Nca;
+      s->tri[3 * u] = d, s->tri[3 * u + 1] = b, s->tri[3 * u + 2] = c;
+      s->nbr[3 * u] = Ndb, s->nbr[3 * u + 1] = Nbc, s->nbr[3 * u + 2] = t;
+      set_back(s, Nad, u, t);
+      set_back(s, Nbc, t, u);
+      (*nsw)++;
+      break; /* t changed: go to the next triangle */
+    }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmInt *host, const unsigned char *fixed, LmInt niter, LmInt *nswaps)
+{
+  LmInt *vs, *vt, *fill;
+
+  PetscFunctionBegin;
+  *nswaps = 0;
+  PetscCall(LmSurfaceBuildAdjacency(s));
+  PetscCall(PetscMalloc3((size_t)s->np + 1, &vs, 3 * (size_t)s->ntri + 1, &vt, (size_t)s->np + 1, &fill));
+  for (LmInt it = 0; it < niter; it++) {
+    LmInt nsw, nmoved = 0;
+    for (int k = 0; k < 3; k++) {
+      PetscCall(swap_pass(s, &nsw));
+      *nswaps += nsw;
+      if (!nsw) break;
+    }
+    /* vertex -> triangles */
+    PetscCall(PetscArrayzero(vs, s->np + 1));
+    for (LmInt k = 0; k < 3 * s->ntri; k++) vs[s->tri[k] + 1]++;
+    for (LmInt v = 0; v < s->np; v++) vs[v + 1] += vs[v];
+    PetscCall(PetscArraycpy(fill, vs, s->np));
+    for (LmInt k = 0; k < 3 * s->ntri; k++) vt[fill[s->tri[k]]++] = k / 3;
+    for (LmInt v = 0; v < s->np; v++) {
+      if (fixed[v] || vs[v + 1] == vs[v]) continue;
+      double avg[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, wsum = 0, kold = 1, ksum_old = 0;
+      for (LmInt j = vs[v]; j < vs[v + 1]; j++) {
+        const LmInt *tv = s->tri + 3 * vt[j];
+        double       n[3], e1[3], e2[3];
+        LmSub3(s->xyz + 3 * tv[1], s->xyz + 3 * tv[0], e1);
+        LmSub3(s->xyz + 3 * tv[2], s->xyz + 3 * tv[0], e2);
+        LmCross3(e1, e2, n);
+        for (int i = 0; i < 3; i++) nrm[i] += n[i];
+        for (int k = 0; k < 3; k++)
+          if (tv[k] == v) {
+            /* the two other vertices of this triangle, each counted once per incident triangle */
+            for (int i = 0; i < 3; i++) avg[i] += 0.5 * (s->xyz[3 * tv[(k + 1) % 3] + i] + s->xyz[3 * tv[(k + 2) % 3] + i]);
+            wsum += 1;
+          }
+        double kk = LmTriKappa(s->xyz + 3 * tv[0], s->xyz + 3 * tv[1], s->xyz + 3 * tv[2]);
+        kold      = PetscMin(kold, kk);
+        ksum_old += kk;
+      }
+      double nl = LmNorm3(nrm), x0[3], q[3], x1[3];
+      if (!(nl > 0) || !(wsum > 0)) continue;
+      for (int i = 0; i < 3; i++) {
+        nrm[i] /= nl;
+        avg[i] /= wsum;
+        x0[i] = s->xyz[3 * v + i];
+      }
+      double dlt[3];
+      LmSub3(avg, x0, dlt);
+      double dn = LmDot3(dlt, nrm);
+      for (int i = 0; i < 3; i++) q[i] = x0[i] + dlt[i] - dn * nrm[i];
+      LmInt h = host[v];
+      LmProjectorProject(pr, q, &h, x1);
+      for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x1[i];
+      double knew = 1, ksum_new = 0;
+      int    okn  = 1;
+      for (LmInt j = vs[v]; j < vs[v + 1] && okn; j++) {
+        const LmInt *tv = s->tri + 3 * vt[j];
+        double       n[3], e1[3], e2[3];
+        LmSub3(s->xyz + 3 * tv[1], s->xyz + 3 * tv[0], e1);
+        LmSub3(s->xyz + 3 * tv[2], s->xyz + 3 * tv[0], e2);
+        LmCross3(e1, e2, n);
+        if (LmDot3(n, nrm) <= 0.2 * LmNorm3(n)) okn = 0;
+        double kk = LmTriKappa(s->xyz + 3 * tv[0], s->xyz + 3 * tv[1], s->xyz + 3 * tv[2]);
+        knew      = PetscMin(knew, kk);
+        ksum_new += kk;
+      }
+      if (okn && (knew >= kold || (ksum_new > ksum_old && knew >= 0.5))) {
+        host[v] = h;
+        nmoved++;
+      } else
+        for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x0[i];
+    }
+    if (!nmoved && it > 0) break;
+  }
+  PetscCall(PetscFree3(vs, vt, fill));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,751 @@
+/* The remeshing pipeline (paper, "Surface remeshing", eqs. 1-7) and its object LmRemesh:
+ *   weld -> optional Taubin denoising -> size field -> patch partition (partition.c) -> per patch the
+ *   harmonic or conformal map with fold checks (harmonic.c, lscm.c) -> patch boundary curves
+ *   discretised once and shared -> frontal or Delaunay planar meshing in each parameter plane
+ *   (planar_frontal.c / planar_delaunay.c) with map back (mapback.c) -> edge swaps and smoothing on
+ *   the input surface (optimise.c) -> report.  The whole meshing is redone with a corrected size when
+ *   the triangle count misses the -remesh_triangles target by more than 4 %. */
+#include "remeshimpl.h"
+#include <math.h>
+
+struct _p_LmRemesh {
+  LmRemeshMap    map;
+  LmRemeshMesher mesher;
+  LmInt          ntarget;
+  double         h;          /* > 0: user size */
+  double         maxaspect;
+  double         maxdistortion; /* split patches whose map distorts areas more (max/min ratio) */
+  LmInt          smooth;     /* Taubin iterations */
+  LmInt          optimise;   /* optimisation rounds */
+  LmSizeField    sf;
+  LmRemeshReport rep;
+  PetscBool      verbose;
+};
+
+PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscNew(r));
+  (*r)->map       = LM_REMESH_MAP_CONFORMAL;
+  (*r)->mesher    = LM_REMESH_MESHER_FRONTAL;
+  (*r)->ntarget   = 5000;
+  (*r)->maxaspect = 4;
+  (*r)->maxdistortion = 30;
+  (*r)->optimise  = 8;
+  PetscCall(LmSizeFieldCreate(&(*r)->sf));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmRemeshDestroy(LmRemesh *r)
+{
+  PetscFunctionBegin;
+  if (!*r) PetscFunctionReturn(0);
+  PetscCall(LmSizeFieldDestroy(&(*r)->sf));
+  PetscCall(PetscFree(*r));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmRemeshSetMap(LmRemesh r, LmRemeshMap map)
+{
+  PetscFunctionBegin;
+  r->map = map;
+  PetscFunctionReturn(0);
+}
+PetscErrorCode LmRemeshSetMesher(LmRemesh r, LmRemeshMesher m)
+{
+  PetscFunctionBegin;
+  r->mesher = m;
+  PetscFunctionReturn(0);
+}
+PetscErrorCode LmRemeshSetTargetTriangles(LmRemesh r, LmInt n)
+{
+  PetscFunctionBegin;
+  PetscCheck(n >= 4, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_triangles %d: need at least 4", (int)n);
+  r->ntarget = n;
+  PetscFunctionReturn(0);
+}
+PetscErrorCode LmRemeshSetSize(LmRemesh r, double h)
+{
+  PetscFunctionBegin;
+  PetscCheck(h > 0 && isfinite(h), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_size %g: must be positive", h);
+  r->h = h;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmRemeshSetFromOptions(LmRemesh r)
+{
+  const char *maps[] = {"conformal", "harmonic"}, *meshers[] = {"frontal", "delaunay"};
+  PetscInt    m = r->map, me = r->mesher, n = r->ntarget, sm = r->smooth, op = r->optimise;
+  PetscBool   set;
+  PetscReal   a = r->maxaspect;
+
+  PetscFunctionBegin;
+  PetscOptionsBegin(PETSC_COMM_SELF, "remesh_", "Surface remeshing by discrete parametrization", "LmRemesh");
+  PetscCall(PetscOptionsEList("-map", "parametrization of each patch", "LmRemeshSetMap", maps, 2, maps[m], &m, NULL));
+  PetscCall(PetscOptionsEList("-mesher", "planar mesher in the parameter plane", "LmRemeshSetMesher", meshers, 2, meshers[me], &me, NULL));
+  PetscCall(PetscOptionsInt("-triangles", "target number of output triangles", "LmRemeshSetTargetTriangles", n, &n, &set));
+  PetscCheck(n >= 4, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_triangles %d: need at least 4", (int)n);
+  PetscCall(PetscOptionsReal("-aspect", "largest geometric aspect ratio of a patch", "", a, &a, NULL));
+  PetscCheck(a >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_aspect %g: must be >= 1", a);
+  PetscCall(PetscOptionsReal("-max_distortion", "split a patch whose map distorts areas by more than this ratio", "", r->maxdistortion, &r->maxdistortion, NULL));
+  PetscCheck(r->maxdistortion > 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_max_distortion %g: must be > 1", r->maxdistortion);
+  PetscCall(PetscOptionsInt("-smooth", "Taubin denoising iterations before mapping (0 = off)", "", sm, &sm, NULL));
+  PetscCheck(sm >= 0 && sm <= 10000, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_smooth %d: must be in [0, 10000]", (int)sm);
+  PetscCall(PetscOptionsInt("-optimise", "rounds of edge swaps + smoothing", "", op, &op, NULL));
+  PetscCheck(op >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_optimise %d: must be >= 0", (int)op);
+  PetscCall(PetscOptionsBool("-verbose", "print per-patch details", "", r->verbose, &r->verbose, NULL));
+  PetscOptionsEnd();
+  r->map       = (LmRemeshMap)m;
+  r->mesher    = (LmRemeshMesher)me;
+  r->ntarget   = (LmInt)n;
+  r->maxaspect = a;
+  r->smooth    = (LmInt)sm;
+  r->optimise  = (LmInt)op;
+  {
+    PetscReal h = 0;
+    PetscCall(PetscOptionsGetReal(NULL, "remesh_", "-size", &h, &set));
+    if (set) PetscCall(LmRemeshSetSize(r, h));
+  }
+  PetscCall(LmSizeFieldSetFromOptions(r->sf, "remesh_"));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmRemeshGetReport(LmRemesh r, LmRemeshReport *rep)
+{
+  PetscFunctionBegin;
+  *rep = r->rep;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmRemeshView(LmRemesh r, PetscViewer v)
+{
+  const LmRemeshReport *p = &r->rep;
+
+  PetscFunctionBegin;
+  PetscCall(PetscViewerASCIIPrintf(v, "remesh: map %s, mesher %s, target edge length %g\n", r->map == LM_REMESH_MAP_HARMONIC ? "harmonic" : "conformal", r->mesher == LM_REMESH_MESHER_DELAUNAY ? "delaunay" : "frontal", p->h));
+  PetscCall(PetscViewerASCIIPrintf(v, "  patches %d (genus 0 with one boundary loop: %d), largest aspect ratio %.2f\n", (int)p->npatches, (int)p->npatches_genus0, p->aspect_max));
+  PetscCall(PetscViewerASCIIPrintf(v, "  maps: %s, split again after a fold %d, Tutte fall-backs %d, worst area distortion %.3g\n", p->nfolded_final ? "FOLDED" : "all one-to-one", (int)p->nfold_splits, (int)p->nfallback, p->distortion_max));
+  if (r->smooth) PetscCall(PetscViewerASCIIPrintf(v, "  Taubin denoising moved the surface by at most %g\n", p->smooth_move));
+  PetscCall(PetscViewerASCIIPrintf(v, "  triangles %d -> %d (%d points), swaps %d\n", (int)p->ntri_in, (int)p->ntri_out, (int)p->np_out, (int)p->nswaps));
+  PetscCall(PetscViewerASCIIPrintf(v, "  kappa min %.3f mean %.3f; chord distance to the input <= %.3g\n", p->kappa_min, p->kappa_mean, p->dist_max));
+  PetscCall(PetscViewerASCIIPrintf(v, "  time: partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->t_partition, p->t_map, p->t_mesh, p->t_optimise, p->t_total));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmSurfaceKappa(LmSurface s, double *kmin, double *kmean)
+{
+  double mn = 1, sum = 0;
+
+  PetscFunctionBegin;
+  for (LmInt t = 0; t < s->ntri; t++) {
+    double k = LmTriKappa(s->xyz + 3 * s->tri[3 * t], s->xyz + 3 * s->tri[3 * t + 1], s->xyz + 3 * s->tri[3 * t + 2]);
+    mn       = PetscMin(mn, k);
+    sum += k;
+  }
+  if (kmin) *kmin = s->ntri ? mn : 0;
+  if (kmean) *kmean = s->ntri ? sum / s->ntri : 0;
+  PetscFunctionReturn(0);
+}
+
+static const double *weld_xyz;
+static int           cmp_xyz(const void *a, const void *b)
+{
+  const double *p = weld_xyz + 3 * *(const LmInt *)a, *q = weld_xyz + 3 * *(const LmInt *)b;
+  for (int i = 0; i < 3; i++)
+    if (p[i] != q[i]) return p[i] < q[i] ? -1 : 1;
+  return 0;
+}
+
+PetscErrorCode LmSurfaceWeldExact(LmSurface s, LmInt *nmerged)
+{
+  LmInt *idx, *map, n = 0, nt = 0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc2((size_t)s->np + 1, &idx, (size_t)s->np + 1, &map));
+  for (LmInt v = 0; v < s->np; v++) idx[v] = v;
+  weld_xyz = s->xyz; /* qsort has no context argument; the pointer is only read during this call */
+  qsort(idx, (size_t)s->np, sizeof(LmInt), cmp_xyz);
+  for (LmInt i = 0; i < s->np; i++) {
+    if (i > 0 && cmp_xyz(&idx[i], &idx[i - 1]) == 0) {
+      map[idx[i]] = map[idx[i - 1]];
+      n++;
+    } else map[idx[i]] = idx[i];
+  }
+  weld_xyz = NULL;
+  for (LmInt t = 0; t < s->ntri; t++) {
+    LmInt a = map[s->tri[3 * t]], b = map[s->tri[3 * t + 1]], c = map[s->tri[3 * t + 2]];
+    if (a == b || b == c || a == c) continue;
+    s->tri[3 * nt] = a, s->tri[3 * nt + 1] = b, s->tri[3 * nt + 2] = c;
+    s->tag[nt++]   = s->tag[t];
+  }
+  s->ntri = nt;
+  PetscCall(PetscFree2(idx, map));
+  PetscCall(LmSurfaceInvalidate(s));
+  PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL));
+  if (nmerged) *nmerged = n;
+  PetscFunctionReturn(0);
+}
+
+/* ---------------------------------------------------------------------------------------------- */
+typedef struct {
+  LmPatch p;
+  double *uv;
+  int     valid;
+} PatchMap;
+
+typedef struct {
+  LmInt   np;          /* points on the curve, both ends included */
+  LmInt  *gid;         /* output vertex ids */
+  LmInt  *ea, *eb;     /* input edge endpoints of each point (ea == eb: an input vertex) */
+  double *t;           /* position along the edge */
+  LmInt   pa, pb;      /* patches on both sides (pb = -1: open boundary) */
+} Curve;
+
+typedef struct {
+  LmInt   np, cap;
+  double *xyz;
+  LmInt  *host;
+  unsigned char *fixed;
+} OutPts;
+
+static PetscErrorCode outpts_add(OutPts *o, const double x[3], LmInt host, unsigned char fixed, LmInt *id)
+{
+  PetscFunctionBegin;
+  if (o->np >= o->cap) {
+    LmInt          cap = PetscMax(1024, 2 * o->cap);
+    double        *xyz;
+    LmInt         *h;
+    unsigned char *f;
+    PetscCall(PetscMalloc3(3 * (size_t)cap, &xyz, (size_t)cap, &h, (size_t)cap, &f));
+    if (o->np) {
+      PetscCall(PetscArraycpy(xyz, o->xyz, 3 * o->np));
+      PetscCall(PetscArraycpy(h, o->host, o->np));
+      PetscCall(PetscArraycpy(f, o->fixed, o->np));
+    }
+    PetscCall(PetscFree3(o->xyz, o->host, o->fixed));
+    o->xyz = xyz, o->host = h, o->fixed = f, o->cap = cap;
+  }
+  for (int i = 0; i < 3; i++) o->xyz[3 * o->np + i] = x[i];
+  o->host[o->np]  = host;
+  o->fixed[o->np] = fixed;
+  *id             = o->np++;
+  PetscFunctionReturn(0);
+}
+
+/* map every part; split parts that are not discs or whose map folds.  pm grows with *npart. */
+static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *npart, PatchMap **pm_out, LmInt *pmcap)
+{
+  PatchMap *pm = *pm_out;
+  LmInt    *list;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc1((size_t)s->ntri + 1, &list));
+  for (LmInt which = 0; which < *npart; which++) {
+    if (*npart > *pmcap) {
+      PatchMap *n;
+      LmInt     cap = 2 * *npart + 16;
+      PetscCall(PetscCalloc1(cap, &n));
+      PetscCall(PetscArraycpy(n, pm, *pmcap));
+      PetscCall(PetscFree(pm));
+      pm     = n;
+      *pmcap = cap;
+    }
+    LmInt nl = 0;
+    for (LmInt t = 0; t < s->ntri; t++)
+      if (part[t] == which) list[nl++] = t;
+    if (!nl) continue;
+    PatchMap *q = &pm[which];
+    if (q->valid) {
+      PetscCall(LmPatchFree(&q->p));
+      PetscCall(PetscFree(q->uv));
+      q->valid = 0;
+    }
+    PetscCall(LmPatchBuild(s, nl, list, &q->p));
+    LmInt chi, genus, nf = 0;
+    double dist = 0;
+    LmPatchGenus(&q->p, &chi, &genus);
+    if (!(genus == 0 && q->p.nloops == 1) && nl > 1) {
+      PetscCall(LmPatchFree(&q->p));
+      PetscCall(LmPartitionSplit(s, part, which, npart));
+      which--;
+      continue;
+    }
+    PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &q->uv));
+    if (r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, q->uv));
+    else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, q->uv));
+    PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
+    if ((nf > 0 || dist > r->maxdistortion) && nl > 200) {
+      if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d (%d triangles) map folds %d triangles (distortion %.3g): split\n", (int)which, (int)nl, (int)nf, dist));
+      PetscCall(LmPatchFree(&q->p));
+      PetscCall(PetscFree(q->uv));
+      PetscCall(LmPartitionSplit(s, part, which, npart));
+      r->rep.nfold_splits++;
+      which--;
+      continue;
+    }
+    if (nf > 0) { /* small patch: Tutte's map is one-to-one on the circle */
+      PetscCall(LmHarmonicMap(&q->p, PETSC_TRUE, q->uv));
+      PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
+      r->rep.nfallback++;
+    }
+    r->rep.nfolded_final += nf;
+    r->rep.distortion_max = PetscMax(r->rep.distortion_max, dist);
+    q->valid              = 1;
+  }
+  PetscCall(PetscFree(list));
+  *pm_out = pm;
+  PetscFunctionReturn(0);
+}
+
+/* boundary curves of the partition, traced between corners */
+static PetscErrorCode trace_curves(LmSurface s, const LmInt *part, LmInt *ncurves, Curve **curves, LmInt **cv_start, LmInt **cv)
+{
+  LmInt  nbe = 0, *bs, *be, *fill, *ecount, nc = 0, ccap = 64;
+  LmInt *ev; /* per boundary half record: a, b, pa, pb, triangle */
+  Curve *cs;
+  LmInt *cvs, *cvv, cvcap, ncv = 0;
+
+  PetscFunctionBegin;
+  /* undirected boundary edges, recorded once (from the triangle with the smaller part, or the only one) */
+  for (LmInt t = 0; t < s->ntri; t++)
+    for (int e = 0; e < 3; e++) {
+      LmInt u = s->nbr[3 * t + e];
+      if (u < 0 || (part[u] != part[t] && part[t] < part[u])) nbe++;
+    }
+  PetscCall(PetscMalloc1(5 * (size_t)nbe + 1, &ev));
+  nbe = 0;
+  for (LmInt t = 0; t < s->ntri; t++)
+    for (int e = 0; e < 3; e++) {
+      LmInt u = s->nbr[3 * t + e];
+      if (u < 0 || (part[u] != part[t] && part[t] < part[u])) {
+        ev[5 * nbe]     = s->tri[3 * t + e];
+        ev[5 * nbe + 1] = s->tri[3 * t + (e + 1) % 3];
+        ev[5 * nbe + 2] = part[t];
+        ev[5 * nbe + 3] = u < 0 ? -1 : part[u];
+        ev[5 * nbe + 4] = t;
+        nbe++;
+      }
+    }
+  /* vertex -> boundary edges */
+  PetscCall(PetscCalloc1((size_t)s->np + 1, &bs));
+  for (LmInt i = 0; i < nbe; i++) bs[ev[5 * i] + 1]++, bs[ev[5 * i + 1] + 1]++;
+  for (LmInt v = 0; v < s->np; v++) bs[v + 1] += bs[v];
+  PetscCall(PetscMalloc1(2 * (size_t)nbe + 1, &be));
+  PetscCall(PetscMalloc1((size_t)s->np + 1, &fill));
+  PetscCall(PetscArraycpy(fill, bs, s->np));
+  for (LmInt i = 0; i < nbe; i++) be[fill[ev[5 * i]]++] = i, be[fill[ev[5 * i + 1]]++] = i;
+  PetscCall(PetscFree(fill));
+  PetscCall(PetscCalloc1((size_t)nbe + 1, &ecount)); /* used flags */
+  /* corner: degree != 2 or the two edges separate different patch pairs */
+  unsigned char *corner;
+  PetscCall(PetscCalloc1((size_t)s->np + 1, &corner));
+  for (LmInt v = 0; v < s->np; v++) {
+    LmInt deg = bs[v + 1] - bs[v];
+    if (!deg) continue;
+    if (deg != 2) corner[v] = 1;
+    else {
+      LmInt i = be[bs[v]], j = be[bs[v] + 1];
+      LmInt a0 = PetscMin(ev[5 * i + 2], ev[5 * i + 3]), a1 = PetscMax(ev[5 * i + 2], ev[5 * i + 3]);
+      LmInt b0 = PetscMin(ev[5 * j + 2], ev[5 * j + 3]), b1 = PetscMax(ev[5 * j + 2], ev[5 * j + 3]);
+      if (a0 != b0 || a1 != b1) corner[v] = 1;
+    }
+  }
+  PetscCall(PetscMalloc1(ccap, &cs));
+  cvcap = 2 * nbe + 16;
+  PetscCall(PetscMalloc1(cvcap, &cvv));
+  PetscCall(PetscMalloc1(nbe + 2, &cvs));
+  cvs[0] = 0;
+  for (int pass = 0; pass < 2; pass++)
+    for (LmInt i0 = 0; i0 < nbe; i0++) {
+      if (ecount[i0]) continue;
+      LmInt start;
+      if (pass == 0) {
+        if (corner[ev[5 * i0]]) start = ev[5 * i0];
+        else if (corner[ev[5 * i0 + 1]]) start = ev[5 * i0 + 1];
+        else continue;
+      } else start = ev[5 * i0];
+      /* walk */
+      if (nc >= ccap) {
+        Curve *n;
+        PetscCall(PetscMalloc1(2 * ccap, &n));
+        PetscCall(PetscArraycpy(n, cs, nc));
+        PetscCall(PetscFree(cs));
+        cs = n;
+        ccap *= 2;
+      }
+      Curve *c = &cs[nc];
+      PetscCall(PetscMemzero(c, sizeof(*c)));
+      c->pa = ev[5 * i0 + 2];
+      c->pb = ev[5 * i0 + 3];
+      LmInt v = start, e = i0;
+      cvv[ncv++] = v;
+      for (;;) {
+        ecount[e] = 1;
+        LmInt w   = ev[5 * e] == v ? ev[5 * e + 1] : ev[5 * e];
+        if (ncv + 2 >= cvcap) {
+          LmInt *n;
+          PetscCall(PetscMalloc1(2 * cvcap, &n));
+          PetscCall(PetscArraycpy(n, cvv, ncv));
+          PetscCall(PetscFree(cvv));
+          cvv = n;
+          cvcap *= 2;
+        }
+        cvv[ncv++] = w;
+        if (corner[w] || w == start) break;
+        LmInt next = -1;
+        for (LmInt k = bs[w]; k < bs[w + 1]; k++)
+          if (!ecount[be[k]]) next = be[k];
+        if (next < 0) break;
+        v = w;
+        e = next;
+      }
+      nc++;
+      cvs[nc] = ncv;
+    }
+  PetscCall(PetscFree(corner));
+  PetscCall(PetscFree(ecount));
+  PetscCall(PetscFree(bs));
+  PetscCall(PetscFree(be));
+  PetscCall(PetscFree(ev));
+  *ncurves  = nc;
+  *curves   = cs;
+  *cv_start = cvs;
+  *cv       = cvv;
+  PetscFunctionReturn(0);
+}
+
+/* a triangle of s holding edge (a,b) (either direction) among the triangles of vertex a */
+static LmInt edge_triangle(const LmProjector *pr, LmInt a, LmInt b, int *ka, int *kb)
+{
+  const LmSurface s = pr->in;
+  for (LmInt j = pr->vtstart[a]; j < pr->vtstart[a + 1]; j++) {
+    LmInt t = pr->vt[j];
+    int   ia = -1, ib = -1;
+    for (int k = 0; k < 3; k++) {
+      if (s->tri[3 * t + k] == a) ia = k;
+      if (s->tri[3 * t + k] == b) ib = k;
+    }
+    if (ia >= 0 && ib >= 0) {
+      *ka = ia;
+      *kb = ib;
+      return t;
+    }
+  }
+  return -1;
+}
+
+/* discretise all curves with the size field; corners shared through vgid[] (input vertex -> output) */
+static PetscErrorCode discretise_curves(LmSurface s, LmSizeField sf, double hscale, const LmProjector *pr, const LmInt *tagpart, LmInt nc, Curve *cs, const LmInt *cvs, const LmInt *cvv, OutPts *o, LmInt *vgid)
+{
+  PetscFunctionBegin;
+  for (LmInt c = 0; c < nc; c++) {
+    Curve       *C = &cs[c];
+    const LmInt *w = cvv + cvs[c];
+    LmInt        m = cvs[c + 1] - cvs[c]; /* input vertices on the curve */
+    double      *cum;
+    PetscBool    closed = w[0] == w[m - 1];
+    /* open boundary or a tag change: the vertices are held fixed later */
+    unsigned char fixed = C->pb < 0 || tagpart[C->pa] != tagpart[C->pb];
+    PetscCall(PetscMalloc1(m, &cum));
+    cum[0] = 0;
+    for (LmInt i = 1; i < m; i++) {
+      double mid[3];
+      for (int k = 0; k < 3; k++) mid[k] = 0.5 * (s->xyz[3 * w[i - 1] + k] + s->xyz[3 * w[i] + k]);
+      cum[i] = cum[i - 1] + LmDist3(s->xyz + 3 * w[i - 1], s->xyz + 3 * w[i]) / (hscale * LmSizeFieldEvaluate(sf, mid));
+    }
+    LmInt n = (LmInt)floor(cum[m - 1] + 0.5);
+    n       = PetscMax(n, closed ? 3 : 2);
+    if (m == 2 && !closed) n = PetscMax(n, 2);
+    C->np = n + 1;
+    PetscCall(PetscMalloc4(C->np, &C->gid, C->np, &C->ea, C->np, &C->eb, C->np, &C->t));
+    LmInt seg = 1;
+    for (LmInt k = 0; k <= n; k++) {
+      if (k == 0 || k == n) {
+        LmInt v = k == 0 ? w[0] : w[m - 1];
+        if (vgid[v] < 0) {
+          int   ka, kb;
+          LmInt t = edge_triangle(pr, v, k == 0 ? w[1] : w[m - 2], &ka, &kb);
+          PetscCall(outpts_add(o, s->xyz + 3 * v, t, 1, &vgid[v]));
+        }
+        C->gid[k] = vgid[v];
+        C->ea[k] = C->eb[k] = v;
+        C->t[k]             = 0;
+        continue;
+      }
+      double target = cum[m - 1] * k / n;
+      while (seg < m - 1 && cum[seg] < target) seg++;
+      double len = cum[seg] - cum[seg - 1], tt = len > 0 ? (target - cum[seg - 1]) / len : 0.5;
+      tt        = PetscClipInterval(tt, 0, 1);
+      LmInt a = w[seg - 1], b = w[seg];
+      double x[3];
+      for (int i = 0; i < 3; i++) x[i] = (1 - tt) * s->xyz[3 * a + i] + tt * s->xyz[3 * b + i];
+      int   ka, kb;
+      LmInt t = edge_triangle(pr, a, b, &ka, &kb);
+      PetscCall(outpts_add(o, x, t, fixed, &C->gid[k]));
+      C->ea[k] = a;
+      C->eb[k] = b;
+      C->t[k]  = tt;
+    }
+    if (getenv("LUMEN_DEBUG_CURVES")) {
+      double dmin = PETSC_MAX_REAL;
+      for (LmInt k = 1; k < C->np; k++) dmin = PetscMin(dmin, LmDist3(o->xyz + 3 * C->gid[k], o->xyz + 3 * C->gid[k - 1]));
+      fprintf(stderr, "curve %d: patches %d|%d, %d input vertices (%d..%d), %d points, 1/h-length %g, min spacing %g\n", (int)c, (int)C->pa, (int)C->pb, (int)m, (int)w[0], (int)w[m - 1], (int)C->np, cum[m - 1], dmin);
+    }
+    PetscCall(PetscFree(cum));
+  }
+  PetscFunctionReturn(0);
+}
+
+typedef struct {
+  LmInt  n, cap;
+  LmInt *tri, *tag;
+} OutTris;
+
+static PetscErrorCode outtris_add(OutTris *o, LmInt a, LmInt b, LmInt c, LmInt tag)
+{
+  PetscFunctionBegin;
+  if (o->n >= o->cap) {
+    LmInt  cap = PetscMax(1024, 2 * o->cap), *t, *g;
+    PetscCall(PetscMalloc2(3 * (size_t)cap, &t, (size_t)cap, &g));
+    if (o->n) {
+      PetscCall(PetscArraycpy(t, o->tri, 3 * o->n));
+      PetscCall(PetscArraycpy(g, o->tag, o->n));
+    }
+    PetscCall(PetscFree2(o->tri, o->tag));
+    o->tri = t, o->tag = g, o->cap = cap;
+  }
+  o->tri[3 * o->n] = a, o->tri[3 * o->n + 1] = b, o->tri[3 * o->n + 2] = c;
+  o->tag[o->n++]   = tag;
+  PetscFunctionReturn(0);
+}
+
+/* mesh one patch in its parameter plane */
+static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap *q, LmInt nc, const Curve *cs, LmInt *g2l, LmInt *k_of_gid, OutPts *o, OutTris *ot, LmInt *nfail)
+{
+  LmDel2    d;
+  LmMapBack mb;
+  double    bb[4] = {PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -PETSC_MAX_REAL};
+  LmInt     nins = 0, *ins;
+  PetscFunctionBegin;
+  for (LmInt v = 0; v < q->p.nv; v++) {
+    g2l[q->p.gv[v]] = v;
+    bb[0]           = PetscMin(bb[0], q->uv[2 * v]);
+    bb[1]           = PetscMin(bb[1], q->uv[2 * v + 1]);
+    bb[2]           = PetscMax(bb[2], q->uv[2 * v]);
+    bb[3]           = PetscMax(bb[3], q->uv[2 * v + 1]);
+  }
+  PetscCall(LmDel2Create(bb, &d));
+  PetscCall(LmMapBackCreate(&q->p, q->uv, &mb));
+  /* boundary points of every curve of this patch */
+  LmInt cnt = 0;
+  for (LmInt c = 0; c < nc; c++)
+    if (cs[c].pa == which || cs[c].pb == which) cnt += cs[c].np;
+  PetscCall(PetscMalloc1(cnt + 1, &ins));
+  for (LmInt c = 0; c < nc; c++) {
+    if (cs[c].pa != which && cs[c].pb != which) continue;
+    for (LmInt k = 0; k < cs[c].np; k++) {
+      LmInt g = cs[c].gid[k];
+      if (k_of_gid[g] >= 0) continue;
+      double uv[2];
+      LmInt  la = g2l[cs[c].ea[k]], lb = g2l[cs[c].eb[k]], id;
+      double t  = cs[c].t[k];
+      uv[0]     = (1 - t) * q->uv[2 * la] + t * q->uv[2 * lb];
+      uv[1]     = (1 - t) * q->uv[2 * la + 1] + t * q->uv[2 * lb + 1];
+      double F[4];
+      LmMapBackMetric(&mb, uv, F);
+      PetscCall(LmDel2Insert(&d, uv, PETSC_FALSE, F, NULL, 0, &id));
+      if (id < 0) {
+        (*nfail)++;
+        continue;
+      }
+      d.gid[id] = g;
+      for (int i = 0; i < 3; i++) d.xyz[3 * id + i] = o->xyz[3 * g + i];
+      d.host[id]  = o->host[g];
+      k_of_gid[g] = id;
+      ins[nins++] = g;
+    }
+  }
+  for (LmInt c = 0; c < nc; c++) {
+    if (cs[c].pa != which && cs[c].pb != which) continue;
+    for (LmInt k = 0; k + 1 < cs[c].np; k++) {
+      LmInt     a = k_of_gid[cs[c].gid[k]], b = k_of_gid[cs[c].gid[k + 1]];
+      PetscBool ok;
+      if (a < 0 || b < 0) continue;
+      PetscCall(LmDel2Recover(&d, a, b, &ok));
+      if (!ok) (*nfail)++;
+    }
+  }
+  PetscCall(LmDel2Classify(&d));
+  PetscCall(LmPlanarRefine(&d, &mb, r->sf, 1.0, r->mesher == LM_REMESH_MESHER_FRONTAL, 50 * q->p.ntri + 100000));
+  /* output */
+  for (LmInt k = 3; k < d.np; k++) {
+    if (d.gid[k] >= 0) continue;
+    PetscCall(outpts_add(o, d.xyz + 3 * k, d.host[k], 0, &d.gid[k]));
+  }
+  for (LmInt t = 0; t < d.nt; t++) {
+    if (d.dead[t] || !d.inside[t]) continue;
+    LmInt a = d.t[3 * t], b = d.t[3 * t + 1], c = d.t[3 * t + 2];
+    if (a < 3 || b < 3 || c < 3) continue;
+    PetscCall(outtris_add(ot, d.gid[a], d.gid[b], d.gid[c], q->p.tag));
+  }
+  if (r->verbose) {
+    LmInt cntt = 0;
+    for (LmInt t = 0; t < d.nt; t++) cntt += !d.dead[t] && d.inside[t];
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d: %d input triangles, %d boundary points, %d points, %d triangles\n", (int)which, (int)q->p.ntri, (int)nins, (int)d.np - 3, (int)cntt));
+  }
+  for (LmInt i = 0; i < nins; i++) k_of_gid[ins[i]] = -1;
+  for (LmInt v = 0; v < q->p.nv; v++) g2l[q->p.gv[v]] = -1;
+  PetscCall(PetscFree(ins));
+  PetscCall(LmMapBackFree(&mb));
+  PetscCall(LmDel2Free(&d));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
+{
+  LmSurface         s;
+  LmSurfaceTopology topo;
+  LmInt            *part, npart, pmcap = 0;
+  PatchMap         *pm = NULL;
+  LmProjector       pr;
+  PetscLogDouble    t0, t1;
+  double            hscale = 1;
+
+  PetscFunctionBegin;
+  PetscCall(PetscTime(&t0));
+  PetscCall(PetscMemzero(&r->rep, sizeof(r->rep)));
+  PetscCheck(in->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing to remesh (no triangles)", in->name);
+  PetscCall(LmSurfaceCheck(in));
+  PetscCall(LmSurfaceDuplicate(in, &s));
+  PetscCall(LmSurfaceWeldExact(s, NULL));
+  PetscCall(LmSurfaceComputeTopology(s, &topo));
+  PetscCheck(topo.nnonmanifold_edges == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: %d non-manifold edges; run `lumen repair` first", in->name, (int)topo.nnonmanifold_edges);
+  PetscCheck(topo.ninconsistent_edges == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: %d inconsistently oriented edges; run `lumen repair` first", in->name, (int)topo.ninconsistent_edges);
+  r->rep.ntri_in = in->ntri;
+  if (r->smooth > 0) PetscCall(LmTaubinSmooth(s, r->smooth, 0.5, -0.53, &r->rep.smooth_move));
+  PetscCall(LmSurfaceBuildAdjacency(s));
+  /* size */
+  {
+    double h = r->h;
+    if (!(h > 0)) h = sqrt(4 * topo.area / (sqrt(3.0) * r->ntarget));
+    PetscCall(LmSizeFieldSetUniform(r->sf, h));
+    PetscCall(LmSizeFieldBuild(r->sf, s));
+    r->rep.h = h;
+    if (!(r->h > 0) && !LmSizeFieldIsUniform(r->sf)) {
+      double n;
+      PetscCall(LmSizeFieldIntegrate(r->sf, s, &n));
+      hscale = sqrt(n / r->ntarget);
+    }
+  }
+  /* partition and maps */
+  PetscCall(PetscMalloc1((size_t)s->ntri + 1, &part));
+  PetscCall(LmPartitionSurface(s, r->maxaspect, part, &npart));
+  PetscCall(PetscTime(&t1));
+  r->rep.t_partition = t1 - t0;
+  PetscCall(map_patches(r, s, part, &npart, &pm, &pmcap));
+  {
+    PetscLogDouble t2;
+    PetscCall(PetscTime(&t2));
+    r->rep.t_map = t2 - t1;
+    t1           = t2;
+  }
+  for (LmInt p = 0; p < npart; p++)
+    if (pm[p].valid) {
+      LmInt  chi, genus;
+      double asp;
+      r->rep.npatches++;
+      LmPatchGenus(&pm[p].p, &chi, &genus);
+      if (genus == 0 && pm[p].p.nloops == 1) r->rep.npatches_genus0++;
+      PetscCall(LmPartitionAspect(s, pm[p].p.ntri, pm[p].p.gtri, &asp));
+      r->rep.aspect_max = PetscMax(r->rep.aspect_max, asp);
+    }
+  /* curves, meshing, optimisation; again with a corrected size if the count misses the target */
+  PetscCall(LmProjectorCreate(s, &pr));
+  LmInt  nc, *cvs, *cvv, *tagpart;
+  Curve *cs;
+  PetscCall(trace_curves(s, part, &nc, &cs, &cvs, &cvv));
+  PetscCall(PetscMalloc1(npart + 1, &tagpart));
+  for (LmInt t = 0; t < s->ntri; t++) tagpart[part[t]] = s->tag[t];
+  LmSurface res = NULL;
+  for (int attempt = 0; attempt < 4; attempt++) {
+    OutPts  o  = {0};
+    OutTris ot = {0};
+    LmInt  *vgid, *g2l, *kog, nfail = 0;
+    PetscCall(PetscMalloc2(s->np, &vgid, s->np, &g2l));
+    for (LmInt v = 0; v < s->np; v++) vgid[v] = g2l[v] = -1;
+    PetscCall(discretise_curves(s, r->sf, hscale, &pr, tagpart, nc, cs, cvs, cvv, &o, vgid));
+    LmInt nbpts = o.np;
+    PetscCall(PetscMalloc1(nbpts + 1, &kog));
+    for (LmInt i = 0; i < nbpts; i++) kog[i] = -1;
+    {
+      double save = hscale;
+      PetscCall(LmSizeFieldScale(r->sf, hscale));
+      for (LmInt p = 0; p < npart; p++)
+        if (pm[p].valid) PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, g2l, kog, &o, &ot, &nfail));
+      PetscCall(LmSizeFieldScale(r->sf, 1.0 / save));
+    }
+    for (LmInt c = 0; c < nc; c++) PetscCall(PetscFree4(cs[c].gid, cs[c].ea, cs[c].eb, cs[c].t));
+    PetscCall(PetscFree(kog));
+    PetscCall(PetscFree2(vgid, g2l));
+    if (nfail && r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: %d boundary points or segments could not be inserted\n", (int)nfail));
+    PetscCall(LmSurfaceDestroy(&res));
+    PetscCall(LmSurfaceCreate(&res));
+    PetscCall(LmSurfaceSetSize(res, o.np, ot.n));
+    PetscCall(PetscArraycpy(res->xyz, o.xyz, 3 * o.np));
+    PetscCall(PetscArraycpy(res->tri, ot.tri, 3 * ot.n));
+    PetscCall(PetscArraycpy(res->tag, ot.tag, ot.n));
+    PetscCall(LmTagTableCopy(&s->tags, &res->tags));
+    PetscCall(PetscStrncpy(res->name, in->name, sizeof(res->name)));
+    {
+      PetscLogDouble t2;
+      PetscCall(PetscTime(&t2));
+      r->rep.t_mesh += t2 - t1;
+      t1 = t2;
+    }
+    PetscCall(LmOptimise(res, &pr, o.host, o.fixed, r->optimise, &r->rep.nswaps));
+    /* chord distance estimate: triangle centroids to the input */
+    r->rep.dist_max = 0;
+    for (LmInt t = 0; t < res->ntri; t++) {
+      double c[3], x[3];
+      LmInt  h = o.host[res->tri[3 * t]];
+      for (int i = 0; i < 3; i++) c[i] = (res->xyz[3 * res->tri[3 * t] + i] + res->xyz[3 * res->tri[3 * t + 1] + i] + res->xyz[3 * res->tri[3 * t + 2] + i]) / 3;
+      LmProjectorProject(&pr, c, &h, x);
+      r->rep.dist_max = PetscMax(r->rep.dist_max, LmDist3(c, x));
+    }
+    PetscCall(PetscFree3(o.xyz, o.host, o.fixed));
+    PetscCall(PetscFree2(ot.tri, ot.tag));
+    {
+      PetscLogDouble t2;
+      PetscCall(PetscTime(&t2));
+      r->rep.t_optimise += t2 - t1;
+      t1 = t2;
+    }
+    if (r->h > 0) break;
+    double ratio = (double)res->ntri / r->ntarget;
+    if (PetscAbsReal(ratio - 1) <= 0.04) break;
+    hscale *= sqrt(ratio);
+    if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: %d triangles for a target of %d: size scaled by %.4f\n", (int)res->ntri, (int)r->ntarget, sqrt(ratio)));
+    /* curves are rediscretised from cvs/cvv with the new size */
+  }
+  PetscCall(PetscFree(cs));
+  PetscCall(PetscFree(cvs));
+  PetscCall(PetscFree(cvv));
+  PetscCall(PetscFree(tagpart));
+  r->rep.h *= hscale;
+  r->rep.ntri_out = res->ntri;
+  r->rep.np_out   = res->np;
+  PetscCall(LmSurfaceKappa(res, &r->rep.kappa_min, &r->rep.kappa_mean));
+  PetscCall(LmProjectorFree(&pr));
+  for (LmInt p = 0; p < pmcap; p++)
+    if (pm[p].valid) {
+      PetscCall(LmPatchFree(&pm[p].p));
+      PetscCall(PetscFree(pm[p].uv));
+    }
+  PetscCall(PetscFree(pm));
+  PetscCall(PetscFree(part));
+  PetscCall(LmSurfaceDestroy(&s));
+  PetscCall(PetscTime(&t1));
+  r->rep.t_total = t1 - t0;
+  *out           = res;
+  PetscFunctionReturn(0);
+}

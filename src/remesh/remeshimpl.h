@@ -1,0 +1,147 @@
+/* Private interfaces between the files of the remesh stage (not installed, not public).
+ * The public interface is lmremesh.h. */
+#ifndef LUMEN_REMESH_IMPL_H
+#define LUMEN_REMESH_IMPL_H
+
+#include "lmremesh.h"
+#include "lmsizefield.h"
+#include <petscksp.h>
+#include <petscviewer.h>
+
+/* ---- cotmatrix.c: cotangent (P1 stiffness) and LSCM area elements (paper eq. 5) ---------------- */
+/* Gradients of the three P1 shape functions of triangle (p0,p1,p2) in 3D, its area and unit normal.
+   Returns 0 for a degenerate triangle (area ~ 0). */
+int LmP1Gradients(const double *p0, const double *p1, const double *p2, double g[3][3], double *area, double n[3]);
+
+/* A patch: a subset of a surface's triangles with a local vertex numbering. */
+typedef struct {
+  LmInt   ntri, nv;
+  LmInt  *tri;     /* 3*ntri local vertex indices */
+  LmInt  *gtri;    /* ntri: triangle index in the surface */
+  LmInt  *gv;      /* nv: vertex index in the surface */
+  double *xyz;     /* 3*nv (copy) */
+  LmInt   tag;
+  /* boundary loops as local vertex sequences (oriented with the triangles) */
+  LmInt   nloops;
+  LmInt  *loopstart; /* nloops+1 */
+  LmInt  *loopv;     /* loop vertices */
+} LmPatch;
+
+PetscErrorCode LmPatchBuild(LmSurface s, LmInt ntri, const LmInt *gtri, LmPatch *p);
+PetscErrorCode LmPatchFree(LmPatch *p);
+/* Euler characteristic and genus (2 - chi - loops)/2 of a connected patch. */
+void LmPatchGenus(const LmPatch *p, LmInt *chi, LmInt *genus);
+
+/* Assemble the cotangent stiffness matrix of a patch on the unknowns dof[v] >= 0 (dof[v] < 0: fixed),
+   optionally as 2x2 blocks for (u,v) with the LSCM coupling C (eq. 5).  rhs (may be NULL) gets
+   -K_{free,fixed} * fixedval (fixedval: 1 or 2 values per vertex).  Weights clamped when `positive`. */
+PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, const double *fixedval, Mat *A, Vec *rhs);
+
+/* ---- harmonic.c / lscm.c -------------------------------------------------------------------- */
+/* Solve A x = b with the stage's KSP (prefix remesh_; default Cholesky). */
+PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd);
+/* Harmonic map of a patch (eq. 2, 6): longest loop on the unit circle by arc length, other loops free
+   (Neumann).  uniform = Tutte (uniform) weights, the one-to-one fallback.  uv: 2*nv output. */
+PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, double *uv);
+/* Least-squares conformal map (eq. 3, 5): the two farthest boundary vertices pinned, free boundary. */
+PetscErrorCode LmLSCMMap(const LmPatch *p, double *uv);
+/* Number of folded (non-positive, LmOrient2d) triangles of the patch in uv, after making the total
+   area positive (flipping v if needed).  Also the max/min ratio of (3D area / uv area), `distortion`. */
+PetscErrorCode LmMapCheck(const LmPatch *p, double *uv, LmInt *nfolded, double *distortion);
+
+/* ---- partition.c ---------------------------------------------------------------------------- */
+/* Partition s (with adjacency) into patches that are discs (genus 0, one boundary loop) of aspect
+   ratio <= maxaspect; tags are patch boundaries.  part: ntri output, *npart. */
+PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, LmInt *part, LmInt *npart);
+/* Split part `which` of part[] into two or more new parts (by the Laplacian field between its two
+   farthest vertices, median cut, smoothed); new part ids from *npart upwards. */
+PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *npart);
+/* Geometric aspect ratio pi D^2 / (4 A) of a set of triangles (D: geodesic diameter estimate). */
+PetscErrorCode LmPartitionAspect(LmSurface s, LmInt ntri, const LmInt *gtri, double *aspect);
+
+/* ---- planar meshers (planar_delaunay.c kernel, planar_frontal.c) ------------------------------ */
+typedef struct {
+  LmInt   np, pcap;
+  double *uv;      /* 2*np */
+  double *xyz;     /* 3*np mapped positions */
+  LmInt  *host;    /* np: host triangle (surface index) */
+  double *bary;    /* 3*np barycentric in host */
+  LmInt  *gid;     /* np: global output vertex id (-1 new interior, super vertices -2) */
+  LmInt   nt, tcap;
+  LmInt  *t;       /* 3*nt vertices, ccw */
+  LmInt  *nb;      /* 3*nt: triangle across the edge opposite vertex i */
+  unsigned char *cons; /* 3*nt: edge opposite vertex i is a constraint */
+  unsigned char *dead; /* nt */
+  unsigned char *inside; /* nt (after classification) */
+  LmInt   hint;
+  /* scratch */
+  LmInt  *stack, *cav, scap;
+  LmInt  *newt, nnew, newcap; /* triangles made by the last insertion */
+} LmDel2;
+
+PetscErrorCode LmDel2Create(const double bbox[4], LmDel2 *d);
+PetscErrorCode LmDel2Free(LmDel2 *d);
+/* Insert point uv; returns its index in *id, or -1 if rejected (duplicate, on a constraint, outside
+   when `inside_only`).  F (2x2 row-major, may be NULL): the cavity is Delaunay for the metric F^T F
+   (anisotropic Bowyer-Watson with the metric at the new point).  X (may be NULL): the point's 3D
+   position; then the insertion is refused when X is closer than dmin to a vertex it would join. */
+PetscErrorCode LmDel2Insert(LmDel2 *d, const double uv[2], PetscBool inside_only, const double *F, const double *X, double dmin, LmInt *id);
+/* Recover segment (a,b) as an edge by flips and mark it constrained.  *ok false on failure. */
+PetscErrorCode LmDel2Recover(LmDel2 *d, LmInt a, LmInt b, PetscBool *ok);
+/* Mark triangles inside the constraints (odd crossing parity from the super triangle). */
+PetscErrorCode LmDel2Classify(LmDel2 *d);
+double LmDel2Radius3(const LmDel2 *d, LmInt t);
+/* circumcentre of triangle t measured in 3D, expressed in the parameter plane */
+void LmDel2CircumcentreUV(const LmDel2 *d, LmInt t, double uv[2]);
+
+/* The map from uv back to the surface (mapback.c): a bucket grid over the patch's uv triangles. */
+typedef struct {
+  const LmPatch *patch;
+  const double  *uv;
+  LmInt          nx, ny;
+  double         x0, y0, dx, dy;
+  LmInt         *cstart, *ctri;
+} LmMapBack;
+PetscErrorCode LmMapBackCreate(const LmPatch *p, const double *uv, LmMapBack *m);
+PetscErrorCode LmMapBackFree(LmMapBack *m);
+/* 3D point, host surface triangle and its barycentric coordinates of parameter point q. */
+void LmMapBackEval(const LmMapBack *m, const double q[2], double x[3], LmInt *host, double bary[3]);
+/* F with F^T F = J^T J, J the Jacobian of the inverse map (uv -> 3D) at q: the induced metric. */
+void LmMapBackMetric(const LmMapBack *m, const double q[2], double F[4]);
+
+/* Refine the constrained triangulation inside until triangles have the size field's size in 3D.
+   frontal: Rebay's frontal-Delaunay point placement; else circumcentres (Delaunay refinement). */
+PetscErrorCode LmPlanarRefine(LmDel2 *d, const LmMapBack *m, LmSizeField sf, double hscale, PetscBool frontal, LmInt maxpoints);
+PetscErrorCode LmPlanarFrontalPoint(const LmDel2 *d, LmInt t, LmInt edge, double h, double uv[2]);
+
+/* ---- optimise.c / smooth.c ------------------------------------------------------------------ */
+typedef struct {
+  LmSurface      in;     /* surface points live on (with adjacency) */
+  LmInt         *vtstart, *vt; /* vertex -> incident triangles of `in` */
+} LmProjector;
+PetscErrorCode LmProjectorCreate(LmSurface in, LmProjector *pr);
+PetscErrorCode LmProjectorFree(LmProjector *pr);
+/* Closest point of `in` to q found by a local walk from triangle *host (updated). */
+void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, double out[3]);
+
+/* Edge swaps and tangential smoothing of `out` (vertices projected onto pr->in); fixed[v] vertices
+   stay, constrained edges (tag or open boundaries) are never swapped.  host: np. */
+PetscErrorCode LmOptimise(LmSurface out, const LmProjector *pr, LmInt *host, const unsigned char *fixed, LmInt niter, LmInt *nswaps);
+
+/* Taubin lambda/mu smoothing (volume-preserving to first order); boundary and tag-boundary vertices
+   stay.  Output: the largest distance a vertex moved. */
+PetscErrorCode LmTaubinSmooth(LmSurface s, LmInt iterations, double lambda, double mu, double *maxmove);
+
+static inline double LmTriKappa(const double *a, const double *b, const double *c)
+{
+  double u[3], v[3], w[3];
+  LmSub3(b, c, u);
+  LmSub3(c, a, v);
+  LmSub3(a, b, w);
+  double la = LmNorm3(u), lb = LmNorm3(v), lc = LmNorm3(w);
+  double num = (-la + lb + lc) * (la - lb + lc) * (la + lb - lc), den = la * lb * lc;
+  if (!(den > 0) || num <= 0) return 0;
+  return num / den;
+}
+
+#endif
