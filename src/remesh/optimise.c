@@ -192,6 +192,88 @@ static PetscErrorCode swap_pass(LmSurface s, LmInt *nsw)
   PetscFunctionReturn(0);
 }
 
+/* min and sum of kappa over a ring; with nrm, 0 when a triangle turns against nrm */
+static int ring_quality(LmSurface s, const LmInt *ring, LmInt n, const double *nrm, double *kmin, double *ksum)
+{
+  *kmin = 1;
+  *ksum = 0;
+  for (LmInt j = 0; j < n; j++) {
+    const LmInt *tv = s->tri + 3 * ring[j];
+    if (nrm) {
+      double nn[3], e1[3], e2[3];
+      LmSub3(s->xyz + 3 * tv[1], s->xyz + 3 * tv[0], e1);
+      LmSub3(s->xyz + 3 * tv[2], s->xyz + 3 * tv[0], e2);
+      LmCross3(e1, e2, nn);
+      if (LmDot3(nn, nrm) <= 0.2 * LmNorm3(nn)) return 0;
+    }
+    double k = LmTriKappa(s->xyz + 3 * tv[0], s->xyz + 3 * tv[1], s->xyz + 3 * tv[2]);
+    *kmin    = PetscMin(*kmin, k);
+    *ksum += k;
+  }
+  return 1;
+}
+
+/* remove free vertices of valence 3 (their three triangles become one); the vertex stays unused */
+static PetscErrorCode remove_valence3(LmSurface s, const unsigned char *fixed, LmInt *vs, LmInt *vt, LmInt *fill, LmInt *nrem)
+{
+  LmInt nt = 0;
+
+  PetscFunctionBegin;
+  *nrem = 0;
+  PetscCall(PetscArrayzero(vs, s->np + 1));
+  for (LmInt k = 0; k < 3 * s->ntri; k++) vs[s->tri[k] + 1]++;
+  for (LmInt v = 0; v < s->np; v++) vs[v + 1] += vs[v];
+  PetscCall(PetscArraycpy(fill, vs, s->np));
+  for (LmInt k = 0; k < 3 * s->ntri; k++) vt[fill[s->tri[k]]++] = k / 3;
+  for (LmInt v = 0; v < s->np; v++) {
+    if (fixed[v] || vs[v + 1] - vs[v] != 3) continue;
+    LmInt t[3], nx[3], pv[3], ok = 1;
+    for (int j = 0; j < 3; j++) {
+      t[j] = vt[vs[v] + j];
+      if (s->tri[3 * t[j]] < 0 || s->tag[t[j]] != s->tag[t[0]]) ok = 0;
+      for (int k = 0; k < 3 && ok; k++)
+        if (s->tri[3 * t[j] + k] == v) {
+          nx[j] = s->tri[3 * t[j] + (k + 1) % 3];
+          pv[j] = s->tri[3 * t[j] + (k + 2) % 3];
+        }
+    }
+    if (!ok) continue;
+    /* a closed fan: the three "next" vertices are the three "previous" ones */
+    LmInt a = nx[0], b = pv[0], c = -1;
+    for (int j = 1; j < 3; j++)
+      if (nx[j] == b) c = pv[j];
+    if (c < 0 || c == a || c == b) continue;
+    int closed = 0;
+    for (int j = 1; j < 3; j++)
+      if (nx[j] == c && pv[j] == a) closed = 1;
+    if (!closed) continue;
+    /* refuse if triangle (a,b,c) exists already */
+    int dup = 0;
+    for (LmInt j = vs[a]; j < vs[a + 1] && !dup; j++) {
+      LmInt u = vt[j], hb = 0, hc = 0;
+      if (u == t[0] || u == t[1] || u == t[2] || s->tri[3 * u] < 0) continue;
+      for (int k = 0; k < 3; k++) hb |= s->tri[3 * u + k] == b, hc |= s->tri[3 * u + k] == c;
+      dup = hb && hc;
+    }
+    if (dup) continue;
+    /* (v, a, b) counter-clockwise means (a, b, ...) around: the new triangle is (a, b, c) */
+    s->tri[3 * t[0]] = a, s->tri[3 * t[0] + 1] = b, s->tri[3 * t[0] + 2] = c;
+    s->tri[3 * t[1]] = s->tri[3 * t[1] + 1] = s->tri[3 * t[1] + 2] = -1;
+    s->tri[3 * t[2]] = s->tri[3 * t[2] + 1] = s->tri[3 * t[2] + 2] = -1;
+    (*nrem)++;
+  }
+  if (!*nrem) PetscFunctionReturn(0);
+  for (LmInt t = 0; t < s->ntri; t++) {
+    if (s->tri[3 * t] < 0) continue;
+    for (int k = 0; k < 3; k++) s->tri[3 * nt + k] = s->tri[3 * t + k];
+    s->tag[nt++] = s->tag[t];
+  }
+  s->ntri = nt;
+  PetscCall(LmSurfaceInvalidate(s));
+  PetscCall(LmSurfaceBuildAdjacency(s));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmInt *host, const unsigned char *fixed, LmInt niter, LmInt *nswaps)
 {
   LmInt *vs, *vt, *fill;
@@ -201,7 +283,8 @@ PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmInt *host, const
   PetscCall(LmSurfaceBuildAdjacency(s));
   PetscCall(PetscMalloc3((size_t)s->np + 1, &vs, 3 * (size_t)s->ntri + 1, &vt, (size_t)s->np + 1, &fill));
   for (LmInt it = 0; it < niter; it++) {
-    LmInt nsw, nmoved = 0;
+    LmInt nsw, nmoved = 0, nrem;
+    PetscCall(remove_valence3(s, fixed, vs, vt, fill, &nrem));
     for (int k = 0; k < 3; k++) {
       PetscCall(swap_pass(s, &nsw));
       *nswaps += nsw;
@@ -215,7 +298,9 @@ PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmInt *host, const
     for (LmInt k = 0; k < 3 * s->ntri; k++) vt[fill[s->tri[k]]++] = k / 3;
     for (LmInt v = 0; v < s->np; v++) {
       if (fixed[v] || vs[v + 1] == vs[v]) continue;
-      double avg[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, wsum = 0, kold = 1, ksum_old = 0;
+      double avg[3] = {0, 0, 0}, apex[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, wsum = 0, kold, ksum_old, x0[3];
+      for (int i = 0; i < 3; i++) x0[i] = s->xyz[3 * v + i];
+      ring_quality(s, vt + vs[v], vs[v + 1] - vs[v], NULL, &kold, &ksum_old);
       for (LmInt j = vs[v]; j < vs[v + 1]; j++) {
         const LmInt *tv = s->tri + 3 * vt[j];
         double       n[3], e1[3], e2[3];
@@ -225,43 +310,53 @@ PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmInt *host, const
         for (int i = 0; i < 3; i++) nrm[i] += n[i];
         for (int k = 0; k < 3; k++)
           if (tv[k] == v) {
-            /* the two other vertices of this triangle, each counted once per incident triangle */
-            for (int i = 0; i < 3; i++) avg[i] += 0.5 * (s->xyz[3 * tv[(k + 1) % 3] + i] + s->xyz[3 * tv[(k + 2) % 3] + i]);
+            const double *A = s->xyz + 3 * tv[(k + 1) % 3], *B = s->xyz + 3 * tv[(k + 2) % 3];
+            double        ab[3], w[3], nn[3];
+            /* the apex of the equilateral triangle on the opposite edge, in this triangle's plane */
+            LmSub3(B, A, ab);
+            LmCross3(e1, e2, nn);
+            LmCross3(nn, ab, w); /* points from AB towards v for a counter-clockwise (v, A, B) */
+            double wl = LmNorm3(w), l = LmNorm3(ab);
+            for (int i = 0; i < 3; i++) {
+              avg[i] += 0.5 * (A[i] + B[i]);
+              apex[i] += 0.5 * (A[i] + B[i]) + (wl > 0 ? 0.5 * sqrt(3.0) * l * w[i] / wl : 0);
+            }
             wsum += 1;
           }
-        double kk = LmTriKappa(s->xyz + 3 * tv[0], s->xyz + 3 * tv[1], s->xyz + 3 * tv[2]);
-        kold      = PetscMin(kold, kk);
-        ksum_old += kk;
       }
-      double nl = LmNorm3(nrm), x0[3], q[3], x1[3];
+      double nl = LmNorm3(nrm);
       if (!(nl > 0) || !(wsum > 0)) continue;
       for (int i = 0; i < 3; i++) {
         nrm[i] /= nl;
         avg[i] /= wsum;
-        x0[i] = s->xyz[3 * v + i];
+        apex[i] /= wsum;
       }
-      double dlt[3];
-      LmSub3(avg, x0, dlt);
-      double dn = LmDot3(dlt, nrm);
-      for (int i = 0; i < 3; i++) q[i] = x0[i] + dlt[i] - dn * nrm[i];
-      LmInt h = host[v];
-      LmProjectorProject(pr, q, &h, x1);
-      for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x1[i];
-      double knew = 1, ksum_new = 0;
-      int    okn  = 1;
-      for (LmInt j = vs[v]; j < vs[v + 1] && okn; j++) {
-        const LmInt *tv = s->tri + 3 * vt[j];
-        double       n[3], e1[3], e2[3];
-        LmSub3(s->xyz + 3 * tv[1], s->xyz + 3 * tv[0], e1);
-        LmSub3(s->xyz + 3 * tv[2], s->xyz + 3 * tv[0], e2);
-        LmCross3(e1, e2, n);
-        if (LmDot3(n, nrm) <= 0.2 * LmNorm3(n)) okn = 0;
-        double kk = LmTriKappa(s->xyz + 3 * tv[0], s->xyz + 3 * tv[1], s->xyz + 3 * tv[2]);
-        knew      = PetscMin(knew, kk);
-        ksum_new += kk;
+      /* candidates: Laplacian, equilateral apexes, and half steps; keep the best ring */
+      double cand[4][3], best[3], kbest = -1, sbest = 0;
+      LmInt  hbest = host[v];
+      for (int i = 0; i < 3; i++) {
+        cand[0][i] = avg[i];
+        cand[1][i] = apex[i];
+        cand[2][i] = 0.5 * (x0[i] + avg[i]);
+        cand[3][i] = 0.5 * (x0[i] + apex[i]);
       }
-      if (okn && (knew >= kold || (ksum_new > ksum_old && knew >= 0.5))) {
-        host[v] = h;
+      for (int c = 0; c < 4; c++) {
+        double dlt[3], q[3], x1[3], kn, sn;
+        LmSub3(cand[c], x0, dlt);
+        double dn = LmDot3(dlt, nrm);
+        for (int i = 0; i < 3; i++) q[i] = x0[i] + dlt[i] - dn * nrm[i];
+        LmInt h = host[v];
+        LmProjectorProject(pr, q, &h, x1);
+        for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x1[i];
+        if (!ring_quality(s, vt + vs[v], vs[v + 1] - vs[v], nrm, &kn, &sn)) continue;
+        if (kn > kbest + 1e-12 || (kn > kbest - 1e-12 && sn > sbest)) {
+          kbest = kn, sbest = sn, hbest = h;
+          for (int i = 0; i < 3; i++) best[i] = x1[i];
+        }
+      }
+      if (kbest >= 0 && (kbest > kold + 1e-9 || (sbest > ksum_old + 1e-9 && kbest >= PetscMin(kold, 0.6)))) {
+        for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = best[i];
+        host[v] = hbest;
         nmoved++;
       } else
         for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x0[i];

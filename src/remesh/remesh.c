@@ -465,9 +465,10 @@ static PetscErrorCode discretise_curves(LmSurface s, LmSizeField sf, double hsca
         if (vgid[v] < 0) {
           int   ka, kb;
           LmInt t = edge_triangle(pr, v, k == 0 ? w[1] : w[m - 2], &ka, &kb);
-          PetscCall(outpts_add(o, s->xyz + 3 * v, t, 1, &vgid[v]));
+          PetscCall(outpts_add(o, s->xyz + 3 * v, t, 0, &vgid[v]));
         }
         C->gid[k] = vgid[v];
+        if (fixed) o->fixed[vgid[v]] = 1; /* a corner on an open or tag boundary */
         C->ea[k] = C->eb[k] = v;
         C->t[k]             = 0;
         continue;
@@ -713,6 +714,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
       r->rep.dist_max = PetscMax(r->rep.dist_max, LmDist3(c, x));
     }
     PetscCall(PetscFree3(o.xyz, o.host, o.fixed));
+    PetscCall(LmSurfaceRemoveUnusedPoints(res, NULL)); /* vertices removed by the optimisation */
     PetscCall(PetscFree2(ot.tri, ot.tag));
     {
       PetscLogDouble t2;
