@@ -5,9 +5,12 @@ PetscErrorCode LmCmdInfo(int, char **);
 extern const char LmCmdInfoUsage[];
 PetscErrorCode LmCmdRepair(int, char **);
 extern const char LmCmdRepairUsage[];
+PetscErrorCode LmCmdRemesh(int, char **);
+extern const char LmCmdRemeshUsage[];
 
 const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
   {"repair", LmCmdRepair, "weld, clean, orient, close and tag a segmented surface", LmCmdRepairUsage},
+  {"remesh", LmCmdRemesh, "remesh a surface by harmonic / conformal maps (isotropic or graded)", LmCmdRemeshUsage},
   {NULL, NULL, NULL, NULL}
 };
