@@ -14,6 +14,8 @@ PetscErrorCode LmCmdRepair(int, char **);
 extern const char LmCmdRepairUsage[];
 PetscErrorCode LmCmdConvert(int, char **);
 extern const char LmCmdConvertUsage[];
+PetscErrorCode LmCmdRemesh(int, char **);
+extern const char LmCmdRemeshUsage[];
 
 const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
@@ -25,5 +27,6 @@ PetscErrorCode LmCmdPhantom(int, char **); extern const char LmCmdPhantomUsage[]
 const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
   {"phantom", LmCmdPhantom, "synthetic segmentation-like vessel surface (arch, pipe, bifurcation, aneurysm)", LmCmdPhantomUsage},
+  {"remesh", LmCmdRemesh, "remesh a surface by harmonic / conformal maps (isotropic or graded)", LmCmdRemeshUsage},
   {NULL, NULL, NULL, NULL}
 };
