@@ -1,1 +1,2 @@
-# sources of src/layers (append to lumen_sources)
+# src/layers: boundary-layer extrusion (public header lmlayers.h)
+lumen_sources += files('layers.c', 'normals.c', 'extrude.c', 'collide.c', 'prism_split.c')

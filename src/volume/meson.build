@@ -1,1 +1,2 @@
-# sources of src/volume (append to lumen_sources)
+# src/volume: TetGen core and the volume pipeline (public header lmvolume.h)
+lumen_sources += files('tetgen_bridge.cxx', 'core.c', 'sliver.c', 'volume.c')

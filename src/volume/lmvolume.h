@@ -1,0 +1,87 @@
+/* lumen volume meshing: boundary layers (src/layers) + a TetGen core, as one pipeline object.
+ *
+ *   LmVolumeMesher vm;  LmVolume v;
+ *   LmVolumeMesherCreate(&vm); LmVolumeMesherSetFromOptions(vm);   (-volume_*, -bl_*)
+ *   LmVolumeMesherApply(vm, capped_surface, &v);  LmVolumeMesherReportView(vm);
+ *
+ * The result has regions LM_REGION_FLUID_LAYER ("fluid_layer"), LM_REGION_FLUID_CORE ("fluid_core") and
+ * with -bl_wall LM_REGION_WALL_SOLID ("wall_solid"); boundary faces tagged wall / inlet / outlet_k (the
+ * input surface's tags), outward.  Nothing here is collective.
+ */
+#ifndef LUMEN_VOLUME_H
+#define LUMEN_VOLUME_H
+
+#include "lmmesh.h"
+#include "lmlayers.h"
+
+typedef struct {
+  double    size;        /* -volume_size: core target edge length (0: graded from the boundary edges) */
+  double    ratio;       /* -volume_quality: TetGen radius-edge bound (default 1.3) */
+  double    mindihedral; /* -volume_min_dihedral: TetGen dihedral bound in degrees (default 12) */
+  double    maxdihedral; /* -volume_max_dihedral: TetGen's optimisation target, largest dihedral (default 150) */
+  PetscBool no_layers;   /* -volume_no_layers: fill the surface directly (no boundary layers) */
+  PetscBool verbose;     /* -volume_verbose: TetGen statistics */
+  char      tetgen[64];  /* -volume_tetgen: extra TetGen switches (e.g. "O10/7"), appended */
+} LmVolumeOptions;
+
+typedef struct {
+  LmLayersReport layers;       /* when layers were made */
+  LmInt          ncore, nlayer, nsolid; /* cells by region */
+  LmInt          np;
+  double         core_min_dihedral, core_max_dihedral; /* degrees, over the core tets */
+  double         min_volume6;  /* smallest 6V over all tets (and prism corners) */
+  LmInt          nnonpositive; /* cells with 6V <= 0 */
+  double         time_layers, time_core; /* seconds */
+} LmVolumeReport;
+
+/* Conformity of a volume mesh (faces of tets and prisms, matched by their sorted vertices). */
+typedef struct {
+  LmInt nfaces_interior;   /* faces shared by exactly two cells */
+  LmInt nfaces_boundary;   /* faces of one cell */
+  LmInt nfaces_overshared; /* faces of more than two cells (non-conforming) */
+  LmInt nboundary_untagged;/* one-cell faces that are not among v's boundary faces */
+  LmInt ntagged_interior;  /* tagged boundary faces that are not one-cell faces (interfaces excluded: 0 unless asked) */
+  LmInt nnonpositive;      /* cells with a non-positive volume (tets) or corner Jacobian (prisms) */
+  double min_dihedral, max_dihedral; /* over the tets of `region` (or all when region < 0), degrees */
+} LmVolumeConformity;
+
+typedef struct _p_LmVolumeMesher *LmVolumeMesher;
+
+/* LmVolumeMesherCreate - pipeline with defaults (5 layers, thickness 0.1 R).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmVolumeMesherCreate(LmVolumeMesher *vm);
+PETSC_EXTERN PetscErrorCode LmVolumeMesherDestroy(LmVolumeMesher *vm);
+/* LmVolumeMesherSetFromOptions - -volume_* here and -bl_* (LmLayersSetFromOptions). */
+PETSC_EXTERN PetscErrorCode LmVolumeMesherSetFromOptions(LmVolumeMesher vm);
+/* LmVolumeMesherGetOptions - the option structs, to set fields programmatically. */
+PETSC_EXTERN PetscErrorCode LmVolumeMesherGetOptions(LmVolumeMesher vm, LmVolumeOptions **vo, LmLayersOptions **lo);
+/* LmVolumeMesherApply - meshes the volume inside the closed, capped, outward surface s (wall tagged
+   LM_TAG_WALL, planar caps with other tags).  Output: a new volume *v (caller destroys). */
+PETSC_EXTERN PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s, LmVolume *v);
+PETSC_EXTERN PetscErrorCode LmVolumeMesherGetReport(LmVolumeMesher vm, LmVolumeReport *r);
+PETSC_EXTERN PetscErrorCode LmVolumeMesherReportView(LmVolumeMesher vm);
+
+/* LmCoreFill - fills the closed outward surface b (points may be unused; its xyz are b's points) with
+   tetrahedra by TetGen, the boundary triangles preserved exactly (-Y), and appends them to v: b's
+   points are v's points 0..b->np-1 (v->np >= b->np, same coordinates), TetGen's new points are
+   appended.  Sizes: the mean edge length at each boundary point, graded inside by TetGen (-m), capped
+   by o->size when > 0.  Before TetGen the boundary is checked (closed, manifold, oriented, no
+   degenerate triangle, no crossing pair: the error names the triangles and a point).  Region: region. */
+PETSC_EXTERN PetscErrorCode LmCoreFill(LmSurface b, const LmVolumeOptions *o, LmInt region, LmVolume v);
+
+/* LmTetGenFill - the TetGen call (tetgen_bridge.cxx): points xyz[3*np], boundary triangles tri[3*ntri]
+   (0-based), optional sizes size[np] (NULL: none), radius-edge bound ratio, dihedral bound mindihedral
+   (degrees), optimisation bound maxdihedral (degrees, 0: TetGen's default), largest tet volume maxvol (0: none), extra switches appended (NULL: none).  Output (PetscMalloc'd): *npout points xyzout
+   (the first np are the input points, unchanged), *ntet tets tet[4*ntet] positively oriented.
+   TetGen failures become errors naming the cause (self-intersection, small feature, ...). */
+PETSC_EXTERN PetscErrorCode LmTetGenFill(LmInt np, const double *xyz, const double *size, LmInt ntri, const LmInt *tri, double ratio, double mindihedral, double maxdihedral, double maxvol, const char *extra, PetscBool verbose, LmInt *npout, double **xyzout, LmInt *ntet, LmInt **tet);
+
+/* LmVolumeImproveSlivers - sliver removal by vertex relocation (sliver.c): points with index >= nfixed
+   move to raise the smallest dihedral angle of the tets of `region` towards target degrees; every tet
+   stays positive.  Output: *nleft tets still below target, *worst the smallest angle (both may be NULL). */
+PETSC_EXTERN PetscErrorCode LmVolumeImproveSlivers(LmVolume v, LmInt region, LmInt nfixed, double target, LmInt *nleft, double *worst);
+
+/* LmVolumeComputeConformity - face matching and validity of v (see LmVolumeConformity); dihedral
+   angles over the tets of region (all when region < 0). */
+PETSC_EXTERN PetscErrorCode LmVolumeComputeConformity(LmVolume v, LmInt region, LmVolumeConformity *c);
+
+#endif

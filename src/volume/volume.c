@@ -1,0 +1,249 @@
+/* LmVolumeMesher: boundary layers (LmLayersApply) then the TetGen core (LmCoreFill) on the layers'
+ * inner boundary, assembled into one tagged volume; and the conformity check used by its report and
+ * the tests (faces matched by sorted vertex lists). */
+#include "lmvolume.h"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct _p_LmVolumeMesher {
+  LmVolumeOptions opt;
+  LmLayers        bl;
+  LmVolumeReport  rep;
+};
+
+PetscErrorCode LmVolumeMesherCreate(LmVolumeMesher *vm)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscNew(vm));
+  (*vm)->opt.ratio       = 1.3;
+  (*vm)->opt.mindihedral = 12;
+  (*vm)->opt.maxdihedral = 150;
+  PetscCall(LmLayersCreate(&(*vm)->bl));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmVolumeMesherDestroy(LmVolumeMesher *vm)
+{
+  PetscFunctionBegin;
+  if (!*vm) PetscFunctionReturn(0);
+  PetscCall(LmLayersDestroy(&(*vm)->bl));
+  PetscCall(PetscFree(*vm));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmVolumeMesherGetOptions(LmVolumeMesher vm, LmVolumeOptions **vo, LmLayersOptions **lo)
+{
+  PetscFunctionBegin;
+  if (vo) *vo = &vm->opt;
+  if (lo) PetscCall(LmLayersGetOptions(vm->bl, lo));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmVolumeMesherSetFromOptions(LmVolumeMesher vm)
+{
+  LmVolumeOptions *o = &vm->opt;
+
+  PetscFunctionBegin;
+  PetscOptionsBegin(PETSC_COMM_SELF, NULL, "Volume meshing", "volume");
+  PetscCall(PetscOptionsReal("-volume_size", "core target edge length (0: graded from the boundary)", "LmVolumeMesherSetFromOptions", o->size, &o->size, NULL));
+  PetscCall(PetscOptionsReal("-volume_quality", "TetGen radius-edge ratio bound", "LmVolumeMesherSetFromOptions", o->ratio, &o->ratio, NULL));
+  PetscCall(PetscOptionsReal("-volume_min_dihedral", "TetGen dihedral angle bound (degrees)", "LmVolumeMesherSetFromOptions", o->mindihedral, &o->mindihedral, NULL));
+  PetscCall(PetscOptionsReal("-volume_max_dihedral", "TetGen optimisation: largest dihedral angle to remove (degrees)", "LmVolumeMesherSetFromOptions", o->maxdihedral, &o->maxdihedral, NULL));
+  PetscCall(PetscOptionsBool("-volume_no_layers", "no boundary layers: fill the surface directly", "LmVolumeMesherSetFromOptions", o->no_layers, &o->no_layers, NULL));
+  PetscCall(PetscOptionsString("-volume_tetgen", "extra TetGen switches appended to the defaults", "LmVolumeMesherSetFromOptions", o->tetgen, o->tetgen, sizeof(o->tetgen), NULL));
+  PetscCall(PetscOptionsBool("-volume_verbose", "print TetGen's statistics", "LmVolumeMesherSetFromOptions", o->verbose, &o->verbose, NULL));
+  PetscOptionsEnd();
+  PetscCheck(o->size >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_size %g: must not be negative", o->size);
+  PetscCheck(o->ratio >= 1.0 && o->ratio <= 10, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_quality %g: must be in [1,10] (TetGen cannot reach below about 1.1)", o->ratio);
+  PetscCheck(o->maxdihedral == 0 || (o->maxdihedral >= 120 && o->maxdihedral < 180), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_max_dihedral %g: must be 0 (default) or in [120,180)", o->maxdihedral);
+  PetscCheck(o->mindihedral >= 0 && o->mindihedral <= 18, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_min_dihedral %g: must be in [0,18] degrees", o->mindihedral);
+  PetscCall(LmLayersSetFromOptions(vm->bl));
+  PetscFunctionReturn(0);
+}
+
+static double now(void)
+{
+  PetscLogDouble t;
+  PetscTime(&t);
+  return (double)t;
+}
+
+PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s, LmVolume *vout)
+{
+  LmVolume           v;
+  LmSurface          core;
+  LmVolumeConformity cf;
+  double             t0 = now();
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(&vm->rep, sizeof(vm->rep)));
+  if (vm->opt.no_layers) {
+    PetscCall(LmVolumeCreate(&v));
+    PetscCall(PetscSNPrintf(v->name, sizeof(v->name), "%s", s->name));
+    PetscCall(LmVolumeReserve(v, s->np, 0, 0, s->ntri, 0));
+    for (LmInt i = 0; i < s->np; i++) PetscCall(LmVolumeAddPoint(v, &s->xyz[3 * i], NULL));
+    for (LmInt f = 0; f < s->ntri; f++) PetscCall(LmVolumeAddBoundaryTri(v, &s->tri[3 * f], s->tag[f], NULL));
+    PetscCall(LmTagTableCopy(&s->tags, &v->face_tags));
+    PetscCall(LmSurfaceDuplicate(s, &core));
+  } else {
+    PetscCall(LmLayersApply(vm->bl, s, &v, &core));
+    PetscCall(LmLayersGetReport(vm->bl, &vm->rep.layers));
+  }
+  vm->rep.time_layers = now() - t0;
+  t0                  = now();
+  PetscCall(LmTagTableSet(&v->region_tags, LM_REGION_FLUID_CORE, "fluid_core"));
+  PetscCall(LmCoreFill(core, &vm->opt, LM_REGION_FLUID_CORE, v));
+  vm->rep.time_core = now() - t0;
+  PetscCall(LmSurfaceDestroy(&core));
+  for (LmInt i = 0; i < v->ntet; i++) {
+    vm->rep.ncore += v->tet_region[i] == LM_REGION_FLUID_CORE;
+    vm->rep.nlayer += v->tet_region[i] == LM_REGION_FLUID_LAYER;
+    vm->rep.nsolid += v->tet_region[i] == LM_REGION_WALL_SOLID;
+  }
+  for (LmInt i = 0; i < v->nprism; i++) {
+    vm->rep.nlayer += v->prism_region[i] == LM_REGION_FLUID_LAYER;
+    vm->rep.nsolid += v->prism_region[i] == LM_REGION_WALL_SOLID;
+  }
+  vm->rep.np = v->np;
+  PetscCall(LmVolumeComputeConformity(v, LM_REGION_FLUID_CORE, &cf));
+  vm->rep.core_min_dihedral = cf.min_dihedral;
+  vm->rep.core_max_dihedral = cf.max_dihedral;
+  vm->rep.nnonpositive      = cf.nnonpositive;
+  PetscCheck(cf.nnonpositive == 0 && cf.nfaces_overshared == 0 && cf.nboundary_untagged == 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "%s: the volume mesh is invalid (%d non-positive cells, %d over-shared faces, %d untagged boundary faces)", s->name, (int)cf.nnonpositive, (int)cf.nfaces_overshared, (int)cf.nboundary_untagged);
+  *vout = v;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmVolumeMesherGetReport(LmVolumeMesher vm, LmVolumeReport *r)
+{
+  PetscFunctionBegin;
+  *r = vm->rep;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmVolumeMesherReportView(LmVolumeMesher vm)
+{
+  const LmVolumeReport *r = &vm->rep;
+
+  PetscFunctionBegin;
+  if (!vm->opt.no_layers) PetscCall(LmLayersReportView(&r->layers));
+  PetscCall(PetscPrintf(PETSC_COMM_SELF, "volume: %d points, %d core tets, %d layer cells%s; core dihedral %.2f..%.2f deg; %d non-positive cells; layers %.2f s, core %.2f s\n", (int)r->np, (int)r->ncore, (int)r->nlayer, r->nsolid ? " (+ wall solid)" : "", r->core_min_dihedral, r->core_max_dihedral, (int)r->nnonpositive, r->time_layers, r->time_core));
+  if (r->nsolid) PetscCall(PetscPrintf(PETSC_COMM_SELF, "  wall solid: %d cells\n", (int)r->nsolid));
+  PetscFunctionReturn(0);
+}
+
+/* ---- conformity ---------------------------------------------------------------------------- */
+typedef struct {
+  LmInt k[4]; /* sorted vertices; a triangle has -1 first */
+} FaceKey;
+
+static int cmp_key(const void *a, const void *b)
+{
+  const LmInt *x = ((const FaceKey *)a)->k, *y = ((const FaceKey *)b)->k;
+  for (int i = 0; i < 4; i++)
+    if (x[i] != y[i]) return x[i] < y[i] ? -1 : 1;
+  return 0;
+}
+
+static void make_key(const LmInt *c, int n, FaceKey *f)
+{
+  LmInt t[4] = {-1, -1, -1, -1};
+  for (int i = 0; i < n; i++) t[i] = c[i];
+  /* insertion sort of 4 */
+  for (int i = 1; i < 4; i++)
+    for (int j = i; j > 0 && t[j] < t[j - 1]; j--) {
+      LmInt x  = t[j];
+      t[j]     = t[j - 1];
+      t[j - 1] = x;
+    }
+  memcpy(f->k, t, sizeof(t));
+}
+
+static double orient(const double *P, LmInt a, LmInt b, LmInt c, LmInt d)
+{
+  double u[3], v[3], w[3], x[3];
+  LmSub3(&P[3 * b], &P[3 * a], u);
+  LmSub3(&P[3 * c], &P[3 * a], v);
+  LmSub3(&P[3 * d], &P[3 * a], w);
+  LmCross3(v, w, x);
+  return LmDot3(u, x);
+}
+
+static void tet_dihedrals(const double *P, const LmInt *c, double *dmin, double *dmax)
+{
+  static const int fc[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  double           n[4][3];
+  for (int f = 0; f < 4; f++) {
+    double u[3], v[3];
+    LmSub3(&P[3 * c[fc[f][1]]], &P[3 * c[fc[f][0]]], u);
+    LmSub3(&P[3 * c[fc[f][2]]], &P[3 * c[fc[f][0]]], v);
+    LmCross3(u, v, n[f]);
+    double l = LmNorm3(n[f]), w[3];
+    LmSub3(&P[3 * c[f]], &P[3 * c[fc[f][0]]], w);
+    if (LmDot3(w, n[f]) > 0) l = -l; /* outward: away from the opposite vertex */
+    for (int i = 0; i < 3; i++) n[f][i] /= l != 0 ? l : 1;
+  }
+  for (int i = 0; i < 4; i++)
+    for (int j = i + 1; j < 4; j++) {
+      double cs  = PetscMax(-1.0, PetscMin(1.0, LmDot3(n[i], n[j])));
+      double ang = 180 - acos(cs) * 180 / PETSC_PI;
+      /* the dihedral is pi minus the angle between the two outward normals */
+      *dmin = PetscMin(*dmin, ang);
+      *dmax = PetscMax(*dmax, ang);
+    }
+}
+
+PetscErrorCode LmVolumeComputeConformity(LmVolume v, LmInt region, LmVolumeConformity *c)
+{
+  static const int tf[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  static const int pf[5][4] = {{0, 1, 2, -1}, {3, 4, 5, -1}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}};
+  static const int cor[6][4] = {{0, 1, 2, 3}, {1, 2, 0, 4}, {2, 0, 1, 5}, {3, 5, 4, 0}, {4, 3, 5, 1}, {5, 4, 3, 2}};
+  FaceKey         *F, *B;
+  size_t           nf = 0, nb = 0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(c, sizeof(*c)));
+  c->min_dihedral = 180;
+  PetscCall(PetscMalloc1(4 * (size_t)v->ntet + 5 * (size_t)v->nprism + 1, &F));
+  PetscCall(PetscMalloc1((size_t)v->nbtri + v->nbquad + 1, &B));
+  for (LmInt t = 0; t < v->ntet; t++) {
+    const LmInt *q = &v->tet[4 * t];
+    for (int f = 0; f < 4; f++) {
+      LmInt x[3] = {q[tf[f][0]], q[tf[f][1]], q[tf[f][2]]};
+      make_key(x, 3, &F[nf++]);
+    }
+    if (!(orient(v->xyz, q[0], q[1], q[2], q[3]) > 0)) c->nnonpositive++;
+    if (region < 0 || v->tet_region[t] == region) tet_dihedrals(v->xyz, q, &c->min_dihedral, &c->max_dihedral);
+  }
+  for (LmInt p = 0; p < v->nprism; p++) {
+    const LmInt *q = &v->prism[6 * p];
+    for (int f = 0; f < 5; f++) {
+      LmInt x[4], n = pf[f][3] < 0 ? 3 : 4;
+      for (int i = 0; i < n; i++) x[i] = q[pf[f][i]];
+      make_key(x, n, &F[nf++]);
+    }
+    int ok = 1;
+    for (int k = 0; k < 6; k++) ok &= orient(v->xyz, q[cor[k][0]], q[cor[k][1]], q[cor[k][2]], q[cor[k][3]]) > 0;
+    if (!ok) c->nnonpositive++;
+  }
+  for (LmInt t = 0; t < v->nbtri; t++) make_key(&v->btri[3 * t], 3, &B[nb++]);
+  for (LmInt t = 0; t < v->nbquad; t++) make_key(&v->bquad[4 * t], 4, &B[nb++]);
+  qsort(F, nf, sizeof(FaceKey), cmp_key);
+  qsort(B, nb, sizeof(FaceKey), cmp_key);
+  for (size_t i = 0; i < nf;) {
+    size_t j = i + 1;
+    while (j < nf && !cmp_key(&F[i], &F[j])) j++;
+    if (j - i == 1) {
+      c->nfaces_boundary++;
+      if (!bsearch(&F[i], B, nb, sizeof(FaceKey), cmp_key)) c->nboundary_untagged++;
+    } else if (j - i == 2) {
+      c->nfaces_interior++;
+      if (bsearch(&F[i], B, nb, sizeof(FaceKey), cmp_key)) c->ntagged_interior++;
+    } else c->nfaces_overshared++;
+    i = j;
+  }
+  PetscCall(PetscFree(F));
+  PetscCall(PetscFree(B));
+  PetscFunctionReturn(0);
+}
