@@ -5,9 +5,13 @@ PetscErrorCode LmCmdInfo(int, char **);
 extern const char LmCmdInfoUsage[];
 PetscErrorCode LmCmdRepair(int, char **);
 extern const char LmCmdRepairUsage[];
+PetscErrorCode LmCmdVolume(int, char **), LmCmdMesh(int, char **);
+extern const char LmCmdVolumeUsage[], LmCmdMeshUsage[];
 
 const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
   {"repair", LmCmdRepair, "weld, clean, orient, close and tag a segmented surface", LmCmdRepairUsage},
+  {"volume", LmCmdVolume, "boundary layers + TetGen core inside a capped surface", LmCmdVolumeUsage},
+  {"mesh", LmCmdMesh, "raw STL to volume mesh in one step (repair + volume)", LmCmdMeshUsage},
   {NULL, NULL, NULL, NULL}
 };

@@ -8,7 +8,7 @@
  *    crotches, flattened lumens);
  *  - intersection: pairs of triangles that cross.  For non-coplanar triangles the intersection segment
  *    ends where an edge of one crosses the other, so six segment-triangle tests decide it, each from
- *    orientation signs (filtered determinants, uncertain signs count as "no crossing").
+ *    exact orientation signs (predicates.h; touching or coplanar counts as "no crossing").
  * Where the fronts would collide the stack scale is reduced, and the reduction is spread smoothly by a
  * gradient limit on the scale along wall edges (a Lipschitz bound, like the gradation control of size
  * fields: Borouchaki, Hecht and Frey, "Mesh gradation control", IJNME 43, 1998).

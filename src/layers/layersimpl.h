@@ -3,6 +3,7 @@
 #define LUMEN_LAYERS_IMPL_H
 
 #include "lmlayers.h"
+#include "predicates.h"
 
 /* vertex kinds */
 #define LM_BL_UNUSED 0
@@ -59,19 +60,7 @@ PETSC_INTERN PetscErrorCode LmBLRayReach(const LmBLTopo *t, LmBLStack *st);
 PETSC_INTERN PetscErrorCode LmBLMarkIntersections(LmSurface s, const LmInt *base, char *mark, LmInt *npairs, LmInt *t1, LmInt *t2, double where[3]);
 PETSC_INTERN PetscErrorCode LmBLLimitGradient(const LmBLTopo *t, LmBLStack *st, double slope);
 
-/* Orientation sign of (a,b,c,d): six times the signed volume.  Plain floating point with a relative
-   error filter: returns 0 when the sign is not certain at double precision. */
-static inline double LmBLOrient3d(const double *a, const double *b, const double *c, const double *d)
-{
-  double ax = a[0] - d[0], ay = a[1] - d[1], az = a[2] - d[2];
-  double bx = b[0] - d[0], by = b[1] - d[1], bz = b[2] - d[2];
-  double cx = c[0] - d[0], cy = c[1] - d[1], cz = c[2] - d[2];
-  double t1 = bx * cy - by * cx, t2 = by * cz - bz * cy, t3 = bz * cx - bx * cz;
-  double det = az * t1 + ax * t2 + ay * t3;
-  double perm = (PetscAbsReal(az) * (PetscAbsReal(bx * cy) + PetscAbsReal(by * cx)) + PetscAbsReal(ax) * (PetscAbsReal(by * cz) + PetscAbsReal(bz * cy)) + PetscAbsReal(ay) * (PetscAbsReal(bz * cx) + PetscAbsReal(bx * cz)));
-  /* (a-d).((b-d)x(c-d)) = -(b-a).((c-a)x(d-a)); return lmmesh.h's sign */
-  if (PetscAbsReal(det) <= 1e-14 * perm) return 0.0;
-  return -det;
-}
+/* Orientation of (a,b,c,d): six times the signed volume with an exact sign (lmmesh.h convention). */
+static inline double LmBLOrient3d(const double *a, const double *b, const double *c, const double *d) { return LmOrient3d(a, b, c, d); }
 
 #endif
