@@ -16,6 +16,8 @@ PetscErrorCode LmCmdConvert(int, char **);
 extern const char LmCmdConvertUsage[];
 PetscErrorCode LmCmdRemesh(int, char **);
 extern const char LmCmdRemeshUsage[];
+PetscErrorCode LmCmdVolume(int, char **), LmCmdMesh(int, char **);
+extern const char LmCmdVolumeUsage[], LmCmdMeshUsage[];
 
 const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
@@ -28,5 +30,7 @@ const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
   {"phantom", LmCmdPhantom, "synthetic segmentation-like vessel surface (arch, pipe, bifurcation, aneurysm)", LmCmdPhantomUsage},
   {"remesh", LmCmdRemesh, "remesh a surface by harmonic / conformal maps (isotropic or graded)", LmCmdRemeshUsage},
+  {"volume", LmCmdVolume, "boundary layers + TetGen core inside a capped surface", LmCmdVolumeUsage},
+  {"mesh", LmCmdMesh, "raw STL to volume mesh in one step (repair + volume)", LmCmdMeshUsage},
   {NULL, NULL, NULL, NULL}
 };

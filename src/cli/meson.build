@@ -7,3 +7,4 @@ lumen_cli_sources += files('main.c', 'commands.c', 'cmd_info.c', 'cmd_repair.c',
 lumen_cli_sources += files('main.c', 'commands.c', 'cmd_info.c')
 lumen_cli_sources += files('cmd_phantom.c')
 lumen_cli_sources += files('main.c', 'commands.c', 'cmd_info.c', 'cmd_repair.c', 'cmd_remesh.c')
+lumen_cli_sources += files('main.c', 'commands.c', 'cmd_info.c', 'cmd_repair.c', 'cmd_volume.c', 'cmd_mesh.c')
