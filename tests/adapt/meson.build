@@ -1,3 +1,5 @@
 # tests of adapt (suite 'adapt')
 e = executable('test_adapt_cube', 'test_adapt_cube.c', dependencies : lumen_dep, include_directories : test_inc)
 test('adapt_cube', e, env : test_env, suite : ['adapt'], timeout : 300)
+e = executable('test_adapt_ops', 'test_adapt_ops.c', dependencies : lumen_dep, include_directories : test_inc)
+test('adapt_ops', e, env : test_env, suite : ['adapt', 'asan'], timeout : 300)
