@@ -3,3 +3,5 @@ e = executable('test_adapt_cube', 'test_adapt_cube.c', dependencies : lumen_dep,
 test('adapt_cube', e, env : test_env, suite : ['adapt'], timeout : 300)
 e = executable('test_adapt_ops', 'test_adapt_ops.c', dependencies : lumen_dep, include_directories : test_inc)
 test('adapt_ops', e, env : test_env, suite : ['adapt', 'asan'], timeout : 300)
+e = executable('test_adapt_metric', 'test_adapt_metric.c', dependencies : lumen_dep, include_directories : test_inc)
+test('adapt_metric', e, env : test_env, suite : ['adapt', 'asan'], timeout : 300)
