@@ -317,6 +317,27 @@ int main(int argc, char **argv)
     LM_EXPECT(Close(mcmn, JNum(mc, NULL, "dihedral_min_deg")) && Close(mcmx, JNum(mc, NULL, "dihedral_max_deg")) && mcbelow5 == JNum(mc, NULL, "tets_dihedral_below_5deg"),
               "meshcheck's dihedral figures reproduced from lumen's angles: %.9g %.9g vs %s", mcmn, mcmx, mc ? mc : "");
   }
+  /* the command on the volume file, and the file read back gives the same figures */
+  {
+    char     cmd[8192];
+    LmVolume w = NULL;
+    snprintf(cmd, sizeof(cmd), "%s quality '%s' -json", getenv("LUMEN_EXE") ? getenv("LUMEN_EXE") : "build/lumen", path);
+    ours = RunCapture(cmd);
+    LM_EXPECT(ours && JNum(ours, NULL, "tetrahedra") == JNum(mc, NULL, "tetrahedra") && JNum(ours, NULL, "tet_negative_volume") == JNum(mc, NULL, "tet_negative_volume") &&
+                JNum(ours, NULL, "prisms") == JNum(mc, NULL, "prisms") && JNum(ours, NULL, "prism_invalid") == JNum(mc, NULL, "prism_invalid") && Close(JNum(ours, "eta", "min"), JNum(mc, "eta", "min")) &&
+                Close(JNum(ours, "eta", "mean"), JNum(mc, "eta", "mean")) && Close(JNum(ours, "eta", "p01"), JNum(mc, "eta", "p01")) && Close(JNum(ours, "kappa", "mean"), JNum(mc, "kappa", "mean")) && strstr(ours, "\"groups\": [{\"id\": 1"),
+              "lumen quality -json on the volume agrees with meshcheck:\n  %s\n  %s", ours ? ours : "", mc ? mc : "");
+    free(ours);
+    ours = NULL;
+    LM_TRY(LmVolumeRead(path, &w));
+    {
+      LmQuality q2;
+      LM_TRY(LmVolumeQuality(w, &q2));
+      LM_EXPECT(q2.all.ntet == q.all.ntet && q2.all.nprism == q.all.nprism && q2.all.eta.mean == q.all.eta.mean && q2.all.prism_invalid == q.all.prism_invalid && q2.ngroups == q.ngroups, "volume read back from %s: same figures", path);
+      LM_TRY(LmQualityDestroy(&q2));
+    }
+    LM_TRY(LmVolumeDestroy(&w));
+  }
   free(mc);
   mc = NULL;
   LM_EXPECT(q.ngroups == 2 && q.group[0].id == 1 && q.group[1].id == 2 && q.group[0].ntet == v->ntet && q.group[1].nprism == v->nprism, "two regions");
