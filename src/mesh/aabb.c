@@ -13,6 +13,7 @@
  * point-triangle distance; rays: Moller & Trumbore 1997 and the slab test; box/triangle overlap:
  * the separating-axis test of Akenine-Moller 2001). */
 #include "aabb.h"
+#include "predicates.h"
 
 #include <math.h>
 #include <string.h>
@@ -659,4 +660,88 @@ PetscErrorCode LmAABBTreeBoxList(LmAABBTree t, const double box[6], PetscBool ex
   *n    = l.n;
   *list = l.a;
   PetscFunctionReturn(0);
+}
+
+/* ---------------------------------------------------------------------------------------------- */
+/* inside / outside by exact ray parity                                                            */
+/* ---------------------------------------------------------------------------------------------- */
+static inline int Sgn3(const double *a, const double *b, const double *c, const double *d)
+{
+  double v = LmOrient3d(a, b, c, d);
+  return (v > 0) - (v < 0);
+}
+
+PetscErrorCode LmAABBTreePointInside(LmAABBTree t, const double x[3], PetscBool *inside)
+{
+  LmSurface s = t->s;
+  double    bb[6], diag2 = 0, far2 = 0;
+  uint64_t  seed = 0x9e3779b97f4a7c15ull;
+
+  PetscFunctionBegin;
+  *inside = PETSC_FALSE;
+  if (t->nnodes == 0) PetscFunctionReturn(0);
+  for (int d = 0; d < 6; d++) bb[d] = t->box[d];
+  for (int d = 0; d < 3; d++) {
+    double e = PetscMax(fabs(x[d] - bb[d]), fabs(x[d] - bb[d + 3]));
+    diag2 += (bb[d + 3] - bb[d]) * (bb[d + 3] - bb[d]);
+    far2 += e * e;
+  }
+  for (int attempt = 0; attempt < 64; attempt++) {
+    LmInt  stack[LM_AABB_STACK], sp = 0, crossings = 0;
+    double dir[3], q[3], len = 2 * sqrt(diag2 + far2) + 1, te, nd;
+    int    degenerate = 0;
+    /* a pseudo-random direction (deterministic sequence) */
+    do {
+      for (int d = 0; d < 3; d++) {
+        seed ^= seed >> 12;
+        seed ^= seed << 25;
+        seed ^= seed >> 27;
+        dir[d] = (double)((seed * 2685821657736338717ull) >> 11) * 0x1.0p-52 - 1.0;
+      }
+      nd = sqrt(LmDot3(dir, dir));
+    } while (nd < 0.1 || nd > 1);
+    for (int d = 0; d < 3; d++) {
+      dir[d] *= len / nd;
+      q[d] = x[d] + dir[d];
+    }
+    stack[sp++] = 0;
+    while (sp > 0 && !degenerate) {
+      LmInt n = stack[--sp];
+      if (!RayBox(&t->box[6 * (size_t)n], x, dir, 0, 1, &te)) continue;
+      if (t->child[n] < 0) {
+        for (LmInt k = t->first[n]; k < t->first[n] + t->count[n] && !degenerate; k++) {
+          LmInt         tri = t->perm[k];
+          const double *a = Vtx(s, tri, 0), *b = Vtx(s, tri, 1), *c = Vtx(s, tri, 2);
+          int           sx = Sgn3(a, b, c, x), sq = Sgn3(a, b, c, q), s1, s2, s3;
+          if (sx == 0) {
+            if (LmSegmentTriangleIntersect(x, x, a, b, c)) { /* on the surface: counted as inside */
+              *inside = PETSC_TRUE;
+              PetscFunctionReturn(0);
+            }
+            if (LmSegmentTriangleIntersect(x, q, a, b, c)) degenerate = 1; /* ray in the triangle's plane */
+            continue;
+          }
+          if (sx == sq) continue;
+          if (sq == 0) {
+            degenerate = 1;
+            continue;
+          }
+          s1 = Sgn3(x, q, a, b);
+          s2 = Sgn3(x, q, b, c);
+          s3 = Sgn3(x, q, c, a);
+          if ((s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0)) crossings++;
+          else if ((s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0)) degenerate = 1; /* through an edge or vertex */
+        }
+      } else {
+        PetscCheck(sp + 2 <= LM_AABB_STACK, PETSC_COMM_SELF, PETSC_ERR_PLIB, "AABB tree deeper than %d", LM_AABB_STACK);
+        stack[sp++] = t->child[n];
+        stack[sp++] = t->child[n] + 1;
+      }
+    }
+    if (!degenerate) {
+      *inside = (crossings % 2) ? PETSC_TRUE : PETSC_FALSE;
+      PetscFunctionReturn(0);
+    }
+  }
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_PLIB, "%s: every ray from (%g, %g, %g) met an edge or vertex of the surface", s->name, x[0], x[1], x[2]);
 }

@@ -4,7 +4,8 @@
  *    LmSurface, stored in flat arrays (node boxes as floats rounded outwards, child and range
  *    indices).  Built in O(n log n) (Morton-code order, then top-down splits at the highest
  *    differing code bit).  Queries: closest point (optionally among triangles of one tag and within
- *    a maximum distance), first hit of a ray or segment, all triangles overlapping a box.
+ *    a maximum distance), first hit of a ray or segment, all triangles overlapping a box, and an
+ *    exact inside/outside test for closed surfaces.
  *  - LmTriTriIntersect*: exact triangle-triangle intersection tests built on LmOrient3d/LmOrient2d.
  *  - LmSurfaceFindSelfIntersections: pairs of intersecting, non-adjacent triangles of a surface.
  *
@@ -71,6 +72,13 @@ PETSC_EXTERN PetscErrorCode LmAABBTreeBoxQuery(LmAABBTree tree, const double box
 /* LmAABBTreeBoxList - the same as a list: *n triangle ids in *list (ascending; caller frees with
    PetscFree).  Not collective. */
 PETSC_EXTERN PetscErrorCode LmAABBTreeBoxList(LmAABBTree tree, const double box[6], PetscBool exact, LmInt *n, LmInt **list);
+
+/* LmAABBTreePointInside - is x inside the closed surface?  Parity of the crossings of a segment from x
+   to far outside, each decided exactly with LmOrient3d; a segment through an edge or vertex is
+   replaced by one in another (deterministic pseudo-random) direction.  Points on the surface count as
+   inside.  Meaningful for closed surfaces (for open or self-intersecting ones the answer is the
+   parity along one ray).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmAABBTreePointInside(LmAABBTree tree, const double x[3], PetscBool *inside);
 
 /* LmClosestPointTriangle - closest point of triangle (a,b,c) to x: point q, barycentrics bary
    (q = bary0 a + bary1 b + bary2 c); returns the squared distance.  Handles degenerate triangles. */

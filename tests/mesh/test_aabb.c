@@ -591,6 +591,34 @@ int main(int argc, char **argv)
     LM_TRY(BruteCompare(s, &nt, &nb, &same));
     LM_EXPECT(nt == 0 && nb == 0, "voxel ball: %d / %d self-intersections", (int)nt, (int)nb);
     {
+      /* inside test vs the voxel set; rays from points on the staircase planes hit edges often */
+      int bad = 0, nin = 0, onface = 1;
+      LM_TRY(LmAABBTreeCreate(s, &tree));
+      for (int q = 0; q < 2000; q++) {
+        const int r = 6, n = 2 * r + 3;
+        double    x[3] = {n * Rand01(&seed), n * Rand01(&seed), 2.5 * n * Rand01(&seed)};
+        int       i = (int)floor(x[0]), j = (int)floor(x[1]), k = (int)floor(x[2] / 2.5), in;
+        PetscBool got;
+        if (q % 4 == 0) x[1] = j; /* on a grid plane: exact degeneracies */
+        in = i >= 1 && j >= 1 && k >= 1 && i < n - 1 && j < n - 1 && k < n - 1 && (i - r - 1) * (i - r - 1) + (j - r - 1) * (j - r - 1) + (k - r - 1) * (k - r - 1) <= r * r;
+        if (q % 4 == 0) {
+          int in2 = j - 1 >= 1 && i >= 1 && k >= 1 && i < n - 1 && j - 1 < n - 1 && k < n - 1 && (i - r - 1) * (i - r - 1) + (j - 1 - r - 1) * (j - 1 - r - 1) + (k - r - 1) * (k - r - 1) <= r * r;
+          if (in != in2) in = 1; /* on the surface: counts as inside */
+        }
+        LM_TRY(LmAABBTreePointInside(tree, x, &got));
+        bad += (int)got != in;
+        nin += in;
+      }
+      {
+        double    x[3] = {s->xyz[0], s->xyz[1], s->xyz[2]};
+        PetscBool got;
+        LM_TRY(LmAABBTreePointInside(tree, x, &got));
+        onface = got;
+      }
+      LM_EXPECT(bad == 0 && nin > 200 && onface, "point-in-voxel-ball: %d of 2000 wrong (%d inside), vertex counted inside %d", bad, nin, onface);
+      LM_TRY(LmAABBTreeDestroy(&tree));
+    }
+    {
       LmInt  v = 0;
       double best = -PETSC_MAX_REAL;
       for (LmInt i = 0; i < s->np; i++)
