@@ -209,24 +209,61 @@ int main(int argc, char **argv)
   LM_TEST_BEGIN(argc, argv);
   LM_TRY(PetscOptionsGetInt(NULL, NULL, "-aabb_bench", &bench, NULL));
   if (bench > 0) {
-    int    nlon = (int)sqrt(bench / 2.0), nlat = (int)(bench / (2.0 * nlon)) + 1;
-    double c[3] = {0, 0, 0}, t0, t1, t2, c0, c1, c2;
-    LmInt  np;
+    int       nlon = (int)sqrt(bench / 2.0), nlat = (int)(bench / (2.0 * nlon)) + 1;
+    double    c[3] = {0, 0, 0}, t0, t1, t2, t3, c0, c1, c2, c3, sum = 0;
+    LmInt     np, nq = 100000, hits = 0;
+    char      out[PETSC_MAX_PATH_LEN];
+    PetscBool wr = PETSC_FALSE;
+    LM_TRY(PetscOptionsGetString(NULL, NULL, "-aabb_bench_write", out, sizeof(out), &wr));
     LM_TRY(LmSurfaceCreate(&s));
     LM_TRY(Sphere(s, c, 1, nlon, nlat, 0.001, &seed, 1));
+    if (wr) LM_TRY(LmSurfaceWrite(s, out));
     t0 = Now();
     c0 = Cpu();
     LM_TRY(LmAABBTreeCreate(s, &tree));
     t1 = Now() - t0;
     c1 = Cpu() - c0;
+    LM_TRY(PetscPrintf(PETSC_COMM_SELF, "bench: %d triangles, tree build %.3f s (cpu %.3f s)\n", (int)s->ntri, t1, c1));
+    /* closest points: nq points in [-1.5,1.5]^3 and nq points near the surface (radius 0.9..1.1), the
+       same sequences as bench/geom_bench_vtk.py */
+    for (int pass = 0; pass < 2; pass++) {
+      sum = 0;
+      t0  = Now();
+      c0  = Cpu();
+      for (LmInt q = 0; q < nq; q++) {
+        double    u = (double)(((int64_t)q * 7919) % nq) / nq, v = (double)(((int64_t)q * 104729) % nq) / nq, w = (double)(((int64_t)q * 1299709) % nq) / nq, x[3];
+        LmAABBHit h;
+        if (pass == 0) x[0] = -1.5 + 3 * u, x[1] = -1.5 + 3 * v, x[2] = -1.5 + 3 * w;
+        else {
+          double th = PETSC_PI * u, ph = 2 * PETSC_PI * v, r = 0.9 + 0.2 * w;
+          x[0] = r * sin(th) * cos(ph), x[1] = r * sin(th) * sin(ph), x[2] = r * cos(th);
+        }
+        LM_TRY(LmAABBTreeClosestPoint(tree, x, LM_AABB_ANY_TAG, 0, &h));
+        sum += h.dist;
+      }
+      t3 = Now() - t0;
+      c3 = Cpu() - c0;
+      LM_TRY(PetscPrintf(PETSC_COMM_SELF, "bench: %d closest points %s: %.3f s (cpu %.3f s, %.2f us each, mean distance %.6f)\n", (int)nq, pass ? "near the surface" : "in the box", t3, c3, 1e6 * c3 / nq, sum / nq));
+    }
+    t0 = Now();
+    c0 = Cpu();
+    for (LmInt q = 0; q < nq; q++) {
+      double    o[3] = {0.5 * (((int64_t)q * 7919) % nq) / nq - 0.25, 0.5 * (((int64_t)q * 104729) % nq) / nq - 0.25, 0}, d[3] = {cos(q * 0.001), sin(q * 0.001), 0.3};
+      LmAABBHit h;
+      LM_TRY(LmAABBTreeRayHit(tree, o, d, 0, PETSC_MAX_REAL, &h));
+      hits += h.tri >= 0;
+    }
+    t3 = Now() - t0;
+    c3 = Cpu() - c0;
+    LM_TRY(PetscPrintf(PETSC_COMM_SELF, "bench: %d rays %.3f s (cpu %.3f s, %.2f us each), %d hits\n", (int)nq, t3, c3, 1e6 * c3 / nq, (int)hits));
     LM_TRY(LmAABBTreeDestroy(&tree));
     t0 = Now();
     c0 = Cpu();
     LM_TRY(LmSurfaceFindSelfIntersections(s, 0, &np, NULL, NULL));
     t2 = Now() - t0;
     c2 = Cpu() - c0;
-    LM_TRY(PetscPrintf(PETSC_COMM_SELF, "bench: %d triangles, tree build %.3f s (cpu %.3f s), self-intersection check incl. build %.3f s (cpu %.3f s, %.2f Mtri/s), %d pairs\n", (int)s->ntri, t1, c1, t2, c2, s->ntri / c2 / 1e6, (int)np));
-    LM_EXPECT(np == 0, "noisy sphere is not self-intersecting (%d pairs)", (int)np);
+    LM_TRY(PetscPrintf(PETSC_COMM_SELF, "bench: self-intersection check incl. tree build %.3f s (cpu %.3f s, %.2f Mtri/s), %d pairs\n", t2, c2, s->ntri / c2 / 1e6, (int)np));
+    LM_EXPECT(np == 0 && hits == nq, "noisy sphere is not self-intersecting (%d pairs), every ray from inside hits it", (int)np);
     LM_TRY(LmSurfaceDestroy(&s));
     goto lm_test_end;
   }
