@@ -20,6 +20,16 @@ const LmCommand LmCommands[] = {
   {"remesh", LmCmdRemesh, "remesh a surface by harmonic / conformal maps (isotropic or graded)", LmCmdRemeshUsage},
   {"volume", LmCmdVolume, "boundary layers + TetGen core inside a capped surface", LmCmdVolumeUsage},
   {"mesh", LmCmdMesh, "raw STL to volume mesh in one step (repair + remesh + volume)", LmCmdMeshUsage},
+PetscErrorCode LmCmdInfo(int, char **);
+extern const char LmCmdInfoUsage[];
+PetscErrorCode LmCmdRepair(int, char **);
+extern const char LmCmdRepairUsage[];
+PetscErrorCode LmCmdQuality(int, char **);
+extern const char LmCmdQualityUsage[];
+
+const LmCommand LmCommands[] = {
+  {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
+  {"repair", LmCmdRepair, "weld, clean, orient, close and tag a segmented surface", LmCmdRepairUsage},
   {"quality", LmCmdQuality, "element quality and validity of a surface or volume mesh", LmCmdQualityUsage},
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
   {"convert", LmCmdConvert, "convert meshes between STL, OBJ, PLY, VTP/VTU/VTK, MSH 4.1, medit", LmCmdConvertUsage},
