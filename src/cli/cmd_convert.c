@@ -13,7 +13,7 @@ const char LmCmdConvertUsage[] =
   "options:\n"
   "  -msh_binary      write binary MSH 4.1 (default ASCII)\n"
   "  -stl_ascii       write ASCII STL, one solid per tag (default binary, tags in attribute words)\n"
-  "  -ply_ascii       write ASCII PLY (default binary_little_endian)\n"
+  "  -ply_binary      write binary_little_endian PLY (default ASCII)\n"
   "  -stl_merge 0     keep STL points unmerged (default: exactly equal points are merged)\n"
   "  -vtu_boundary 0  leave the boundary faces out of a VTU volume\n"
   "  -io_fsync        fsync the output before moving it into place\n";
@@ -33,7 +33,7 @@ PetscErrorCode LmCmdConvert(int argc, char **argv)
   PetscOptionsBegin(PETSC_COMM_SELF, NULL, "lumen convert: mesh I/O options", NULL);
   PetscCall(PetscOptionsBool("-msh_binary", "write binary MSH 4.1", NULL, b, &b, NULL));
   PetscCall(PetscOptionsBool("-stl_ascii", "write ASCII STL (one solid per tag)", NULL, b, &b, NULL));
-  PetscCall(PetscOptionsBool("-ply_ascii", "write ASCII PLY", NULL, b, &b, NULL));
+  PetscCall(PetscOptionsBool("-ply_binary", "write binary_little_endian PLY", NULL, b, &b, NULL));
   PetscCall(PetscOptionsBool("-stl_merge", "merge exactly equal STL points on reading", NULL, PETSC_TRUE, &b, NULL));
   PetscCall(PetscOptionsBool("-vtu_boundary", "write the boundary faces into VTU volumes", NULL, PETSC_TRUE, &b, NULL));
   PetscCall(PetscOptionsBool("-io_fsync", "fsync outputs before the rename", NULL, PETSC_FALSE, &b, NULL));

@@ -91,8 +91,8 @@ PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path)
   case LM_FORMAT_VTK:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: lumen writes VTK XML, not legacy .vtk: use .vtp for surfaces", path);
   case LM_FORMAT_PLY:
-    PetscCall(PetscOptionsGetBool(NULL, NULL, "-ply_ascii", &ascii, NULL));
-    PetscCall(LmSurfaceWritePLY(s, path, ascii));
+    PetscCall(PetscOptionsGetBool(NULL, NULL, "-ply_binary", &binary, NULL));
+    PetscCall(LmSurfaceWritePLY(s, path, (PetscBool)!binary));
     break;
   case LM_FORMAT_UNKNOWN:
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: unknown mesh format (extension not one of %s)", path, known);

@@ -34,31 +34,40 @@ void lm_tok_rest_of_line(LmTok *t, char *w, size_t n)
   if (n) w[k] = 0;
 }
 
+/* the token at p (up to 20 characters, up to whitespace) for messages */
+static const char *tokstr(const LmTok *t, char buf[24])
+{
+  int j = 0;
+  for (const char *q = t->p; j < 20 && q < t->end && !isspace((unsigned char)*q); q++) buf[j++] = *q;
+  buf[j] = 0;
+  return buf;
+}
+
 PetscErrorCode lm_tok_double(LmTok *t, const char *what, double *x)
 {
-  char *e;
+  char *e, tb[24];
 
   PetscFunctionBegin;
   PetscCheck(lm_tok_skip(t), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: file ends where %s was expected (truncated?)", t->path, t->line, what);
   errno = 0;
   *x    = strtod(t->p, &e);
-  PetscCheck(e != t->p, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: %s expected, found \"%.20s\"", t->path, t->line, what, t->p);
-  PetscCheck(isfinite(*x), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: %s is not finite (%.20s)", t->path, t->line, what, t->p);
-  PetscCheck(e >= t->end || isspace((unsigned char)*e), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: malformed %s \"%.20s\"", t->path, t->line, what, t->p);
+  PetscCheck(e != t->p, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: %s expected, found \"%s\"", t->path, t->line, what, tokstr(t, tb));
+  PetscCheck(isfinite(*x), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: %s is not finite (%s)", t->path, t->line, what, tokstr(t, tb));
+  PetscCheck(e >= t->end || isspace((unsigned char)*e), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: malformed %s \"%s\"", t->path, t->line, what, tokstr(t, tb));
   t->p = e;
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode lm_tok_long(LmTok *t, const char *what, long lo, long hi, long *x)
 {
-  char *e;
+  char *e, tb[24];
 
   PetscFunctionBegin;
   PetscCheck(lm_tok_skip(t), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: file ends where %s was expected (truncated?)", t->path, t->line, what);
   errno = 0;
   *x    = strtol(t->p, &e, 10);
-  PetscCheck(e != t->p && (e >= t->end || isspace((unsigned char)*e)), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: integer %s expected, found \"%.20s\"", t->path, t->line, what, t->p);
-  PetscCheck(errno != ERANGE && *x >= lo && *x <= hi, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: %s %.20s out of range [%ld, %ld]", t->path, t->line, what, t->p, lo, hi);
+  PetscCheck(e != t->p && (e >= t->end || isspace((unsigned char)*e)), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: integer %s expected, found \"%s\"", t->path, t->line, what, tokstr(t, tb));
+  PetscCheck(errno != ERANGE && *x >= lo && *x <= hi, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: %s %s out of range [%ld, %ld]", t->path, t->line, what, tokstr(t, tb), lo, hi);
   t->p = e;
   PetscFunctionReturn(0);
 }

@@ -34,8 +34,8 @@ PETSC_EXTERN PetscErrorCode LmMeshRead(const char *path, LmSurface *s, LmVolume 
 PETSC_EXTERN PetscErrorCode LmVolumeBoundaryTriangulated(LmVolume v, LmSurface *s);
 
 /* Write options, read from the options database by the writers: -msh_binary (MSH 4.1 binary instead
-   of ASCII), -stl_ascii (ASCII STL instead of binary), -ply_ascii (ASCII PLY instead of
-   binary_little_endian), -io_fsync (fsync before the rename).  Read option: -stl_merge 0 (keep the
+   of ASCII), -stl_ascii (ASCII STL instead of binary), -ply_binary (binary_little_endian PLY
+   instead of ASCII; meshio 5 cannot read binary PLY faces carrying a "tag"), -io_fsync (fsync before the rename).  Read option: -stl_merge 0 (keep the
    STL triangle soup unmerged). */
 
 /* Named arrays for VTK output (the solver's velocity, pressure, WSS, ...): ncomp values per point

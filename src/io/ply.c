@@ -4,7 +4,7 @@
  * followed by the elements' records.  lumen reads vertex x, y, z (any numeric type) and face
  * vertex_indices (or vertex_index) lists, triangulating polygons as fans, plus an optional integer
  * face property "tag"; other elements and properties are skipped.  Tag names travel in comments
- * "comment lumen tag ID NAME".  lumen writes binary_little_endian (ASCII with -ply_ascii), double
+ * "comment lumen tag ID NAME".  lumen writes ASCII (binary_little_endian with -ply_binary), double
  * coordinates, "list uchar int vertex_indices" and, when any face is tagged, "int tag". */
 #include "iopriv.h"
 #include <ctype.h>

@@ -43,8 +43,12 @@ static PetscErrorCode check_counts(const char *path, int kind)
           errno = 0;
           n     = strtoll(buf + i + m, &e, 10);
           if (e == buf + i + m || errno || n < 0 || (unsigned long long)n > lim) {
+            char v[24];
+            int  j = 0;
+            for (const char *q = buf + i + m + 1; j < 20 && q < buf + len && !isspace((unsigned char)*q); q++) v[j++] = *q;
+            v[j] = 0;
             PetscCall(PetscFree(buf));
-            SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: %s declares %.20s items, impossible in a file of %zu bytes (corrupt or truncated)", path, kw[k], e == buf + i + m ? "no number of" : buf + i + m, len);
+            SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: %s declares \"%s\" items, impossible in a file of %zu bytes (corrupt or truncated)", path, kw[k], v, len);
           }
         }
       }

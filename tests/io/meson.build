@@ -1,4 +1,4 @@
-foreach t : ['stl', 'msh', 'medit', 'objply', 'vtk']
+foreach t : ['stl', 'msh', 'medit', 'objply', 'vtk', 'malformed', 'roundtrip']
   e = executable('test_io_' + t, 'test_' + t + '.c', dependencies : lumen_dep, include_directories : test_inc)
   test('io_' + t, e, env : test_env, suite : ['io', 'asan'], timeout : 300)
 endforeach

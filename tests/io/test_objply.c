@@ -35,13 +35,13 @@ int main(int argc, char **argv)
   LM_EXPECT(IoTestSameSurface(s, r, why, sizeof(why)), "OBJ round trip: %s", why);
   LM_TRY(LmSurfaceDestroy(&r));
   snprintf(p, sizeof(p), "%s/a.ply", dir);
-  LM_TRY(rt(s, p, NULL, &r));
+  LM_TRY(rt(s, p, "-ply_binary", &r));
   LM_EXPECT(IoTestSameSurface(s, r, why, sizeof(why)), "binary PLY round trip: %s", why);
   LM_TRY(LmSurfaceDestroy(&r));
   /* (meshio 5.0's binary PLY reader cannot take a face property beside vertex_indices, such as "tag";
      lumen leaves it out of untagged surfaces, checked below) */
   snprintf(p, sizeof(p), "%s/b.ply", dir);
-  LM_TRY(rt(s, p, "-ply_ascii", &r));
+  LM_TRY(rt(s, p, NULL, &r));
   LM_EXPECT(IoTestSameSurface(s, r, why, sizeof(why)), "ASCII PLY round trip: %s", why);
   LM_TRY(LmSurfaceDestroy(&r));
   if (have_meshio) {
@@ -51,7 +51,7 @@ int main(int argc, char **argv)
   for (LmInt t = 0; t < s->ntri; t++) s->tag[t] = 0;
   LM_TRY(LmTagTableClear(&s->tags));
   snprintf(p, sizeof(p), "%s/c.ply", dir);
-  LM_TRY(rt(s, p, NULL, &r));
+  LM_TRY(rt(s, p, "-ply_binary", &r));
   LM_EXPECT(IoTestSameSurface(s, r, why, sizeof(why)), "untagged binary PLY round trip: %s", why);
   LM_TRY(LmSurfaceDestroy(&r));
   if (have_meshio) {
