@@ -1,7 +1,7 @@
 /* Malformed inputs: each of the files generated here must fail with an error that names the file and
    the problem, both through the library (LmMeshRead) and through `lumen convert BAD -o out.stl`
-   (env LUMEN_EXE), which must exit non-zero and leave nothing in its output folder.  The command
-   runs are started in parallel (process start-up dominates their time). */
+   (env LUMEN_EXE; 28 of them, covering every format and kind of damage), which must exit non-zero and
+   leave nothing in its output folder.  The command runs go 4 at a time (start-up dominates). */
 #include "iotest.h"
 #include "iopriv.h"
 #include <sys/stat.h>
@@ -9,7 +9,13 @@
 typedef struct {
   char        name[64];
   const char *expect; /* substring of the message ("" = any message naming the file) */
+  int         cli;    /* also run through `lumen convert` */
 } Case;
+
+/* the files also run through the executable (start-up costs ~0.2 s of CPU each): every format and
+   every kind of damage, 28 files */
+static const char *cli_cases[] = {"empty.stl", "truncated.stl", "wrongcount.stl", "huge.stl", "nan.stl", "inf_ascii.stl", "unterminated.stl", "random.stl", "image.stl", "image.obj", "range.obj", "nan.obj", "badheader.ply", "range.ply",
+                                  "inf.ply", "nan.ply", "range.msh", "nan.msh", "noelements.msh", "huge.msh", "negative.msh", "v22.msh", "range.mesh", "negative.mesh", "range.vtu", "nan.vtu", "huge.vtk", "image.vtp", NULL};
 
 static Case cases[64];
 static int  ncase = 0;
@@ -20,6 +26,8 @@ static void add(const char *dir, const char *name, const void *b, size_t n, cons
   snprintf(p, sizeof(p), "%s/%s", dir, name);
   if (!IoTestWriteBytes(p, b, n)) fprintf(stderr, "cannot write %s\n", p);
   snprintf(cases[ncase].name, sizeof(cases[ncase].name), "%s", name);
+  cases[ncase].cli = 0;
+  for (int k = 0; cli_cases[k]; k++) cases[ncase].cli |= !strcmp(cli_cases[k], name);
   cases[ncase++].expect = expect;
 }
 static void addtxt(const char *dir, const char *name, const char *txt, const char *expect) { add(dir, name, txt, strlen(txt), expect); }
@@ -202,7 +210,10 @@ int main(int argc, char **argv)
     snprintf(p, sizeof(p), "%s/one.sh", dir);
     IoTestWriteBytes(p, cmd, n);
     n = 0;
-    for (int i = 0; i < ncase; i++) n += (size_t)snprintf(cmd + n, sizeof(cmd) - n, "%d %s/%s\n", i, dir, cases[i].name);
+    int ncli = 0;
+    for (int i = 0; i < ncase; i++)
+      if (cases[i].cli) n += (size_t)snprintf(cmd + n, sizeof(cmd) - n, "%d %s/%s\n", i, dir, cases[i].name), ncli++;
+    LM_EXPECT(ncli >= 25, "at least 25 files through the executable (%d)", ncli);
     snprintf(p, sizeof(p), "%s/list.txt", dir);
     IoTestWriteBytes(p, cmd, n);
     snprintf(cmd, sizeof(cmd), "cd '%s' && xargs -P 4 -n 2 sh one.sh < list.txt", dir);
@@ -212,6 +223,7 @@ int main(int argc, char **argv)
       size_t len = 0;
       int    rc  = -1;
       FILE  *fp;
+      if (!cases[i].cli) continue;
       snprintf(f, sizeof(f), "%s/rc%d.txt", dir, i);
       if ((fp = fopen(f, "r"))) {
         if (fscanf(fp, "%d", &rc) != 1) rc = -1;

@@ -8,7 +8,7 @@ int main(int argc, char **argv)
   LmVolume    v = NULL, w = NULL;
   char        why[256], p[512], cmd[2048];
   const char *dir;
-  int         have_meshio = IoTestRun("/usr/bin/python3 -c 'import meshio' > /dev/null 2>&1");
+  int         have_meshio = access("/usr/bin/python3", X_OK) == 0 && access("/usr/lib/python3/dist-packages/meshio", R_OK) == 0;
 
   LM_TEST_BEGIN(argc, argv);
   dir = IoTestTmpDir();

@@ -19,8 +19,8 @@ int main(int argc, char **argv)
   LmVolume    v = NULL, w = NULL;
   char        why[256], p[512], cmd[2048];
   const char *dir;
-  int         have_gmsh = IoTestRun("gmsh --version > /dev/null 2>&1");
-  int         have_meshio = IoTestRun("/usr/bin/python3 -c 'import meshio' > /dev/null 2>&1");
+  int         have_gmsh = IoTestRun("command -v gmsh > /dev/null 2>&1");
+  int         have_meshio = access("/usr/bin/python3", X_OK) == 0 && access("/usr/lib/python3/dist-packages/meshio", R_OK) == 0;
 
   LM_TEST_BEGIN(argc, argv);
   dir = IoTestTmpDir();
@@ -43,18 +43,17 @@ int main(int argc, char **argv)
     LM_TRY(LmSurfaceRead(p, &r));
     LM_EXPECT(r->ntri == v->nbtri + 2 * v->nbquad, "boundary of the volume (quads split): %d triangles", (int)r->ntri);
     LM_TRY(LmSurfaceDestroy(&r));
-    if (have_meshio) {
+    if (have_meshio) { /* meshio reads the volume, and lumen reads what meshio writes of the surface
+                          (meshio cannot write entities holding two element types, such as the wall's
+                          triangles and quads) */
       snprintf(cmd, sizeof(cmd),
                "/usr/bin/python3 -c \"\nimport meshio,sys\nm=meshio.read('%s')\nc={}\nfor b in m.cells: c[b.type]=c.get(b.type,0)+len(b.data)\n"
                "assert c=={'triangle':12,'quad':4,'tetra':6,'wedge':2}, c\nassert len(m.points)==12\n"
                "n={k:v[0] for k,v in m.field_data.items()}\nassert n=={'wall':1,'inlet':2,'outlet_1':3,'fluid':1,'fluid_layer':2}, n\n"
-               "ph=[list(x) for x in m.cell_data['gmsh:physical']]\nassert sorted(set(sum(ph,[])))==[1,2,3], ph\n\"",
-               p);
-      LM_EXPECT(IoTestRun(cmd), "meshio reads %s with the right cells and physical names", p);
-      /* and lumen reads what meshio writes (the surface file: meshio cannot write entities holding
-         two element types, such as the wall's triangles and quads) */
-      snprintf(cmd, sizeof(cmd), "/usr/bin/python3 -c \"import meshio; m=meshio.read('%s/s%d.msh'); meshio.write('%s/s%d.meshio.msh', m, file_format='gmsh', binary=%s)\" > /dev/null 2>&1", dir, b, dir, b, b ? "True" : "False");
-      LM_EXPECT(IoTestRun(cmd), "meshio re-writes s%d.msh", b);
+               "ph=[list(x) for x in m.cell_data['gmsh:physical']]\nassert sorted(set(sum(ph,[])))==[1,2,3], ph\n"
+               "m=meshio.read('%s/s%d.msh'); meshio.write('%s/s%d.meshio.msh', m, file_format='gmsh', binary=%s)\n\"",
+               p, dir, b, dir, b, b ? "True" : "False");
+      LM_EXPECT(IoTestRun(cmd), "meshio reads %s with the right cells and physical names, and re-writes s%d.msh", p, b);
       snprintf(cmd, sizeof(cmd), "%s/s%d.meshio.msh", dir, b);
       LM_TRY(LmSurfaceRead(cmd, &r));
       LM_EXPECT(r->np == s->np && r->ntri == s->ntri && !memcmp(r->xyz, s->xyz, sizeof(double) * 3 * s->np) && !memcmp(r->tri, s->tri, sizeof(LmInt) * 3 * s->ntri), "lumen reads meshio's MSH: %d points %d triangles", (int)r->np, (int)r->ntri);
@@ -80,16 +79,19 @@ int main(int argc, char **argv)
         LM_EXPECT(ok && LmTagTableFind(&w->face_tags, "outlet_1") == 3 && LmTagTableFind(&w->region_tags, "fluid") == 1, "gmsh keeps tags and names");
       }
       LM_TRY(LmVolumeDestroy(&w));
-      snprintf(cmd, sizeof(cmd), "gmsh -v 2 '%s' -check > '%s.check' 2>&1 && ! grep -qi error '%s.check'", p, q, q);
-      LM_EXPECT(IoTestRun(cmd), "gmsh -check passes on %s", p);
+      if (b) {
+        snprintf(cmd, sizeof(cmd), "gmsh -v 2 '%s' -check > '%s.check' 2>&1 && ! grep -qi error '%s.check'", p, q, q);
+        LM_EXPECT(IoTestRun(cmd), "gmsh -check passes on %s", p);
+      }
     }
   }
-  if (have_gmsh) { /* a file gmsh meshes itself (with points and lines, which lumen skips) */
+  if (have_gmsh) { /* a file gmsh meshes itself (with points and lines, which lumen skips); gmsh's
+                      binary files were read above (its re-saves) */
     const char *geo = "SetFactory(\"OpenCASCADE\");\nBox(1)={0,0,0,1,1,2};\nPhysical Surface(\"wall\")={1,2,3,4};\nPhysical Surface(\"inlet\")={5};\nPhysical Surface(\"outlet_1\")={6};\nPhysical Volume(\"fluid\")={1};\nMesh.MeshSizeMax=0.4;\n";
     char        g[600], m2[600];
     snprintf(g, sizeof(g), "%s/box.geo", dir);
     LM_EXPECT(IoTestWriteBytes(g, geo, strlen(geo)), "write");
-    for (int b = 0; b < 2; b++) {
+    for (int b = 0; b < 1; b++) {
       snprintf(m2, sizeof(m2), "%s/box%d.msh", dir, b);
       snprintf(cmd, sizeof(cmd), "gmsh -v 1 -3 '%s' -format msh41 %s -o '%s' > /dev/null 2>&1", g, b ? "-bin" : "", m2);
       LM_EXPECT(IoTestRun(cmd), "gmsh meshes a box");

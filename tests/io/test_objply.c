@@ -17,9 +17,9 @@ static PetscErrorCode rt(LmSurface s, const char *path, const char *opt, LmSurfa
 int main(int argc, char **argv)
 {
   LmSurface   s = NULL, r = NULL;
-  char        why[256], p[512], cmd[2048];
+  char        why[256], p[512], q[512], cmd[2048];
   const char *dir;
-  int         have_meshio = IoTestRun("/usr/bin/python3 -c 'import meshio' > /dev/null 2>&1");
+  int         have_meshio = access("/usr/bin/python3", X_OK) == 0 && access("/usr/lib/python3/dist-packages/meshio", R_OK) == 0;
 
   LM_TEST_BEGIN(argc, argv);
   dir = IoTestTmpDir();
@@ -44,10 +44,7 @@ int main(int argc, char **argv)
   LM_TRY(rt(s, p, NULL, &r));
   LM_EXPECT(IoTestSameSurface(s, r, why, sizeof(why)), "ASCII PLY round trip: %s", why);
   LM_TRY(LmSurfaceDestroy(&r));
-  if (have_meshio) {
-    snprintf(cmd, sizeof(cmd), "/usr/bin/python3 -c \"import meshio; m=meshio.read('%s'); assert len(m.points)==%d and sum(len(b.data) for b in m.cells)==%d\"", p, (int)s->np, (int)s->ntri);
-    LM_EXPECT(IoTestRun(cmd), "meshio reads ASCII PLY (with tags)");
-  }
+  snprintf(q, sizeof(q), "%s", p); /* meshio reads it below */
   for (LmInt t = 0; t < s->ntri; t++) s->tag[t] = 0;
   LM_TRY(LmTagTableClear(&s->tags));
   snprintf(p, sizeof(p), "%s/c.ply", dir);
@@ -55,8 +52,8 @@ int main(int argc, char **argv)
   LM_EXPECT(IoTestSameSurface(s, r, why, sizeof(why)), "untagged binary PLY round trip: %s", why);
   LM_TRY(LmSurfaceDestroy(&r));
   if (have_meshio) {
-    snprintf(cmd, sizeof(cmd), "/usr/bin/python3 -c \"import meshio; m=meshio.read('%s'); assert len(m.points)==%d and sum(len(b.data) for b in m.cells)==%d\" 2> /dev/null", p, (int)s->np, (int)s->ntri);
-    LM_EXPECT(IoTestRun(cmd), "meshio reads lumen's untagged binary PLY");
+    snprintf(cmd, sizeof(cmd), "/usr/bin/python3 -c \"import meshio\nfor f in ('%s','%s'):\n  m=meshio.read(f); assert len(m.points)==%d and sum(len(b.data) for b in m.cells)==%d\" 2> /dev/null", q, p, (int)s->np, (int)s->ntri);
+    LM_EXPECT(IoTestRun(cmd), "meshio reads lumen's ASCII PLY with tags and untagged binary PLY");
   }
   LM_TRY(LmSurfaceDestroy(&s));
 

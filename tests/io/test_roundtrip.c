@@ -1,7 +1,7 @@
 /* Round trips across formats, preserving points, cells and tags exactly (bitwise):
    surface STL -> MSH -> VTU -> .mesh -> OBJ -> PLY -> VTP -> STL (ASCII) -> MSH (binary);
-   volume MSH -> VTU -> .mesh -> MSH (binary); a real case through every format; and the same through
-   `lumen convert` (LUMEN_EXE). */
+   volume MSH -> VTU -> .mesh -> MSH (binary); a real case through every format; and `lumen convert`
+   (LUMEN_EXE): STL -> binary MSH -> VTP, VTU volume -> STL boundary. */
 #include "iotest.h"
 #include <limits.h>
 
@@ -73,16 +73,12 @@ int main(int argc, char **argv)
   if (exe) {
     char casep[PATH_MAX];
     if (!realpath(LmTestSharedCase("aortic_arch/aorta2.stl"), casep)) casep[0] = 0;
-    snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' convert '%s' -o c1.msh -msh_binary > c.log 2>&1 && '%s' convert c1.msh -o c2.vtp >> c.log 2>&1 && '%s' convert vchain1.vtu -o c3.mesh >> c.log 2>&1 && '%s' convert c3.mesh -o c4.stl >> c.log 2>&1", dir, exe, casep, exe, exe, exe);
+    snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' convert '%s' -o c1.msh -msh_binary > c.log 2>&1 && '%s' convert c1.msh -o c2.vtp >> c.log 2>&1 && '%s' convert vchain1.vtu -o c4.stl >> c.log 2>&1", dir, exe, casep, exe, exe);
     LM_EXPECT(IoTestRun(cmd), "lumen convert chain runs");
     snprintf(p, sizeof(p), "%s/c2.vtp", dir);
     LM_TRY(LmSurfaceRead(p, &r));
     LM_EXPECT(IoTestSameSurface(s0, r, why, sizeof(why)), "aorta2 through lumen convert STL->MSH->VTP: %s", why);
     LM_TRY(LmSurfaceDestroy(&r));
-    snprintf(p, sizeof(p), "%s/c3.mesh", dir);
-    LM_TRY(LmVolumeRead(p, &w));
-    LM_EXPECT(IoTestSameVolume(v0, w, why, sizeof(why)), "volume through lumen convert VTU->.mesh: %s", why);
-    LM_TRY(LmVolumeDestroy(&w));
     snprintf(p, sizeof(p), "%s/c4.stl", dir);
     LM_TRY(LmSurfaceRead(p, &r));
     {

@@ -10,8 +10,9 @@ int main(int argc, char **argv)
   LmSurface   s = NULL, r = NULL;
   LmVolume    v = NULL, w = NULL;
   char        why[256], p[512], cmd[4096];
+  static char py[16384];
   const char *dir;
-  int         have_pyvtk = IoTestRun(PY " -c 'import vtk' > /dev/null 2>&1");
+  int         have_pyvtk = access(PY, X_OK) == 0 && access("/usr/lib/python3/dist-packages/vtkmodules", R_OK) == 0;
 
   LM_TEST_BEGIN(argc, argv);
   dir = IoTestTmpDir();
@@ -41,18 +42,16 @@ int main(int argc, char **argv)
   LM_TRY(LmSurfaceRead(p, &r));
   LM_EXPECT(IoTestSameSurface(s, r, why, sizeof(why)), "VTP round trip: %s", why);
   LM_TRY(LmSurfaceDestroy(&r));
-  if (have_pyvtk) {
-    snprintf(cmd, sizeof(cmd),
-             PY " -c \"\nimport vtk\nr=vtk.vtkXMLPolyDataReader(); r.SetFileName('%s'); r.Update(); d=r.GetOutput()\n"
+  if (have_pyvtk) /* checked by python VTK below, in one run with the VTU */
+    snprintf(py, sizeof(py),
+             "import vtk\nr=vtk.vtkXMLPolyDataReader(); r.SetFileName('%s'); r.Update(); d=r.GetOutput()\n"
                 "assert d.GetNumberOfPoints()==%d and d.GetNumberOfPolys()==%d\n"
                 "pd=d.GetPointData(); cd=d.GetCellData()\n"
                 "assert abs(sum(pd.GetArray('pressure').GetValue(i) for i in range(%d))-%.17g)<1e-9\n"
                 "assert pd.GetArray('velocity').GetNumberOfComponents()==3 and pd.GetArray('velocity').GetTuple3(5)==(1.0,-2.0,5.0)\n"
                 "assert cd.GetArray('wss').GetValue(7)==14.0 and cd.GetArray('tag').GetValue(3)==1000 and cd.GetArray('tag').GetValue(31)==3\n"
-                "n=d.GetFieldData().GetAbstractArray('tag_names'); assert '1000:sac' in [n.GetValue(i) for i in range(n.GetNumberOfValues())]\n\"",
+                "n=d.GetFieldData().GetAbstractArray('tag_names'); assert '1000:sac' in [n.GetValue(i) for i in range(n.GetNumberOfValues())]\n",
              p, (int)s->np, (int)s->ntri, (int)s->np, 0.5 * s->np * s->np);
-    LM_EXPECT(IoTestRun(cmd), "VTK reads %s with its arrays", p);
-  }
   snprintf(p, sizeof(p), "%s/v.vtu", dir);
   {
     double *u, *c;
@@ -74,8 +73,9 @@ int main(int argc, char **argv)
   LM_EXPECT(r->ntri == v->nbtri + 2 * v->nbquad, "the VTU's boundary as a surface (quads split): %d triangles", (int)r->ntri);
   LM_TRY(LmSurfaceDestroy(&r));
   if (have_pyvtk) { /* VTK sees 6 tets, 2 wedges of positive volume, 12 triangles, 4 quads */
-    snprintf(cmd, sizeof(cmd),
-             PY " -c \"\nimport vtk\nr=vtk.vtkXMLUnstructuredGridReader(); r.SetFileName('%s'); r.Update(); g=r.GetOutput()\n"
+    size_t n = strlen(py);
+    snprintf(py + n, sizeof(py) - n,
+             "r=vtk.vtkXMLUnstructuredGridReader(); r.SetFileName('%s'); r.Update(); g=r.GetOutput()\n"
                 "t=[g.GetCellType(i) for i in range(g.GetNumberOfCells())]\n"
                 "assert t.count(10)==6 and t.count(13)==2 and t.count(5)==12 and t.count(9)==4, t\n"
                 "cd=g.GetCellData(); assert cd.GetArray('region').GetValue(6)==2 and cd.GetArray('quality').GetValue(7)==17.0\n"
@@ -84,18 +84,18 @@ int main(int argc, char **argv)
                 "tv=[np.dot(P(c,1)-P(c,0),np.cross(P(c,2)-P(c,0),P(c,3)-P(c,0)))/6 for c in range(6)]\n"
                 "assert min(tv)>0 and abs(sum(tv)-0.0135)<1e-12, tv\n"
                 "wd=[np.dot(np.cross(P(c,1)-P(c,0),P(c,2)-P(c,0)),P(c,3)-P(c,0)) for c in (6,7)]\n"
-                "assert max(wd)<0, wd  # VTK wedge: (0,1,2) faces away from (3,4,5)\n\"",
-             p);
-    LM_EXPECT(IoTestRun(cmd), "VTK reads %s: cell types, arrays, positive tets and VTK-oriented wedges", p);
-    /* legacy files and strips written by VTK itself */
-    snprintf(cmd, sizeof(cmd),
-             PY " -c \"\nimport vtk\ns=vtk.vtkSphereSource(); s.SetThetaResolution(16); s.SetPhiResolution(9); s.Update()\n"
+                "assert max(wd)<0, wd  # VTK wedge: (0,1,2) faces away from (3,4,5)\n"
+             /* legacy files and strips written by VTK itself, read by lumen below */
+             "s=vtk.vtkSphereSource(); s.SetThetaResolution(16); s.SetPhiResolution(9); s.Update()\n"
                 "for b in (0,1):\n  w=vtk.vtkPolyDataWriter(); w.SetInputData(s.GetOutput()); w.SetFileName('%s/leg%%d.vtk'%%b)\n  w.SetFileTypeToBinary() if b else w.SetFileTypeToASCII(); w.Write()\n"
                 "st=vtk.vtkStripper(); st.SetInputData(s.GetOutput()); st.Update(); w=vtk.vtkXMLPolyDataWriter(); w.SetInputData(st.GetOutput()); w.SetFileName('%s/strips.vtp'); w.Write()\n"
                 "d=vtk.vtkDelaunay3D(); d.SetInputData(s.GetOutput()); d.Update(); w=vtk.vtkUnstructuredGridWriter(); w.SetInputData(d.GetOutput()); w.SetFileName('%s/ug.vtk'); w.Write()\n"
-                "print(d.GetOutput().GetNumberOfCells())\n\" > %s/py.log 2>&1",
-             dir, dir, dir, dir);
-    LM_EXPECT(IoTestRun(cmd), "python VTK writes legacy files");
+                "print(d.GetOutput().GetNumberOfCells())\n",
+             p, dir, dir, dir);
+    snprintf(cmd, sizeof(cmd), "%s/check.py", dir);
+    IoTestWriteBytes(cmd, py, strlen(py));
+    snprintf(cmd, sizeof(cmd), PY " '%s/check.py' > '%s/py.log' 2>&1", dir, dir);
+    LM_EXPECT(IoTestRun(cmd), "python VTK reads lumen's VTP (points, polys, arrays, tag names) and VTU (cell types, arrays, positive tets, VTK-oriented wedges), and writes legacy files");
     for (int b = 0; b < 2; b++) {
       LmSurfaceTopology t;
       snprintf(p, sizeof(p), "%s/leg%d.vtk", dir, b);
