@@ -276,12 +276,14 @@ static LmInt tri2_locate(const Tri2 *T, LmInt start, const double *q, PetscBool 
   return -1;
 }
 
-/* interior points on a hexagonal lattice of spacing h, at least 0.6 h from the rim */
+/* interior points on a hexagonal lattice of spacing h, inside the rim and at least 0.6 h from it.  Inside:
+   per lattice row, the sorted crossings of the rim with the row; too close: each rim edge marks the lattice
+   points near it.  Both O(rim x rows + points); insertion walks from the previous point (a row neighbour). */
 static PetscErrorCode tri2_refine(Tri2 *T, LmInt n, double h, const EdgeOracle *o)
 {
-  double  lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {-PETSC_MAX_REAL, -PETSC_MAX_REAL};
-  LmInt   last = 0, *stack, stackcap;
-  double  dy = h * sqrt(3.0) / 2;
+  double  lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {-PETSC_MAX_REAL, -PETSC_MAX_REAL}, dy = h * sqrt(3.0) / 2, *xc;
+  LmInt   last = 0, *stack, stackcap, nrow, ncol;
+  char   *near;
 
   PetscFunctionBegin;
   for (LmInt k = 0; k < n; k++)
@@ -289,69 +291,89 @@ static PetscErrorCode tri2_refine(Tri2 *T, LmInt n, double h, const EdgeOracle *
       lo[d] = PetscMin(lo[d], T->p[2 * k + d]);
       hi[d] = PetscMax(hi[d], T->p[2 * k + d]);
     }
-  if (!(h > 0) || (hi[0] - lo[0]) / h * (hi[1] - lo[1]) / dy > 2e6) PetscFunctionReturn(0);
+  if (!(h > 0) || (hi[0] - lo[0]) / h * (hi[1] - lo[1]) / dy > 5e7) PetscFunctionReturn(0);
+  nrow = (LmInt)((hi[1] - lo[1]) / dy) + 1;
+  ncol = (LmInt)((hi[0] - lo[0]) / h) + 2;
+  PetscCall(PetscCalloc1((size_t)nrow * ncol + 1, &near));
+  PetscCall(PetscMalloc1((size_t)n + 1, &xc));
+  for (LmInt k = 0; k < n; k++) {
+    const double *a = &T->p[2 * k], *b = &T->p[2 * ((k + 1) % n)];
+    double        ex = b[0] - a[0], ey = b[1] - a[1], l2 = ex * ex + ey * ey, r = 0.6 * h;
+    LmInt         r0 = (LmInt)floor((PetscMin(a[1], b[1]) - r - lo[1]) / dy - 0.5), r1 = (LmInt)ceil((PetscMax(a[1], b[1]) + r - lo[1]) / dy - 0.5);
+    for (LmInt row = PetscMax(0, r0); row <= PetscMin(nrow - 1, r1); row++) {
+      double y = lo[1] + (row + 0.5) * dy, x0 = lo[0] + ((row & 1) ? 0.5 * h : 0);
+      LmInt  c0 = (LmInt)floor((PetscMin(a[0], b[0]) - r - x0) / h), c1 = (LmInt)ceil((PetscMax(a[0], b[0]) + r - x0) / h);
+      for (LmInt col = PetscMax(0, c0); col <= PetscMin(ncol - 1, c1); col++) {
+        double x = x0 + col * h, t = l2 > 0 ? ((x - a[0]) * ex + (y - a[1]) * ey) / l2 : 0;
+        t = PetscMax(0.0, PetscMin(1.0, t));
+        if (PetscSqr(x - a[0] - t * ex) + PetscSqr(y - a[1] - t * ey) < r * r) near[(size_t)row * ncol + col] = 1;
+      }
+    }
+  }
   stackcap = 64 * (n + 16);
   PetscCall(PetscMalloc1((size_t)stackcap, &stack));
-  LmInt row = 0;
-  for (double y = lo[1] + 0.5 * dy; y < hi[1]; y += dy, row++) {
-    for (double x = lo[0] + ((row & 1) ? 0.5 * h : 0); x < hi[0]; x += h) {
-      double    q[2] = {x, y}, dmin2 = PETSC_MAX_REAL;
-      int       wind = 0;
-      PetscBool onedge;
-      for (LmInt k = 0; k < n; k++) { /* crossing number and distance to the rim */
-        const double *a = &T->p[2 * k], *b = &T->p[2 * ((k + 1) % n)];
-        if ((a[1] <= y) != (b[1] <= y)) {
-          double xc = a[0] + (y - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-          if (xc > x) wind ^= 1;
+  for (LmInt row = 0; row < nrow; row++) {
+    double y = lo[1] + (row + 0.5) * dy, x0 = lo[0] + ((row & 1) ? 0.5 * h : 0);
+    LmInt  nx = 0;
+    for (LmInt k = 0; k < n; k++) {
+      const double *a = &T->p[2 * k], *b = &T->p[2 * ((k + 1) % n)];
+      if ((a[1] <= y) != (b[1] <= y)) xc[nx++] = a[0] + (y - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+    }
+    for (LmInt i = 1; i < nx; i++) { /* insertion sort (few crossings per row) */
+      double v = xc[i];
+      LmInt  j = i - 1;
+      while (j >= 0 && xc[j] > v) {
+        xc[j + 1] = xc[j];
+        j--;
+      }
+      xc[j + 1] = v;
+    }
+    for (LmInt iv = 0; iv + 1 < nx; iv += 2) {
+      LmInt cs = PetscMax(0, (LmInt)ceil((xc[iv] - x0) / h)), ce = PetscMin(ncol - 1, (LmInt)floor((xc[iv + 1] - x0) / h));
+      for (LmInt col = cs; col <= ce; col++) {
+        double    q[2] = {x0 + col * h, y};
+        PetscBool onedge;
+        if (near[(size_t)row * ncol + col]) continue;
+        LmInt t = tri2_locate(T, last < T->nt ? last : 0, q, &onedge);
+        if (t < 0 || onedge) continue;
+        /* 1-to-3 split of t = (a,b,c) by point p */
+        LmInt p, a = T->t[3 * t], b = T->t[3 * t + 1], c = T->t[3 * t + 2];
+        LmInt nab = T->nb[3 * t], nbc = T->nb[3 * t + 1], nca = T->nb[3 * t + 2], t1, t2;
+        PetscCall(tri2_add_point(T, q[0], q[1], -1));
+        p  = T->np - 1;
+        t1 = T->nt;
+        t2 = T->nt + 1;
+        PetscCall(tri2_add_tri(T, b, c, p));
+        PetscCall(tri2_add_tri(T, c, a, p));
+        T->t[3 * t + 2] = p; /* t = (a,b,p) */
+        T->nb[3 * t] = nab;
+        T->nb[3 * t + 1] = t1;
+        T->nb[3 * t + 2] = t2;
+        T->nb[3 * t1] = nbc;
+        T->nb[3 * t1 + 1] = t2;
+        T->nb[3 * t1 + 2] = t;
+        T->nb[3 * t2] = nca;
+        T->nb[3 * t2 + 1] = t;
+        T->nb[3 * t2 + 2] = t1;
+        if (nbc >= 0) {
+          int k = edge_to(T, nbc, t);
+          if (k >= 0) T->nb[3 * nbc + k] = t1;
         }
-        double ex = b[0] - a[0], ey = b[1] - a[1], l2 = ex * ex + ey * ey, s = l2 > 0 ? ((x - a[0]) * ex + (y - a[1]) * ey) / l2 : 0;
-        s          = PetscMax(0.0, PetscMin(1.0, s));
-        double d2 = PetscSqr(x - a[0] - s * ex) + PetscSqr(y - a[1] - s * ey);
-        dmin2     = PetscMin(dmin2, d2);
+        if (nca >= 0) {
+          int k = edge_to(T, nca, t);
+          if (k >= 0) T->nb[3 * nca + k] = t2;
+        }
+        stack[0] = t;
+        stack[1] = t1;
+        stack[2] = t2;
+        PetscCall(tri2_delaunay(T, o, stack, stackcap, 3));
+        last = t2;
       }
-      if (!wind || dmin2 < 0.36 * h * h) continue;
-      LmInt t = tri2_locate(T, last < T->nt ? last : 0, q, &onedge);
-      if (t < 0 || onedge) continue;
-      /* 1-to-3 split of t = (a,b,c) by point p */
-      LmInt p, a = T->t[3 * t], b = T->t[3 * t + 1], c = T->t[3 * t + 2];
-      LmInt nab = T->nb[3 * t], nbc = T->nb[3 * t + 1], nca = T->nb[3 * t + 2], t1, t2;
-      PetscCall(tri2_add_point(T, x, y, -1));
-      p  = T->np - 1;
-      t1 = T->nt;
-      t2 = T->nt + 1;
-      PetscCall(tri2_add_tri(T, b, c, p));
-      PetscCall(tri2_add_tri(T, c, a, p));
-      T->t[3 * t + 2] = p; /* t = (a,b,p) */
-      T->nb[3 * t] = nab;
-      T->nb[3 * t + 1] = t1;
-      T->nb[3 * t + 2] = t2;
-      T->nb[3 * t1] = nbc;
-      T->nb[3 * t1 + 1] = t2;
-      T->nb[3 * t1 + 2] = t;
-      T->nb[3 * t2] = nca;
-      T->nb[3 * t2 + 1] = t;
-      T->nb[3 * t2 + 2] = t1;
-      if (nbc >= 0) {
-        int k = edge_to(T, nbc, t);
-        if (k >= 0) T->nb[3 * nbc + k] = t1;
-      }
-      if (nca >= 0) {
-        int k = edge_to(T, nca, t);
-        if (k >= 0) T->nb[3 * nca + k] = t2;
-      }
-      if (stackcap < 2 * T->nt + 64) {
-        PetscCall(PetscFree(stack));
-        stackcap = 4 * T->nt + 64;
-        PetscCall(PetscMalloc1((size_t)stackcap, &stack));
-      }
-      stack[0] = t;
-      stack[1] = t1;
-      stack[2] = t2;
-      PetscCall(tri2_delaunay(T, o, stack, stackcap, 3));
-      last = t;
     }
   }
   PetscCall(PetscFree(stack));
+  PetscCall(PetscFree(near));
+  PetscCall(PetscFree(xc));
   PetscFunctionReturn(0);
 }
 

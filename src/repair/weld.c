@@ -76,10 +76,11 @@ PetscErrorCode LmRepairWeld(LmSurface s, double tol, LmInt *nmerged)
       lo[d]    = (r <= tol) ? -1 : 0;
       hi[d]    = (g.h - r <= tol) ? 1 : 0;
     }
+    uint64_t own = slot_of(&g, c[0], c[1], c[2]);
     for (int di = lo[0]; di <= hi[0] && found < 0; di++)
       for (int dj = lo[1]; dj <= hi[1] && found < 0; dj++)
         for (int dk = lo[2]; dk <= hi[2] && found < 0; dk++) {
-          uint64_t sl = slot_of(&g, c[0] + di, c[1] + dj, c[2] + dk);
+          uint64_t sl = (di || dj || dk) ? slot_of(&g, c[0] + di, c[1] + dj, c[2] + dk) : own;
           for (LmInt q = g.table[sl]; q >= 0; q = next[q]) {
             const double *y = &s->xyz[3 * (size_t)q];
             double        d2 = (x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2]);
@@ -93,10 +94,9 @@ PetscErrorCode LmRepairWeld(LmSurface s, double tol, LmInt *nmerged)
       map[p] = found;
       nm++;
     } else {
-      uint64_t sl = slot_of(&g, c[0], c[1], c[2]);
-      map[p]      = p;
-      next[p]     = g.table[sl];
-      g.table[sl] = p;
+      map[p]       = p;
+      next[p]      = g.table[own];
+      g.table[own] = p;
     }
   }
   for (size_t k = 0; k < 3 * (size_t)s->ntri; k++) s->tri[k] = map[s->tri[k]];

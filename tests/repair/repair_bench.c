@@ -2,9 +2,11 @@
    (tapered, with wall ripples, two open ends and a small hole) of about N triangles (default 2 million)
    as binary STL, or takes an existing file (-in FILE), then times reading it and repairing it (weld,
    clean, split, orient, fill, cap), printing times and triangles per second.
-   usage: repair_bench [-n N] [-dir DIR] [-in FILE] */
+   With -phantom NAME the input is lumen's phantom (e.g. arch, with -phantom_spacing 0.2) instead.
+   usage: repair_bench [-n N] [-dir DIR] [-in FILE] [-phantom NAME -phantom_spacing H] */
 #include "lmio.h"
 #include "lmrepair.h"
+#include "lmphantom.h"
 #include <math.h>
 #include <time.h>
 #include <unistd.h>
@@ -48,7 +50,8 @@ int main(int argc, char **argv)
 {
   PetscInt  n = 2000000;
   char      dir[PETSC_MAX_PATH_LEN] = "/tmp", in[PETSC_MAX_PATH_LEN] = "", path[PETSC_MAX_PATH_LEN];
-  PetscBool has_in;
+  PetscBool has_in, has_ph;
+  char      ph[64];
   LmSurface s;
   LmRepair  r;
   double    t0, t1, t2;
@@ -57,8 +60,21 @@ int main(int argc, char **argv)
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-n", &n, NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-dir", dir, sizeof(dir), NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-in", in, sizeof(in), &has_in));
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-phantom", ph, sizeof(ph), &has_ph));
   if (has_in) PetscCall(PetscStrncpy(path, in, sizeof(path)));
-  else {
+  else if (has_ph) {
+    LmPhantomOptions po;
+    LmPhantomType    type;
+    double           tp = now();
+    PetscCall(LmPhantomTypeFromName(ph, &type));
+    PetscCall(LmPhantomOptionsDefault(type, &po));
+    PetscCall(LmPhantomOptionsFromCommandLine(&po));
+    PetscCall(LmPhantomGenerate(&po, &s, NULL));
+    PetscCall(PetscSNPrintf(path, sizeof(path), "%s/lumen_repair_bench_%d.stl", dir, (int)getpid()));
+    PetscCall(LmSurfaceWrite(s, path));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "phantom %s, spacing %g: %d triangles (generated in %.1f s)\n", ph, po.spacing, (int)s->ntri, now() - tp));
+    PetscCall(LmSurfaceDestroy(&s));
+  } else {
     PetscCall(PetscSNPrintf(path, sizeof(path), "%s/lumen_repair_bench_%d.stl", dir, (int)getpid()));
     PetscCall(arch(n, &s));
     PetscCall(LmSurfaceWrite(s, path));
@@ -78,6 +94,7 @@ int main(int argc, char **argv)
   PetscCall(LmRepairDestroy(&r));
   PetscCall(LmSurfaceDestroy(&s));
   if (!has_in) unlink(path);
+  (void)has_ph;
   PetscCall(PetscFinalize());
   return 0;
 }
