@@ -10,7 +10,10 @@
  * points, so the fans stay apart in formats without point indices (STL readers weld equal points).  O(n). */
 #include "repair_impl.h"
 
-PetscErrorCode LmRepairSplitNonManifold(LmSurface s, LmInt *nedges_out, LmInt *nsplit_out)
+/* with cut_inconsistent, edges whose two triangles run the same direction are cut too (used after
+   LmRepairOrient on non-orientable pieces: cutting the edges where the orientation conflicts leaves an
+   orientable surface) */
+PetscErrorCode LmRepairSplitEdges(LmSurface s, PetscBool cut_inconsistent, LmInt *nedges_out, LmInt *nsplit_out)
 {
   LmInt *twin, nnm, nh = 3 * s->ntri, *uf, *vstart, *corner, *newv, nsplit = 0, np0 = s->np;
 
@@ -23,6 +26,10 @@ PetscErrorCode LmRepairSplitNonManifold(LmSurface s, LmInt *nedges_out, LmInt *n
   for (LmInt h = 0; h < nh; h++) {
     LmInt g = twin[h];
     if (g < h) continue;
+    if (cut_inconsistent && s->tri[g] == s->tri[h]) {
+      nnm++;
+      continue;
+    }
     LmInt a = LmHeFrom(s, h), b = LmHeTo(s, h);
     LmInt ga = s->tri[g] == a ? g : LmHeNext(g), gb = s->tri[g] == b ? g : LmHeNext(g);
     LmInt x, y;
@@ -76,5 +83,12 @@ PetscErrorCode LmRepairSplitNonManifold(LmSurface s, LmInt *nedges_out, LmInt *n
   PetscCall(LmSurfaceInvalidate(s));
   if (nedges_out) *nedges_out = nnm;
   if (nsplit_out) *nsplit_out = nsplit;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmRepairSplitNonManifold(LmSurface s, LmInt *nedges, LmInt *nsplit)
+{
+  PetscFunctionBegin;
+  PetscCall(LmRepairSplitEdges(s, PETSC_FALSE, nedges, nsplit));
   PetscFunctionReturn(0);
 }

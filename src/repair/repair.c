@@ -100,6 +100,12 @@ PetscErrorCode LmRepairApply(LmRepair r, LmSurface s)
   PetscCheck(s->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing is left after removing small components", nm(s));
   PetscCall(LmRepairOrient(s, &rep->nflipped, &rep->nflipped_components, &rep->nnonorientable));
   PetscCall(PetscInfo(NULL, "LmRepairOrient: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
+  if (rep->nnonorientable) { /* cut where the orientation conflicts, then orient again */
+    PetscCall(LmRepairSplitEdges(s, PETSC_TRUE, &n1, &n2));
+    rep->nsplit_vertices += n2;
+    PetscCall(LmRepairOrient(s, &n1, &n2, &n3));
+    PetscCall(PetscInfo(NULL, "non-orientable: %d conflicting edges cut, %d left\n", (int)rep->nnonorientable, (int)n3));
+  }
   PetscCall(LmRepairFillHoles(s, o->max_hole, PETSC_FALSE, &rep->nholes, &rep->nhole_triangles));
   PetscCall(PetscInfo(NULL, "LmRepairFillHoles: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   PetscCall(LmRepairCapOpenEnds(s, o, &rep->caps, &rep->ncaps));
@@ -152,7 +158,7 @@ PetscErrorCode LmRepairReportView(LmRepair r, FILE *fp)
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "repair: %d points, %d triangles in -> %d points, %d triangles out (%.3f s)\n", (int)p->np_in, (int)p->ntri_in, (int)p->np_out, (int)p->ntri_out, p->time));
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  welded points %d; dropped triangles: %d repeated-vertex, %d collinear (+%d fixed by flips), %d duplicate\n", (int)p->nwelded, (int)p->nrepeated, (int)p->ncollinear_dropped, (int)p->ncollinear_fixed, (int)p->nduplicate));
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  non-manifold edges cut %d, points split %d; small components removed %d (%d triangles)\n", (int)p->nnonmanifold_edges, (int)p->nsplit_vertices, (int)p->ncomponents_removed, (int)p->ntri_components_removed));
-  PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  flipped triangles %d (%d whole components turned outward)%s; holes filled %d (%d triangles)\n", (int)p->nflipped, (int)p->nflipped_components, p->nnonorientable ? " NON-ORIENTABLE pieces" : "", (int)p->nholes, (int)p->nhole_triangles));
+  PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  flipped triangles %d (%d whole components turned outward)%s; holes filled %d (%d triangles)\n", (int)p->nflipped, (int)p->nflipped_components, p->nnonorientable ? " (non-orientable input: conflicting edges cut)" : "", (int)p->nholes, (int)p->nhole_triangles));
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  caps %d\n", (int)p->ncaps));
   for (LmInt k = 0; k < p->ncaps; k++) {
     const LmRepairCap *c = &p->caps[k];

@@ -12,6 +12,7 @@ static inline LmInt LmHeTo(LmSurface s, LmInt h) { return s->tri[LmHeNext(h)]; }
 /* twin[h] for every half-edge h = 3t+e: the other half-edge of the edge when exactly two share it
    (whatever their directions), -1 on the boundary, -2 on a non-manifold edge.  nnm: non-manifold edges. */
 PetscErrorCode LmRepairHalfEdges(LmSurface s, LmInt **twin, LmInt *nnm);
+PetscErrorCode LmRepairSplitEdges(LmSurface s, PetscBool cut_inconsistent, LmInt *nedges, LmInt *nsplit);
 /* boundary loops from precomputed twins */
 PetscErrorCode LmRepairFindLoopsTwin(LmSurface s, const LmInt *twin, LmRepairLoops *loops);
 /* vertex -> corner (half-edge starting there) CSR: corners of v are corner[start[v]..start[v+1]). */

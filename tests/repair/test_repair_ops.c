@@ -264,6 +264,44 @@ int main(int argc, char **argv)
   LM_EXPECT(closed_outward(s, &t) && !coincident_points(s) && t.genus == 0, "torus cut and capped: closed, genus %d", (int)t.genus);
   r->opt.max_handle = 0;
   LM_TRY(LmSurfaceDestroy(&s));
+  /* a Moebius band (non-orientable): cut where the orientation conflicts, then closed */
+  LM_TRY(LmSurfaceCreate(&s));
+  {
+    const LmInt n = 40;
+    for (LmInt i = 0; i < n; i++)
+      for (int j = 0; j < 2; j++) {
+        double u = 2 * PETSC_PI * i / n, w = j ? 0.4 : -0.4, x[3] = {(2 + w * cos(u / 2)) * cos(u), (2 + w * cos(u / 2)) * sin(u), w * sin(u / 2)};
+        LM_TRY(LmSurfaceAddPoint(s, x, NULL));
+      }
+    for (LmInt i = 0; i < n; i++) {
+      LmInt a0 = 2 * i, a1 = 2 * i + 1, b0 = 2 * ((i + 1) % n), b1 = b0 + 1;
+      if (i == n - 1) { /* the half twist: the band comes back upside down */
+        LmInt tmp = b0;
+        b0        = b1;
+        b1        = tmp;
+      }
+      LM_TRY(LmSurfaceAddTriangle(s, a0, b0, b1, 0, NULL));
+      LM_TRY(LmSurfaceAddTriangle(s, a0, b1, a1, 0, NULL));
+    }
+    LM_TRY(LmRepairApply(r, s));
+    LM_EXPECT(r->report.nnonorientable > 0, "Moebius band detected as non-orientable (%d conflicts)", (int)r->report.nnonorientable);
+    LM_EXPECT(closed_outward(s, &t), "Moebius band cut and closed: %d boundary, %d inconsistent", (int)t.nboundary_edges, (int)t.ninconsistent_edges);
+  }
+  LM_TRY(LmSurfaceDestroy(&s));
+  /* self-intersections: two octahedra overlapping (centres 1 apart) are reported near the overlap */
+  LM_TRY(octahedron(&s, 0));
+  {
+    LmSurface o2;
+    LM_TRY(octahedron(&o2, 1.0));
+    LmInt off = s->np;
+    for (LmInt i = 0; i < o2->np; i++) LM_TRY(LmSurfaceAddPoint(s, &o2->xyz[3 * i], NULL));
+    for (LmInt k = 0; k < o2->ntri; k++) LM_TRY(LmSurfaceAddTriangle(s, off + o2->tri[3 * k], off + o2->tri[3 * k + 1], off + o2->tri[3 * k + 2], 0, NULL));
+    LM_TRY(LmSurfaceDestroy(&o2));
+    LM_TRY(LmRepairApply(r, s));
+    LM_EXPECT(r->report.nselfintersections > 0 && r->report.nintersections_listed > 0, "overlapping octahedra: %d self-intersections", (int)r->report.nselfintersections);
+    if (r->report.nintersections_listed > 0) LM_EXPECT(r->report.intersections[0].x[0] > 0 - 1e-9 && r->report.intersections[0].x[0] < 1 + 1e-9, "located in the overlap (x = %g)", r->report.intersections[0].x[0]);
+  }
+  LM_TRY(LmSurfaceDestroy(&s));
   /* bad input: empty, all degenerate, absurd options -> errors */
   LM_TRY(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
   LM_TRY(LmSurfaceCreate(&s));
