@@ -3,7 +3,7 @@
    as binary STL, or takes an existing file (-in FILE), then times reading it and repairing it (weld,
    clean, split, orient, fill, cap), printing times and triangles per second.
    With -phantom NAME the input is lumen's phantom (e.g. arch, with -phantom_spacing 0.2) instead.
-   usage: repair_bench [-n N] [-dir DIR] [-in FILE] [-phantom NAME -phantom_spacing H] */
+   usage: repair_bench [-n N] [-dir DIR] [-in FILE] [-keep FILE (write the tube only)] [-phantom NAME -phantom_spacing H] */
 #include "lmio.h"
 #include "lmrepair.h"
 #include "lmphantom.h"
@@ -50,7 +50,8 @@ int main(int argc, char **argv)
 {
   PetscInt  n = 2000000;
   char      dir[PETSC_MAX_PATH_LEN] = "/tmp", in[PETSC_MAX_PATH_LEN] = "", path[PETSC_MAX_PATH_LEN];
-  PetscBool has_in, has_ph;
+  PetscBool has_in, has_ph, has_keep;
+  char      keep[PETSC_MAX_PATH_LEN];
   char      ph[64];
   LmSurface s;
   LmRepair  r;
@@ -61,6 +62,14 @@ int main(int argc, char **argv)
   PetscCall(PetscOptionsGetString(NULL, NULL, "-dir", dir, sizeof(dir), NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-in", in, sizeof(in), &has_in));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-phantom", ph, sizeof(ph), &has_ph));
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-keep", keep, sizeof(keep), &has_keep));
+  if (has_keep) { /* only write the generated tube there */
+    PetscCall(arch(n, &s));
+    PetscCall(LmSurfaceWrite(s, keep));
+    PetscCall(LmSurfaceDestroy(&s));
+    PetscCall(PetscFinalize());
+    return 0;
+  }
   if (has_in) PetscCall(PetscStrncpy(path, in, sizeof(path)));
   else if (has_ph) {
     LmPhantomOptions po;
