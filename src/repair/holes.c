@@ -1,5 +1,5 @@
 /* Small holes: boundary loops much shorter than the open ends (perimeter below max_hole times the longest
- * loop's perimeter) are closed by ear clipping in their least-squares plane followed by Delaunay flips
+ * loop's perimeter), and loops of fewer than 6 edges (no vessel end is that coarse), are closed by ear clipping in their least-squares plane followed by Delaunay flips
  * (LmRepairTriangulateLoop without interior points, see caps.c), tagged like the wall around them. */
 #include "repair_impl.h"
 
@@ -33,7 +33,7 @@ PetscErrorCode LmRepairFillHoles(LmSurface s, double max_hole, PetscBool fill_al
     for (LmInt t = 0; t < s->ntri; t++)
       for (int i = 0; i < 3; i++) vt[s->tri[3 * t + i]] = t;
     for (LmInt k = 0; k < L.n; k++) {
-      which[k] = fill_all || len[k] < max_hole * lmax;
+      which[k] = fill_all || len[k] < max_hole * lmax || L.start[k + 1] - L.start[k] < 6;
       tags[k]  = s->tag[vt[L.vert[L.start[k]]]];
       if (tags[k] <= 0) tags[k] = LM_TAG_WALL;
       nh += which[k];

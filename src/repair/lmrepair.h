@@ -131,8 +131,8 @@ PETSC_EXTERN PetscErrorCode LmRepairLoopsDestroy(LmRepairLoops *loops);
    and interior points spaced like the rim edges.  Output: area of the new triangles, ntri added (may be
    NULL).  The result is always a topological disc glued to the rim. */
 PETSC_EXTERN PetscErrorCode LmRepairTriangulateLoop(LmSurface s, LmInt n, const LmInt *loop, LmInt tag, PetscBool refine, double *area, LmInt *ntri);
-/* LmRepairFillHoles - fill the loops whose perimeter is below max_hole * (largest perimeter) (all when
-   fill_all).  Outputs: nholes, ntri added (may be NULL). */
+/* LmRepairFillHoles - fill the loops whose perimeter is below max_hole * (largest perimeter) or that have
+   fewer than 6 edges (all when fill_all).  Outputs: nholes, ntri added (may be NULL). */
 PETSC_EXTERN PetscErrorCode LmRepairFillHoles(LmSurface s, double max_hole, PetscBool fill_all, LmInt *nholes, LmInt *ntri);
 /* LmRepairCapOpenEnds - cap every remaining boundary loop, recognise input cap patches (triangles tagged
    neither 0 nor wall) and, with opt->flat_caps on closed input, flat end faces; then tag all caps inlet /

@@ -135,6 +135,12 @@ int main(int argc, char **argv)
     LM_EXPECT(s->ntri == 10 && closed_outward(s, &t), "after the flip: %d triangles, %d boundary edges", (int)s->ntri, (int)t.nboundary_edges);
   }
   LM_TRY(LmSurfaceDestroy(&s));
+  /* a closed surface with one small hole: filled, not capped */
+  LM_TRY(octahedron(&s, 0));
+  s->ntri--;
+  LM_TRY(LmRepairApply(r, s));
+  LM_EXPECT(r->report.nholes == 1 && r->report.ncaps == 0 && closed_outward(s, &t), "octahedron with a hole: %d holes, %d caps", (int)r->report.nholes, (int)r->report.ncaps);
+  LM_TRY(LmSurfaceDestroy(&s));
   /* orientation: three flipped faces and the whole surface inside out */
   LM_TRY(octahedron(&s, 0));
   for (LmInt k = 0; k < s->ntri; k++) {
