@@ -30,6 +30,13 @@ extern const char LmCmdQualityUsage[];
 const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
   {"repair", LmCmdRepair, "weld, clean, orient, close and tag a segmented surface", LmCmdRepairUsage},
+
+const LmCommand LmCommands[] = {
+  {"phantom", LmCmdPhantom, "synthetic segmentation-like vessel surface (arch, pipe, bifurcation, aneurysm)", LmCmdPhantomUsage},
+  {"repair", LmCmdRepair, "weld, clean, orient, close and tag a segmented surface", LmCmdRepairUsage},
+  {"remesh", LmCmdRemesh, "remesh a surface by harmonic / conformal maps (isotropic or graded)", LmCmdRemeshUsage},
+  {"volume", LmCmdVolume, "boundary layers + TetGen core inside a capped surface", LmCmdVolumeUsage},
+  {"mesh", LmCmdMesh, "raw STL to volume mesh in one step (repair + remesh + volume)", LmCmdMeshUsage},
   {"quality", LmCmdQuality, "element quality and validity of a surface or volume mesh", LmCmdQualityUsage},
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
   {"convert", LmCmdConvert, "convert meshes between STL, OBJ, PLY, VTP/VTU/VTK, MSH 4.1, medit", LmCmdConvertUsage},
