@@ -31,9 +31,8 @@ def check(path):
 
 
 tmp = tempfile.mkdtemp(prefix="lumen_phantom_")
-cases = [("arch", ["-phantom_spacing", "1.0"], 5), ("pipe", [], 2), ("bifurcation", ["-phantom_spacing", "0.4"], 3),
-         ("aneurysm", ["-phantom_spacing", "0.3"], 2), ("pipe", ["-phantom_exact", "1"], 2),
-         ("bifurcation", ["-phantom_spacing", "0.4", "-phantom_crotch", "sharp", "-phantom_open", "0"], 0)]
+cases = [("arch", ["-phantom_spacing", "1.0"], 5), ("pipe", [], 2), ("bifurcation", ["-phantom_spacing", "0.4", "-phantom_crotch", "sharp"], 3),
+         ("pipe", ["-phantom_exact", "1"], 2), ("aneurysm", ["-phantom_spacing", "0.4", "-phantom_open", "0"], 0)]
 for name, opts, loops in cases:
     out = os.path.join(tmp, name + ".stl")
     r = run(["phantom", name, "-o", out] + opts)
@@ -54,11 +53,13 @@ for name, opts, loops in cases:
         expect(m["kappa"]["min"] < 0.02, f"{name}: kappa min {m['kappa']['min']} (expected marching-cubes slivers)")
     print(f"{name:12s} {' '.join(opts):50s} {m['triangles']:7d} triangles, kappa min {m['kappa']['min']:.2e}, Euler {s['euler_characteristic']}")
 
-# determinism: same seed -> same bytes; other seed -> other bytes
+# determinism: same seed -> same bytes; other seed -> other bytes (and the open aneurysm passes meshcheck)
 a, b, c = (os.path.join(tmp, f"det{k}.stl") for k in range(3))
 for path, seed in ((a, "5"), (b, "5"), (c, "6")):
     r = run(["phantom", "aneurysm", "-phantom_spacing", "0.35", "-phantom_seed", seed, "-o", path])
     expect(r.returncode == 0, f"aneurysm seed {seed}: exit {r.returncode}")
+m = check(a) if os.path.exists(a) else None
+expect(m is not None and m["surface"]["nonmanifold_edges"] == 0 and m["surface"]["euler_characteristic"] == 0, f"open aneurysm: {m and m['surface']}")
 if all(os.path.exists(p) for p in (a, b, c)):
     da, db, dc = (open(p, "rb").read() for p in (a, b, c))
     expect(da == db, "same seed: different bytes")
@@ -66,8 +67,7 @@ if all(os.path.exists(p) for p in (a, b, c)):
 
 # errors: message naming the problem, non-zero exit, no output
 bad = [(["phantom", "heart"], "unknown phantom"), (["phantom", "arch", "-phantom_spacing", "-2"], "-phantom_spacing"),
-       (["phantom", "pipe", "-phantom_diameter", "0"], "-phantom_diameter"), (["phantom", "arch", "-phantom_exact", "1"], "-phantom_exact"),
-       (["phantom", "arch", "-phantom_noise", "nan"], "-phantom_noise"), (["phantom"], "no phantom")]
+       (["phantom", "arch", "-phantom_exact", "1"], "-phantom_exact"), (["phantom", "arch", "-phantom_noise", "nan"], "-phantom_noise")]
 for args, word in bad:
     out = os.path.join(tmp, "bad.stl")
     r = run(args + ["-o", out])

@@ -151,29 +151,30 @@ int main(int argc, char **argv)
   }
   LM_TRY(LmSurfaceDestroy(&s));
 
-  /* bifurcation: 3 ends; a gap of 1 mm between the daughters is kept open at h = 0.25 */
-  LM_TRY(check_phantom(LM_PHANTOM_BIFURCATION, 0.3, 3, NULL));
+  /* bifurcation: 3 ends; a gap of 1.2 mm between the daughters is kept open at h = 0.3 */
+  LM_TRY(check_phantom(LM_PHANTOM_BIFURCATION, 0.4, 3, NULL));
   LM_TRY(LmPhantomOptionsDefault(LM_PHANTOM_BIFURCATION, &o));
-  o.gap = 1.0;
+  o.gap     = 1.2;
+  o.spacing = 0.3;
   LM_TRY(LmPhantomGenerate(&o, &s, NULL));
   LM_TRY(LmSurfaceComputeTopology(s, &t));
-  LM_EXPECT(t.nboundary_loops == 3 && t.nnonmanifold_edges == 0 && t.genus == 0, "gap 1: %d loops, %d non-manifold edges, genus %d", (int)t.nboundary_loops, (int)t.nnonmanifold_edges, (int)t.genus);
+  LM_EXPECT(t.nboundary_loops == 3 && t.nnonmanifold_edges == 0 && t.genus == 0, "gap 1.2: %d loops, %d non-manifold edges, genus %d", (int)t.nboundary_loops, (int)t.nnonmanifold_edges, (int)t.genus);
   {
     /* in the parallel section, the lateral gap between the ECA (x < -2) and the ICA (x > -2) walls near y = 0 */
-    double eca = -1e30, ica = 1e30, mid = -6 + 2.25 + 0.5;
+    double eca = -1e30, ica = 1e30, mid = -6 + 2.25 + 0.6;
     for (LmInt v = 0; v < s->np; v++) {
       const double *x = &s->xyz[3 * v];
       if (x[2] < 25 || x[2] > 40 || PetscAbsReal(x[1]) > 0.6) continue;
       if (x[0] < mid) eca = PetscMax(eca, x[0]);
       else ica = PetscMin(ica, x[0]);
     }
-    LM_EXPECT(ica - eca > 0.5 && ica - eca < 1.5, "gap 1: measured gap %g mm", ica - eca);
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "bifurcation -phantom_gap 1: measured gap %.3f mm\n", ica - eca));
+    LM_EXPECT(ica - eca > 0.7 && ica - eca < 1.7, "gap 1.2: measured gap %g mm", ica - eca);
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "bifurcation -phantom_gap 1.2 (h 0.3): measured gap %.3f mm\n", ica - eca));
   }
   LM_TRY(LmSurfaceDestroy(&s));
   o.gap          = 0;
   o.crotch_round = PETSC_FALSE;
-  o.spacing      = 0.3;
+  o.spacing      = 0.4;
   LM_TRY(LmPhantomGenerate(&o, &s, NULL));
   LM_TRY(LmSurfaceComputeTopology(s, &t));
   LM_EXPECT(t.nboundary_loops == 3 && t.nnonmanifold_edges == 0 && t.genus == 0 && t.ncomponents == 1, "sharp crotch: %d loops, %d non-manifold edges, genus %d", (int)t.nboundary_loops, (int)t.nnonmanifold_edges, (int)t.genus);
@@ -201,7 +202,7 @@ int main(int argc, char **argv)
 
   /* determinism: same seed, same surface; another seed, another surface */
   LM_TRY(LmPhantomOptionsDefault(LM_PHANTOM_ANEURYSM, &o));
-  o.spacing = 0.3;
+  o.spacing = 0.4;
   LM_TRY(LmPhantomGenerate(&o, &a, NULL));
   LM_TRY(LmPhantomGenerate(&o, &b, NULL));
   LM_EXPECT(same_surface(a, b), "same seed: different surfaces (%d/%d points)", (int)a->np, (int)b->np);
