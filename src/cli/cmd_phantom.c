@@ -2,6 +2,7 @@
 #include "cli.h"
 #include "lmio.h"
 #include "lmphantom.h"
+#include <string.h>
 
 const char LmCmdPhantomUsage[] = "usage: lumen phantom arch|pipe|bifurcation|aneurysm -o OUT.stl [-phantom_* options]\n"
                                  "  Writes a synthetic vessel surface made like a segmentation: an implicit model voxelised at CT-like\n"
@@ -30,8 +31,10 @@ PetscErrorCode LmCmdPhantom(int argc, char **argv)
   LmSurfaceTopology t;
 
   PetscFunctionBegin;
-  if (LmCliWantsHelp()) {
-    PetscCall(LmPhantomOptionsDefault(LM_PHANTOM_ARCH, &o));
+  if (LmCliWantsHelp()) { /* the defaults of the named phantom (arch if none or unknown) */
+    for (int k = 0; k < 4; k++)
+      if (name && !strcmp(name, LmPhantomTypeName((LmPhantomType)k))) type = (LmPhantomType)k;
+    PetscCall(LmPhantomOptionsDefault(type, &o));
     PetscCall(LmPhantomOptionsFromCommandLine(&o));
     PetscFunctionReturn(0);
   }
