@@ -1,2 +1,4 @@
-# tests of solver: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
-# test('solver_x', e, env : test_env, suite : ['solver', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)
+# tests of solver
+solver_testgen = files('meshgen.c')
+e = executable('test_mms', 'test_mms.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
+test('solver_mms', e, env : test_env, suite : ['solver'], timeout : 300)

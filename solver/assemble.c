@@ -1,0 +1,345 @@
+/* Global assembly of the P2-P1 Navier-Stokes residual and Newton Jacobian.
+ *
+ * Dof layout: vertices and edges are split into contiguous blocks, one per rank.  Rank r numbers its
+ * unknowns contiguously: 3 velocity dofs per owned vertex, 3 per owned edge, then 1 pressure per owned vertex
+ * (so the velocity and pressure fields of a rank are two contiguous index ranges).  An element belongs to the
+ * rank owning its smallest vertex.  Dirichlet velocity dofs are eliminated symmetrically: their rows and
+ * columns are dropped from the element matrices, the row gets 1 on the diagonal and the residual x - g
+ * (the iterate satisfies the Dirichlet values, so dropping the columns is exact for Newton). */
+#include "nsimpl.h"
+#include <time.h>
+
+static double cpu_seconds(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static PetscInt owner_of(const PetscInt *range, PetscMPIInt size, PetscInt i)
+{
+  PetscInt lo = 0, hi = size - 1;
+  while (lo < hi) {
+    PetscInt mid = (lo + hi + 1) / 2;
+    if (range[mid] <= i) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+PetscErrorCode LmNSSetUpLayout(LmNS ns)
+{
+  LmP2Mesh *m = &ns->m;
+  PetscInt  off = 0, *cnt;
+
+  PetscFunctionBegin;
+  ns->nnode = m->nv + m->ne;
+  PetscCall(PetscMalloc1(ns->size + 1, &ns->vrange));
+  PetscCall(PetscMalloc1(ns->size + 1, &ns->erange));
+  for (PetscMPIInt r = 0; r <= ns->size; r++) {
+    ns->vrange[r] = (PetscInt)(((int64_t)m->nv * r) / ns->size);
+    ns->erange[r] = (PetscInt)(((int64_t)m->ne * r) / ns->size);
+  }
+  PetscCall(PetscMalloc1(ns->nnode, &ns->udof));
+  PetscCall(PetscMalloc1(m->nv, &ns->pdof));
+  for (PetscMPIInt r = 0; r < ns->size; r++) {
+    const PetscInt nvr = ns->vrange[r + 1] - ns->vrange[r], ner = ns->erange[r + 1] - ns->erange[r];
+    if (r == ns->rank) ns->rstart = off;
+    for (PetscInt v = ns->vrange[r]; v < ns->vrange[r + 1]; v++) {
+      ns->udof[v] = off + 3 * (v - ns->vrange[r]);
+      ns->pdof[v] = off + 3 * (nvr + ner) + (v - ns->vrange[r]);
+    }
+    for (PetscInt e = ns->erange[r]; e < ns->erange[r + 1]; e++) ns->udof[m->nv + e] = off + 3 * nvr + 3 * (e - ns->erange[r]);
+    off += 4 * nvr + 3 * ner;
+    if (r == ns->rank) ns->rend = off;
+  }
+  ns->ndof = off;
+  /* elements by owner */
+  PetscCall(PetscCalloc1(ns->size + 1, &cnt));
+  PetscCall(PetscMalloc1(m->ntet, &ns->tperm));
+  {
+    PetscInt *own;
+    PetscCall(PetscMalloc1(m->ntet, &own));
+    for (LmInt t = 0; t < m->ntet; t++) {
+      LmInt vmin = m->tv[4 * t];
+      for (int k = 1; k < 4; k++) vmin = PetscMin(vmin, m->tv[4 * t + k]);
+      own[t] = owner_of(ns->vrange, ns->size, vmin);
+      cnt[own[t] + 1]++;
+    }
+    for (PetscMPIInt r = 0; r < ns->size; r++) cnt[r + 1] += cnt[r];
+    ns->tstart = cnt[ns->rank];
+    ns->tend   = cnt[ns->rank + 1];
+    for (LmInt t = 0; t < m->ntet; t++) ns->tperm[cnt[own[t]]++] = t;
+    PetscCall(PetscFree(own));
+  }
+  PetscCall(PetscFree(cnt));
+  /* Dirichlet nodes: on any wall or inlet face */
+  PetscCall(PetscCalloc1(ns->nnode, &ns->isdir));
+  PetscCall(PetscCalloc1(3 * ns->nnode, &ns->g));
+  for (LmInt b = 0; b < m->nbf; b++) {
+    if (m->bfkind[b] == 'o') continue;
+    for (int k = 0; k < 3; k++) {
+      ns->isdir[m->bf[3 * b + k]]          = 1;
+      ns->isdir[m->nv + m->bfe[3 * b + k]] = 1;
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
+{
+  LmP2Mesh *m = &ns->m;
+  PetscInt  nloc = ns->rend - ns->rstart, *dnz, *onz, *mark, *list;
+
+  PetscFunctionBegin;
+  PetscCall(PetscCalloc1(nloc, &dnz));
+  PetscCall(PetscCalloc1(nloc, &onz));
+  PetscCall(PetscMalloc1(ns->nnode, &mark));
+  PetscCall(PetscMalloc1(ns->nnode, &list));
+  for (PetscInt i = 0; i < ns->nnode; i++) mark[i] = -1;
+  for (PetscInt n = 0; n < ns->nnode; n++) {
+    const PetscBool isv  = n < m->nv;
+    const PetscBool mine = isv ? (n >= ns->vrange[ns->rank] && n < ns->vrange[ns->rank + 1]) : (n - m->nv >= ns->erange[ns->rank] && n - m->nv < ns->erange[ns->rank + 1]);
+    PetscInt        nl = 0, d = 0, o = 0;
+    if (!mine) continue;
+    for (PetscInt k = m->n2t_off[n]; k < m->n2t_off[n + 1]; k++) {
+      LmInt nodes[10];
+      LmP2TetNodes(m, m->n2t[k], nodes);
+      for (int a = 0; a < 10; a++)
+        if (mark[nodes[a]] != n) {
+          mark[nodes[a]] = n;
+          list[nl++]     = nodes[a];
+        }
+    }
+    for (PetscInt a = 0; a < nl; a++) {
+      const PetscInt j = list[a];
+      const PetscInt ud = ns->udof[j];
+      if (ud >= ns->rstart && ud < ns->rend) d += 3;
+      else o += 3;
+      if (j < m->nv) {
+        const PetscInt pd = ns->pdof[j];
+        if (pd >= ns->rstart && pd < ns->rend) d++;
+        else o++;
+      }
+    }
+    for (int c = 0; c < 3; c++) {
+      dnz[ns->udof[n] + c - ns->rstart] = d;
+      onz[ns->udof[n] + c - ns->rstart] = o;
+    }
+    if (isv) {
+      dnz[ns->pdof[n] - ns->rstart] = d;
+      onz[ns->pdof[n] - ns->rstart] = o;
+    }
+  }
+  PetscCall(PetscFree(mark));
+  PetscCall(PetscFree(list));
+  PetscCall(MatCreate(ns->comm, J));
+  PetscCall(MatSetSizes(*J, nloc, nloc, ns->ndof, ns->ndof));
+  PetscCall(MatSetType(*J, MATAIJ));
+  PetscCall(MatSeqAIJSetPreallocation(*J, 0, dnz));
+  PetscCall(MatMPIAIJSetPreallocation(*J, 0, dnz, 0, onz));
+  PetscCall(MatSetOption(*J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  PetscCall(PetscFree(dnz));
+  PetscCall(PetscFree(onz));
+  PetscFunctionReturn(0);
+}
+
+/* gather element data from a full dof array */
+static inline void gather(LmNS ns, const PetscScalar *x, LmInt t, double X[4][3], double ue[30], double pe[4], PetscInt idx[34], PetscBool elim)
+{
+  const LmP2Mesh *m = &ns->m;
+  LmInt           nodes[10];
+  LmP2TetNodes(m, t, nodes);
+  for (int k = 0; k < 4; k++)
+    for (int d = 0; d < 3; d++) X[k][d] = m->x[3 * nodes[k] + d];
+  for (int a = 0; a < 10; a++) {
+    const PetscInt u0 = ns->udof[nodes[a]];
+    const int      dir = elim && ns->isdir[nodes[a]];
+    for (int c = 0; c < 3; c++) {
+      ue[3 * a + c]  = x[u0 + c];
+      idx[3 * a + c] = dir ? -1 : u0 + c;
+    }
+  }
+  for (int k = 0; k < 4; k++) {
+    pe[k]       = x[ns->pdof[nodes[k]]];
+    idx[30 + k] = ns->pdof[nodes[k]];
+  }
+}
+
+/* - int_face h . phi_i over outlet faces for the outlet traction data h (manufactured solutions) */
+static void outlet_face_residual(LmNS ns, LmInt b, double Rf[18], PetscInt nodes[6])
+{
+  const LmP2Mesh *m = &ns->m;
+  const double   *A = &m->x[3 * m->bf[3 * b]], *B = &m->x[3 * m->bf[3 * b + 1]], *C = &m->x[3 * m->bf[3 * b + 2]];
+  double          e1[3], e2[3], nr[3], area;
+  LmSub3(B, A, e1);
+  LmSub3(C, A, e2);
+  LmCross3(e1, e2, nr);
+  area = 0.5 * LmNorm3(nr);
+  for (int k = 0; k < 3; k++) {
+    nodes[k]     = m->bf[3 * b + k];
+    nodes[3 + k] = m->nv + m->bfe[3 * b + k];
+  }
+  for (int i = 0; i < 18; i++) Rf[i] = 0;
+  for (int q = 0; q < LM_TRI_NQ; q++) {
+    const double *l = LmTriQ6[q];
+    double        phi[6], xq[3], h[3];
+    for (int d = 0; d < 3; d++) xq[d] = l[0] * A[d] + l[1] * B[d] + l[2] * C[d];
+    ns->traction(xq, h, ns->traction_ctx);
+    LmP2TriEval(l, phi);
+    for (int i = 0; i < 6; i++)
+      for (int c = 0; c < 3; c++) Rf[3 * i + c] -= l[3] * area * h[c] * phi[i];
+  }
+}
+
+/* VecSetValues of this (non-debug) PETSc does not skip negative indices: compact them away */
+static PetscErrorCode vec_add(Vec F, PetscInt n, const PetscInt *idx, const double *v)
+{
+  PetscInt ci[34];
+  double   cv[34];
+  PetscInt k = 0;
+
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < n; i++)
+    if (idx[i] >= 0) {
+      ci[k]   = idx[i];
+      cv[k++] = v[i];
+    }
+  PetscCall(VecSetValues(F, k, ci, cv, ADD_VALUES));
+  PetscFunctionReturn(0);
+}
+
+static void kernel_params(LmNS ns, LmNSKernelParams *k)
+{
+  k->rho       = ns->rho * ns->conv_scale;
+  k->mu        = ns->mu;
+  k->gamma     = ns->gamma;
+  k->force     = ns->force;
+  k->force_ctx = ns->force_ctx;
+}
+
+PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx)
+{
+  LmNS               ns = (LmNS)ctx;
+  LmP2Mesh          *m  = &ns->m;
+  const PetscScalar *x;
+  PetscScalar       *f;
+  const PetscScalar *xl;
+  LmNSKernelParams   kp;
+
+  PetscFunctionBegin;
+  kernel_params(ns, &kp);
+  PetscCall(VecScatterBegin(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecZeroEntries(F));
+  PetscCall(VecGetArrayRead(ns->Xall, &x));
+  for (PetscInt it = ns->tstart; it < ns->tend; it++) {
+    const LmInt t = ns->tperm[it];
+    double      X4[4][3], ue[30], pe[4], R[34];
+    PetscInt    idx[34];
+    gather(ns, x, t, X4, ue, pe, idx, PETSC_TRUE);
+    LmP2P1Residual(X4, ue, pe, &kp, R);
+    PetscCall(vec_add(F, 34, idx, R));
+  }
+  if (ns->traction) {
+    for (LmInt b = 0; b < m->nbf; b++) {
+      double   Rf[18];
+      PetscInt nodes[6], idx[18];
+      if (m->bfkind[b] != 'o') continue;
+      if (owner_of(ns->vrange, ns->size, m->bf[3 * b]) != ns->rank) continue;
+      outlet_face_residual(ns, b, Rf, nodes);
+      for (int i = 0; i < 6; i++)
+        for (int c = 0; c < 3; c++) idx[3 * i + c] = ns->isdir[nodes[i]] ? -1 : ns->udof[nodes[i]] + c;
+      PetscCall(vec_add(F, 18, idx, Rf));
+    }
+  }
+  PetscCall(VecRestoreArrayRead(ns->Xall, &x));
+  PetscCall(VecAssemblyBegin(F));
+  PetscCall(VecAssemblyEnd(F));
+  /* Dirichlet rows: x - s g */
+  PetscCall(VecGetArray(F, &f));
+  PetscCall(VecGetArrayRead(X, &xl));
+  for (PetscInt n = 0; n < ns->nnode; n++) {
+    const PetscInt u0 = ns->udof[n];
+    if (!ns->isdir[n] || u0 < ns->rstart || u0 >= ns->rend) continue;
+    for (int c = 0; c < 3; c++) f[u0 + c - ns->rstart] = xl[u0 + c - ns->rstart] - ns->inflow_scale * ns->g[3 * n + c];
+  }
+  PetscCall(VecRestoreArrayRead(X, &xl));
+  PetscCall(VecRestoreArray(F, &f));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
+{
+  LmNS               ns = (LmNS)ctx;
+  const PetscScalar *x;
+  LmNSKernelParams   kp;
+  double             t0, t1;
+
+  PetscFunctionBegin;
+  kernel_params(ns, &kp);
+  PetscCall(VecScatterBegin(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
+  t0 = cpu_seconds(); /* CPU time: the rate per core, independent of other load on the machine */
+  PetscCall(MatZeroEntries(P));
+  PetscCall(VecGetArrayRead(ns->Xall, &x));
+  for (PetscInt it = ns->tstart; it < ns->tend; it++) {
+    const LmInt t = ns->tperm[it];
+    double      X4[4][3], ue[30], pe[4], K[34 * 34];
+    PetscInt    idx[34];
+    gather(ns, x, t, X4, ue, pe, idx, PETSC_TRUE);
+    LmP2P1Jacobian(X4, ue, &kp, K);
+    PetscCall(MatSetValues(P, 34, idx, 34, idx, K, ADD_VALUES));
+  }
+  PetscCall(VecRestoreArrayRead(ns->Xall, &x));
+  for (PetscInt n = 0; n < ns->nnode; n++) {
+    const PetscInt u0 = ns->udof[n];
+    if (!ns->isdir[n] || u0 < ns->rstart || u0 >= ns->rend) continue;
+    for (int c = 0; c < 3; c++) PetscCall(MatSetValue(P, u0 + c, u0 + c, 1.0, ADD_VALUES));
+  }
+  PetscCall(MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY));
+  t1 = cpu_seconds();
+  ns->time_jac_total += t1 - t0;
+  ns->njac++;
+  if (J != P) {
+    PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSFullVelocityResidual(LmNS ns, double *R)
+{
+  LmP2Mesh        *m = &ns->m;
+  LmNSKernelParams kp;
+
+  PetscFunctionBegin;
+  kernel_params(ns, &kp);
+  kp.rho = ns->rho;
+  PetscCall(PetscArrayzero(R, 3 * ns->nnode));
+  for (LmInt t = 0; t < m->ntet; t++) {
+    double X4[4][3], ue[30], pe[4], Re[34];
+    LmInt  nodes[10];
+    LmP2TetNodes(m, t, nodes);
+    for (int k = 0; k < 4; k++) {
+      for (int d = 0; d < 3; d++) X4[k][d] = m->x[3 * nodes[k] + d];
+      pe[k] = ns->p[nodes[k]];
+    }
+    for (int a = 0; a < 10; a++)
+      for (int c = 0; c < 3; c++) ue[3 * a + c] = ns->u[3 * nodes[a] + c];
+    LmP2P1Residual(X4, ue, pe, &kp, Re);
+    for (int a = 0; a < 10; a++)
+      for (int c = 0; c < 3; c++) R[3 * nodes[a] + c] += Re[3 * a + c];
+  }
+  if (ns->traction)
+    for (LmInt b = 0; b < m->nbf; b++) {
+      double   Rf[18];
+      PetscInt nodes[6];
+      if (m->bfkind[b] != 'o') continue;
+      outlet_face_residual(ns, b, Rf, nodes);
+      for (int i = 0; i < 6; i++)
+        for (int c = 0; c < 3; c++) R[3 * nodes[i] + c] += Rf[3 * i + c];
+    }
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,355 @@
+/* The LmNS object: set-up, options, the Stokes + Newton (SNES) solve with Re continuation, and results. */
+#include "nsimpl.h"
+#include <string.h>
+
+PetscErrorCode LmNSCreate(MPI_Comm comm, LmNS *ns)
+{
+  LmNS s;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&s));
+  s->comm = comm;
+  PetscCallMPI(MPI_Comm_rank(comm, &s->rank));
+  PetscCallMPI(MPI_Comm_size(comm, &s->size));
+  s->rho          = 1060.0;
+  s->mu           = 3.5e-3;
+  s->unit         = 1.0;
+  s->gamma_factor = 1.0;
+  s->re_steps     = 1;
+  s->max_it       = 30;
+  s->rtol         = 1e-9;
+  s->atol         = 1e-30;
+  s->inflow_scale = 1.0;
+  s->conv_scale   = 1.0;
+  *ns             = s;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSDestroy(LmNS *ns)
+{
+  LmNS s = *ns;
+
+  PetscFunctionBegin;
+  if (!s) PetscFunctionReturn(0);
+  PetscCall(LmP2MeshDestroy(&s->m));
+  PetscCall(PetscFree(s->udof));
+  PetscCall(PetscFree(s->pdof));
+  PetscCall(PetscFree(s->vrange));
+  PetscCall(PetscFree(s->erange));
+  PetscCall(PetscFree(s->tperm));
+  PetscCall(PetscFree(s->isdir));
+  PetscCall(PetscFree(s->g));
+  PetscCall(PetscFree(s->u));
+  PetscCall(PetscFree(s->p));
+  PetscCall(VecDestroy(&s->X));
+  PetscCall(VecDestroy(&s->F));
+  PetscCall(VecDestroy(&s->Xall));
+  PetscCall(VecScatterDestroy(&s->toall));
+  PetscCall(MatDestroy(&s->J));
+  PetscCall(SNESDestroy(&s->snes));
+  PetscCall(PetscFree(s));
+  *ns = NULL;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSetMesh(LmNS ns, LmVolume v)
+{
+  PetscFunctionBegin;
+  PetscCheck(!ns->have_mesh, ns->comm, PETSC_ERR_ORDER, "LmNSSetMesh: the mesh is already set");
+  PetscCall(LmP2MeshBuild(v, 1.0, &ns->m));
+  ns->have_mesh = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSetFluid(LmNS ns, double rho, double mu)
+{
+  PetscFunctionBegin;
+  PetscCheck(rho >= 0 && mu > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "fluid: rho %g must be >= 0 and mu %g > 0", rho, mu);
+  ns->rho = rho;
+  ns->mu  = mu;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSetMeshUnit(LmNS ns, double u)
+{
+  PetscFunctionBegin;
+  PetscCheck(u > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "mesh unit %g must be positive", u);
+  ns->unit = u;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSetFlowRate(LmNS ns, double Q)
+{
+  PetscFunctionBegin;
+  PetscCheck(Q > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-ns_flow_rate %g must be positive", Q);
+  ns->flow_rate = Q;
+  ns->set_q     = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSetReynolds(LmNS ns, double Re)
+{
+  PetscFunctionBegin;
+  PetscCheck(Re > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re %g must be positive", Re);
+  ns->re     = Re;
+  ns->set_re = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSetBodyForce(LmNS ns, LmNSPointFn f, void *ctx)
+{
+  PetscFunctionBegin;
+  ns->force     = f;
+  ns->force_ctx = ctx;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSetBoundaryVelocity(LmNS ns, LmNSPointFn g, void *ctx)
+{
+  PetscFunctionBegin;
+  ns->bcvel     = g;
+  ns->bcvel_ctx = ctx;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSetOutletTraction(LmNS ns, LmNSPointFn h, void *ctx)
+{
+  PetscFunctionBegin;
+  ns->traction     = h;
+  ns->traction_ctx = ctx;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSetFromOptions(LmNS ns)
+{
+  char      unit[16] = "";
+  PetscBool set;
+  char     *ft[16];
+  PetscInt  nft = 16;
+
+  PetscFunctionBegin;
+  PetscOptionsBegin(ns->comm, NULL, "lumen Navier-Stokes solver", "LmNS");
+  PetscCall(PetscOptionsString("-mesh_unit", "length unit of the mesh coordinates: mm, cm or m", "LmNSSetMeshUnit", unit, unit, sizeof(unit), &set));
+  if (set) {
+    if (!strcmp(unit, "mm")) ns->unit = 1e-3;
+    else if (!strcmp(unit, "cm")) ns->unit = 1e-2;
+    else if (!strcmp(unit, "m")) ns->unit = 1.0;
+    else SETERRQ(ns->comm, PETSC_ERR_ARG_WRONG, "-mesh_unit %s: use mm, cm or m", unit);
+  }
+  PetscCall(PetscOptionsReal("-ns_rho", "density (kg/m^3), 0 for Stokes", "LmNSSetFluid", ns->rho, &ns->rho, NULL));
+  PetscCall(PetscOptionsReal("-ns_mu", "dynamic viscosity (Pa s)", "LmNSSetFluid", ns->mu, &ns->mu, NULL));
+  PetscCall(PetscOptionsReal("-ns_flow_rate", "inflow rate of each inlet (m^3/s)", "LmNSSetFlowRate", ns->flow_rate, &ns->flow_rate, &set));
+  if (set) PetscCall(LmNSSetFlowRate(ns, ns->flow_rate));
+  PetscCall(PetscOptionsReal("-ns_re", "inlet Reynolds number rho U D_h / mu (used without -ns_flow_rate)", "LmNSSetReynolds", ns->re, &ns->re, &set));
+  if (set) PetscCall(LmNSSetReynolds(ns, ns->re));
+  PetscCall(PetscOptionsInt("-ns_re_steps", "continuation steps in Re (inflow scaled by k/steps)", "LmNSSolve", ns->re_steps, &ns->re_steps, NULL));
+  PetscCall(PetscOptionsReal("-ns_gamma", "grad-div parameter as a multiple of max(mu, rho U D_h)", "LmNSSolve", ns->gamma_factor, &ns->gamma_factor, NULL));
+  PetscCall(PetscOptionsBool("-ns_direct", "MUMPS LU of the whole Newton system instead of the block preconditioner", "LmNSSolve", ns->direct, &ns->direct, NULL));
+  PetscCall(PetscOptionsReal("-ns_rtol", "Newton relative tolerance", "LmNSSolve", ns->rtol, &ns->rtol, NULL));
+  PetscCall(PetscOptionsReal("-ns_atol", "Newton absolute tolerance", "LmNSSolve", ns->atol, &ns->atol, NULL));
+  PetscCall(PetscOptionsInt("-ns_max_it", "Newton iterations per continuation step", "LmNSSolve", ns->max_it, &ns->max_it, NULL));
+  PetscCall(PetscOptionsStringArray("-ns_forces", "tags whose force goes into summary.json", "LmNSWriteResults", ft, &nft, &set));
+  if (set) {
+    ns->nforces = nft;
+    for (PetscInt i = 0; i < nft; i++) {
+      PetscCall(PetscStrncpy(ns->forces_tags[i], ft[i], LM_TAG_NAME_LEN));
+      PetscCall(PetscFree(ft[i]));
+    }
+  }
+  PetscOptionsEnd();
+  PetscCheck(ns->rho >= 0 && ns->mu > 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_rho %g must be >= 0 and -ns_mu %g > 0", ns->rho, ns->mu);
+  PetscCheck(ns->re_steps >= 1 && ns->re_steps <= 60, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_steps %d must be in [1, 60]", (int)ns->re_steps);
+  PetscCheck(ns->gamma_factor >= 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_gamma %g must be >= 0", ns->gamma_factor);
+  PetscCheck(ns->max_it >= 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_max_it %d must be >= 1", (int)ns->max_it);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ns_setup(LmNS ns)
+{
+  PetscFunctionBegin;
+  PetscCheck(ns->have_mesh, ns->comm, PETSC_ERR_ORDER, "LmNSSolve: call LmNSSetMesh first");
+  if (ns->snes) PetscFunctionReturn(0);
+  if (ns->unit != 1.0)
+    for (PetscInt i = 0; i < 3 * (ns->m.nv + ns->m.ne); i++) ns->m.x[i] *= ns->unit;
+  PetscCall(LmNSSetUpLayout(ns));
+  PetscCall(LmNSSetUpInlet(ns));
+  /* grad-div parameter: gamma_factor * max(mu, rho U D_h) */
+  ns->gamma = ns->gamma_factor * PetscMax(ns->mu, ns->rho * ns->inlet_umean * ns->inlet_dh);
+  PetscCall(LmNSCreateMatrix(ns, &ns->J));
+  PetscCall(MatCreateVecs(ns->J, &ns->X, &ns->F));
+  PetscCall(VecScatterCreateToAll(ns->X, &ns->toall, &ns->Xall));
+  PetscCall(SNESCreate(ns->comm, &ns->snes));
+  PetscCall(SNESSetFunction(ns->snes, ns->F, LmNSFormFunction, ns));
+  PetscCall(SNESSetJacobian(ns->snes, ns->J, ns->J, LmNSFormJacobian, ns));
+  PetscCall(SNESSetTolerances(ns->snes, ns->atol, ns->rtol, 1e-14, ns->max_it, 100000));
+  PetscCall(LmNSSetUpSolver(ns));
+  PetscCall(SNESSetFromOptions(ns->snes));
+  PetscFunctionReturn(0);
+}
+
+/* set the Dirichlet entries of X to scale * g */
+static PetscErrorCode apply_dirichlet(LmNS ns, Vec X)
+{
+  PetscScalar *x;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArray(X, &x));
+  for (PetscInt n = 0; n < ns->nnode; n++) {
+    const PetscInt u0 = ns->udof[n];
+    if (!ns->isdir[n] || u0 < ns->rstart || u0 >= ns->rend) continue;
+    for (int c = 0; c < 3; c++) x[u0 + c - ns->rstart] = ns->inflow_scale * ns->g[3 * n + c];
+  }
+  PetscCall(VecRestoreArray(X, &x));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode solve_step(LmNS ns, const char *what)
+{
+  SNESConvergedReason reason;
+  PetscInt            its, lits;
+  PetscReal           fnorm;
+
+  PetscFunctionBegin;
+  PetscCall(apply_dirichlet(ns, ns->X));
+  PetscCall(SNESSolve(ns->snes, NULL, ns->X));
+  PetscCall(SNESGetConvergedReason(ns->snes, &reason));
+  PetscCall(SNESGetIterationNumber(ns->snes, &its));
+  PetscCall(SNESGetLinearSolveIterations(ns->snes, &lits));
+  PetscCall(SNESGetFunctionNorm(ns->snes, &fnorm));
+  PetscCheck(reason > 0, ns->comm, PETSC_ERR_NOT_CONVERGED, "%s (inflow x %g) did not converge: %s after %d Newton iterations, residual %g (%d Krylov iterations in all); try -ns_re_steps N for continuation in Re, or -ns_direct", what, ns->inflow_scale, SNESConvergedReasons[reason], (int)its, (double)fnorm, (int)lits);
+  {
+    Vec       r;
+    PetscReal rn;
+    PetscCall(SNESGetFunction(ns->snes, &r, NULL, NULL));
+    PetscCall(VecNorm(r, NORM_2, &rn));
+    PetscCheck(!PetscIsInfOrNanReal(rn), ns->comm, PETSC_ERR_FP, "%s: residual is not finite", what);
+  }
+  if (ns->nhist < 64) {
+    ns->hist_newton[ns->nhist] = its;
+    ns->hist_krylov[ns->nhist] = lits;
+    ns->hist_scale[ns->nhist]  = ns->inflow_scale * (ns->conv_scale > 0 ? 1 : 0);
+    ns->hist_fnorm[ns->nhist]  = fnorm;
+    ns->nhist++;
+  }
+  ns->stats.newton_its += its;
+  ns->stats.krylov_its += lits;
+  ns->stats.nsteps++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSolve(LmNS ns)
+{
+  PetscLogDouble t0, t1;
+  PetscInt       K;
+
+  PetscFunctionBegin;
+  PetscCall(PetscTime(&t0));
+  PetscCall(ns_setup(ns));
+  PetscCall(PetscMemzero(&ns->stats, sizeof(ns->stats)));
+  ns->nhist          = 0;
+  ns->time_jac_total = 0;
+  ns->njac           = 0;
+  K                  = ns->rho > 0 ? ns->re_steps : 1;
+  PetscCall(VecZeroEntries(ns->X));
+  /* Stokes initial guess at the first continuation level */
+  ns->conv_scale   = 0;
+  ns->inflow_scale = 1.0 / K;
+  PetscCall(solve_step(ns, "Stokes solve"));
+  if (ns->rho > 0) {
+    ns->conv_scale = 1;
+    for (PetscInt k = 1; k <= K; k++) {
+      char what[64];
+      ns->inflow_scale = (double)k / K;
+      PetscCall(PetscSNPrintf(what, sizeof(what), "Newton step %d of %d", (int)k, (int)K));
+      PetscCall(solve_step(ns, what));
+    }
+  }
+  /* gather */
+  PetscCall(VecScatterBegin(ns->toall, ns->X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(ns->toall, ns->X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
+  if (!ns->u) PetscCall(PetscMalloc1(3 * ns->nnode, &ns->u));
+  if (!ns->p) PetscCall(PetscMalloc1(ns->m.nv, &ns->p));
+  {
+    const PetscScalar *x;
+    PetscCall(VecGetArrayRead(ns->Xall, &x));
+    for (PetscInt n = 0; n < ns->nnode; n++)
+      for (int c = 0; c < 3; c++) ns->u[3 * n + c] = x[ns->udof[n] + c];
+    for (PetscInt v = 0; v < ns->m.nv; v++) ns->p[v] = x[ns->pdof[v]];
+    PetscCall(VecRestoreArrayRead(ns->Xall, &x));
+  }
+  PetscCall(PetscTime(&t1));
+  ns->stats.time_solve    = t1 - t0;
+  ns->stats.time_jacobian = ns->time_jac_total;
+  ns->stats.ndofs         = ns->ndof;
+  ns->stats.jacobian_rate = ns->njac && ns->time_jac_total > 0 ? (double)(ns->tend - ns->tstart) * ns->njac / ns->time_jac_total : 0;
+  {
+    double net = 0, in = 0;
+    for (LmInt i = 0; i < ns->m.tags.n; i++) {
+      double q, a, pm;
+      PetscCall(LmNSFaceIntegrals(ns, ns->m.tags.name[i], &q, &a, &pm));
+      net += q;
+      if (q < 0) in -= q;
+    }
+    ns->stats.mass_imbalance = in > 0 ? PetscAbsReal(net) / in : 0;
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSGetStats(LmNS ns, LmNSStats *s)
+{
+  PetscFunctionBegin;
+  *s = ns->stats;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSGetSolution(LmNS ns, LmInt *nv, LmInt *ne, const LmInt **edges, const double **u, const double **p)
+{
+  PetscFunctionBegin;
+  PetscCheck(ns->u, PETSC_COMM_SELF, PETSC_ERR_ORDER, "LmNSGetSolution: call LmNSSolve first");
+  if (nv) *nv = ns->m.nv;
+  if (ne) *ne = ns->m.ne;
+  if (edges) *edges = ns->m.ev;
+  if (u) *u = ns->u;
+  if (p) *p = ns->p;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSComputeErrors(LmNS ns, LmNSExactFn exact, void *ctx, double *eu_l2, double *eu_h1, double *ep_l2)
+{
+  LmP2Mesh *m = &ns->m;
+  double    su = 0, sg = 0, sp = 0;
+
+  PetscFunctionBegin;
+  PetscCheck(ns->u, PETSC_COMM_SELF, PETSC_ERR_ORDER, "LmNSComputeErrors: call LmNSSolve first");
+  for (LmInt t = 0; t < m->ntet; t++) {
+    LmInt  nodes[10];
+    double X[4][3], g[4][3], vol;
+    LmP2TetNodes(m, t, nodes);
+    for (int k = 0; k < 4; k++)
+      for (int d = 0; d < 3; d++) X[k][d] = m->x[3 * nodes[k] + d];
+    vol = PetscAbsReal(LmTetGeometry(X, g)) / 6;
+    for (int q = 0; q < LM_TET_NQ; q++) {
+      const double *L = LmTetQ14[q];
+      double        phi[10], dphi[10][3], xq[3] = {0, 0, 0}, uh[3] = {0, 0, 0}, Gh[9] = {0}, ph = 0, ue[3], Ge[9], pe;
+      LmP2Eval(L, phi);
+      LmP2Grad(L, g, dphi);
+      for (int k = 0; k < 4; k++) {
+        ph += L[k] * ns->p[nodes[k]];
+        for (int d = 0; d < 3; d++) xq[d] += L[k] * X[k][d];
+      }
+      for (int a = 0; a < 10; a++)
+        for (int c = 0; c < 3; c++) {
+          uh[c] += phi[a] * ns->u[3 * nodes[a] + c];
+          for (int d = 0; d < 3; d++) Gh[3 * c + d] += dphi[a][d] * ns->u[3 * nodes[a] + c];
+        }
+      exact(xq, ue, Ge, &pe, ctx);
+      for (int c = 0; c < 3; c++) su += L[4] * vol * PetscSqr(uh[c] - ue[c]);
+      for (int c = 0; c < 9; c++) sg += L[4] * vol * PetscSqr(Gh[c] - Ge[c]);
+      sp += L[4] * vol * PetscSqr(ph - pe);
+    }
+  }
+  if (eu_l2) *eu_l2 = PetscSqrtReal(su);
+  if (eu_h1) *eu_h1 = PetscSqrtReal(sg);
+  if (ep_l2) *ep_l2 = PetscSqrtReal(sp);
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,116 @@
+/* Private to solver/: the P2 mesh, the dof layout and the LmNS object. */
+#ifndef LUMEN_NSIMPL_H
+#define LUMEN_NSIMPL_H
+
+#include "lmsolver.h"
+#include <petscsnes.h>
+
+/* ---- reference basis and quadrature (p2p1_basis.c) ---- */
+#define LM_TET_NQ 14
+#define LM_TET_NQ2 4
+#define LM_TRI_NQ 6
+/* barycentric coordinates (4) and weights (sum 1) */
+extern const double LmTetQ14[LM_TET_NQ][5];
+extern const double LmTetQ4[LM_TET_NQ2][5];
+extern const double LmTriQ6[LM_TRI_NQ][4];
+/* local edges of a tet in VTK quadratic-tetra order, of a triangle in VTK quadratic-triangle order */
+extern const int LmTetEdge[6][2];
+extern const int LmTriEdge[3][2];
+/* P2 values at barycentric L (10) and gradients given the physical barycentric gradients g[4][3] */
+void LmP2Eval(const double L[4], double phi[10]);
+void LmP2Grad(const double L[4], const double g[4][3], double dphi[10][3]);
+/* triangle P2 values at barycentric l[3] */
+void LmP2TriEval(const double l[3], double phi[6]);
+/* barycentric gradients of the tet X; returns signed 6*volume */
+double LmTetGeometry(const double X[4][3], double g[4][3]);
+
+/* ---- mesh ---- */
+typedef struct {
+  LmInt   nv, ne, ntet, nbf;
+  double *x;     /* 3*(nv+ne) node coordinates in metres (vertices, then edge midpoints) */
+  LmInt  *tv;    /* 4*ntet */
+  LmInt  *te;    /* 6*ntet edges (LmTetEdge order) */
+  LmInt  *ev;    /* 2*ne */
+  LmInt  *bf;    /* 3*nbf boundary face vertices */
+  LmInt  *bfe;   /* 3*nbf face edges (LmTriEdge order) */
+  LmInt  *bftag; /* nbf */
+  LmInt  *bftet; /* nbf: the tet owning the face */
+  char   *bfkind;/* nbf: 'w' wall, 'i' inlet, 'o' outlet */
+  LmTagTable tags;
+  LmInt  *n2t_off, *n2t; /* node -> tets (CSR over nv+ne nodes) */
+} LmP2Mesh;
+
+PetscErrorCode LmP2MeshBuild(LmVolume v, double unit, LmP2Mesh *m);
+PetscErrorCode LmP2MeshDestroy(LmP2Mesh *m);
+/* the 10 P2 nodes of tet t */
+static inline void LmP2TetNodes(const LmP2Mesh *m, LmInt t, LmInt nodes[10])
+{
+  for (int k = 0; k < 4; k++) nodes[k] = m->tv[4 * t + k];
+  for (int k = 0; k < 6; k++) nodes[4 + k] = m->nv + m->te[6 * t + k];
+}
+
+/* ---- the solver object ---- */
+struct _p_LmNS {
+  MPI_Comm    comm;
+  PetscMPIInt rank, size;
+  LmP2Mesh    m;
+  PetscBool   have_mesh;
+  double      rho, mu, unit, gamma_factor, gamma;
+  double      flow_rate, re;
+  PetscBool   set_q, set_re, direct;
+  PetscInt    re_steps, max_it;
+  double      rtol, atol;
+  double      conv_scale;   /* multiplies rho in the convection term (0 for Stokes) */
+  double      inflow_scale; /* continuation factor on the inlet velocity */
+  LmNSPointFn force, bcvel, traction;
+  void       *force_ctx, *bcvel_ctx, *traction_ctx;
+  char        forces_tags[16][LM_TAG_NAME_LEN];
+  PetscInt    nforces;
+  /* dof layout */
+  PetscInt    nnode, ndof, rstart, rend; /* owned dof range [rstart, rend) */
+  PetscInt   *udof, *pdof;               /* first velocity dof of node (3 consecutive); pressure dof of vertex */
+  PetscInt   *vrange, *erange;           /* size+1 vertex / edge ownership ranges */
+  PetscInt    tstart, tend;              /* this rank's elements */
+  PetscInt   *tperm;                     /* elements ordered by owner; tperm[tstart..tend) are ours */
+  char       *isdir;                     /* per node: Dirichlet (wall, inlet) */
+  double     *g;                         /* 3 per node: Dirichlet value (full inflow) */
+  /* PETSc objects */
+  Vec         X, F;
+  Mat         J;
+  SNES        snes;
+  VecScatter  toall;
+  Vec         Xall;
+  /* gathered solution */
+  double     *u, *p;
+  /* inlet information */
+  double      inlet_q, inlet_area, inlet_dh, inlet_umean;
+  /* stats and history */
+  LmNSStats   stats;
+  PetscInt    nhist;
+  PetscInt    hist_newton[64], hist_krylov[64];
+  double      hist_scale[64], hist_fnorm[64];
+  double      time_jac_total;
+  PetscInt    njac;
+};
+
+/* assemble.c */
+PetscErrorCode LmNSSetUpLayout(LmNS ns);
+PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J);
+PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx);
+PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx);
+/* full residual (no Dirichlet elimination) of the gathered solution, 3*nnode velocity rows; serial */
+PetscErrorCode LmNSFullVelocityResidual(LmNS ns, double *R);
+/* bc_inlet.c: fills ns->g for inlet nodes (cap Poisson profile), ns->inlet_* */
+PetscErrorCode LmNSSetUpInlet(LmNS ns);
+/* precond.c */
+PetscErrorCode LmNSSetUpSolver(LmNS ns);
+/* p2p1_kernels.c */
+typedef struct {
+  double rho, mu, gamma;
+  LmNSPointFn force;
+  void       *force_ctx;
+} LmNSKernelParams;
+void LmP2P1Residual(const double X[4][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double R[34]);
+void LmP2P1Jacobian(const double X[4][3], const double ue[30], const LmNSKernelParams *k, double K[34 * 34]);
+
+#endif
