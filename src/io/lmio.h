@@ -24,8 +24,77 @@ PETSC_EXTERN PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path);
 PETSC_EXTERN PetscErrorCode LmVolumeRead(const char *path, LmVolume *v);
 PETSC_EXTERN PetscErrorCode LmVolumeWrite(LmVolume v, const char *path);
 
+/* LmMeshRead - read a mesh file of any format as a volume when it holds tetrahedra or prisms (MSH,
+   medit, VTU, legacy VTK), else as a surface.  Output: exactly one of *s, *v is non-NULL (caller
+   destroys it).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmMeshRead(const char *path, LmSurface *s, LmVolume *v);
+/* LmVolumeBoundaryTriangulated - the boundary of v as a surface: its boundary triangles, then each
+   boundary quad as two triangles (a,b,c),(a,c,d), with their tags and tag names; unused points are
+   dropped (the order of the others is kept).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmVolumeBoundaryTriangulated(LmVolume v, LmSurface *s);
+
 /* Write options, read from the options database by the writers: -msh_binary (MSH 4.1 binary instead
-   of ASCII), -stl_ascii (ASCII STL instead of binary). */
+   of ASCII), -stl_ascii (ASCII STL instead of binary), -ply_ascii (ASCII PLY instead of
+   binary_little_endian), -io_fsync (fsync before the rename).  Read option: -stl_merge 0 (keep the
+   STL triangle soup unmerged). */
+
+/* Named arrays for VTK output (the solver's velocity, pressure, WSS, ...): ncomp values per point
+   (cell = PETSC_FALSE; np tuples) or per cell (cell = PETSC_TRUE; one tuple per triangle for VTP,
+   per volume cell, tetrahedra then prisms, for VTU).  ncomp 1 = scalar, 3 = vector (ParaView shows
+   glyphs/streamlines), up to 9.  data is not copied beyond the call. */
+typedef struct {
+  const char   *name;
+  PetscInt      ncomp;
+  const double *data;
+  PetscBool     cell;
+} LmField;
+
+/* LmSurfaceWriteVTP - VTK XML PolyData: triangles, cell array "tag" (int), field data "tag_names"
+   ("ID:NAME" strings), plus nfields arrays.  Raw appended binary (doubles; bitwise exact).  Atomic.
+   LmSurfaceWrite(s, "x.vtp") calls this with no fields.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmSurfaceWriteVTP(LmSurface s, const char *path, PetscInt nfields, const LmField *fields);
+/* LmVolumeWriteVTU - VTK XML UnstructuredGrid: tetrahedra, prisms (VTK wedges) and, unless
+   -vtu_boundary 0, the boundary triangles and quads; cell arrays "region" (0 on faces) and "tag"
+   (0 on volume cells), field data "tag_names"/"region_names"; plus nfields arrays (cell arrays are
+   given per volume cell and written as 0 on faces).  Atomic.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmVolumeWriteVTU(LmVolume v, const char *path, PetscInt nfields, const LmField *fields);
+
+/* Per-vertex solutions, medit .sol (SolAtVertices, one field), as mmg reads and writes them.
+   ncomp = 1 (scalar, .sol type 1: e.g. an isotropic size), 3 (vector, type 2) or 6 (symmetric 3x3
+   tensor, type 3: an anisotropic metric).  In memory a tensor is stored per vertex as
+   xx xy xz yy yz zz (upper triangle by rows, as mmg keeps it internally); in the file it is written
+   in medit order xx xy yy xz yz zz, which mmg converts back on reading.
+   LmSolWrite - write np*ncomp values (finite) to path (atomic).  Not collective.
+   LmSolRead  - read path: *np vertices, *ncomp values each, *data (PetscMalloc'ed, caller frees with
+   PetscFree) in the memory order above.  Errors name the file and the problem.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmSolWrite(const char *path, LmInt np, int ncomp, const double *data);
+PETSC_EXTERN PetscErrorCode LmSolRead(const char *path, LmInt *np, int *ncomp, double **data);
+
+/* Tag numbers given by readers to names that are not standard (wall 1, inlet 2, outlet_k 2+k,
+   tag_N N, untagged 0): LM_IO_TAG_CUSTOM0, LM_IO_TAG_CUSTOM0+1, ... in order of first appearance. */
+#define LM_IO_TAG_CUSTOM0 1000
+
+/* STL specifics.
+   Reading: binary or ASCII is decided by size and content, not by the header: a file is binary when
+   its size is 84 + 50 n (n = the count in bytes 80..83) unless it is plain text starting with "solid".
+   Exactly equal points are merged (hash of the three coordinates, O(n); -stl_merge 0 keeps the raw
+   triangle soup with 3 points per triangle); tolerance welding belongs to repair.
+   ASCII: each "solid NAME" block becomes a tag; standard names map to their numbers, other names get
+   LM_IO_TAG_CUSTOM0...; a file with a single solid whose name is not standard (e.g. "solid ascii")
+   is untagged (tag 0).  Writing ASCII (-stl_ascii) writes one solid per tag, named by the tag table
+   (triangles grouped by increasing tag; coordinates with %.17g so doubles survive exactly).
+   Binary: lumen stores the tag of each triangle in the 16-bit attribute word and the names in the
+   80-byte header as "lumen tags: 1=wall 2=inlet 3=outlet_1 ..." (as many as fit; ids whose entry does
+   not fit get their standard name).  The attribute word is read as a tag only when the header starts
+   with "lumen" (other programs use it for colours).  Coordinates are stored as 32-bit floats. */
+
+/* LmMergeExactPoints - merge exactly equal points (hash of the 3 coordinates; -0 == +0), O(n).
+   Input: n points xyz[3n] (finite).  Output: xyz compacted to the *nunique distinct points in order
+   of first appearance, map[i] (n entries) = new index of old point i.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmMergeExactPoints(LmInt n, double *xyz, LmInt *map, LmInt *nunique);
+/* LmSurfaceMergeExactPoints - LmMergeExactPoints on a surface, renumbering its triangles (degenerate
+   triangles that result are kept).  Output: number of points removed (may be NULL). */
+PETSC_EXTERN PetscErrorCode LmSurfaceMergeExactPoints(LmSurface s, LmInt *nmerged);
 
 /* Atomic output: open a temporary file beside path; LmFileCommit closes it and renames it onto path;
    LmFileAbort closes and removes it. */
