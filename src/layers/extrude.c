@@ -231,6 +231,12 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
   PetscCall(PetscMemzero(r, sizeof(*r)));
   PetscCall(PetscMemzero(st, sizeof(st)));
   PetscCall(LmBLTopoBuild(s, &t));
+  {
+    LmInt  t1, t2;
+    double where[3];
+    PetscCall(LmSurfaceFindIntersection(s, NULL, &t1, &t2, where));
+    PetscCheck(t1 < 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s: triangles %d and %d intersect near (%g %g %g): the surface must not self-intersect", s->name, (int)t1, (int)t2, where[0], where[1], where[2]);
+  }
   for (int w = 0; w < nst; w++) PetscCall(stack_init(&t, o, w ? 1 : -1, &st[w]));
   ntot = t.np + st[0].nl * t.nw + (nst > 1 ? st[1].nl * t.nw : 0);
   PetscCall(PetscMalloc1(3 * (size_t)ntot, &P));
@@ -304,7 +310,7 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
       for (LmInt v = 0; v < t.np; v++)
         if (bad[w * t.np + v]) {
           st[w].scale[v] *= BL_SHRINK;
-          PetscCheck(st[w].scale[v] > 1e-3, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s: no valid %s layer stack at point %d (%g %g %g): the layers fold or collide there even at 1/1000 of the thickness%s", s->name, w ? "wall" : "fluid", (int)v, s->xyz[3 * v], s->xyz[3 * v + 1], s->xyz[3 * v + 2], npairs ? " (front crossings)" : "");
+          PetscCheck(st[w].scale[v] > 1e-3, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s: no valid %s layer stack at point %d (%g %g %g): the layers fold or collide there even at 1/1000 of the thickness (%d front crossings, first near (%g %g %g); smallest cell ratio %g)", s->name, w ? "wall" : "fluid", (int)v, s->xyz[3 * v], s->xyz[3 * v + 1], s->xyz[3 * v + 2], (int)npairs, npairs ? where[0] : 0, npairs ? where[1] : 0, npairs ? where[2] : 0, minr);
         }
   }
   r->iterations = iter + 1;

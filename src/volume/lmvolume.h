@@ -32,6 +32,7 @@ typedef struct {
   double         min_volume6;  /* smallest 6V over all tets (and prism corners) */
   LmInt          nnonpositive; /* cells with 6V <= 0 */
   double         time_layers, time_core; /* seconds */
+  double         cap_flatten;  /* largest distance a cap point was moved onto its cap's plane */
 } LmVolumeReport;
 
 /* Conformity of a volume mesh (faces of tets and prisms, matched by their sorted vertices). */
@@ -55,7 +56,9 @@ PETSC_EXTERN PetscErrorCode LmVolumeMesherSetFromOptions(LmVolumeMesher vm);
 /* LmVolumeMesherGetOptions - the option structs, to set fields programmatically. */
 PETSC_EXTERN PetscErrorCode LmVolumeMesherGetOptions(LmVolumeMesher vm, LmVolumeOptions **vo, LmLayersOptions **lo);
 /* LmVolumeMesherApply - meshes the volume inside the closed, capped, outward surface s (wall tagged
-   LM_TAG_WALL, planar caps with other tags).  Output: a new volume *v (caller destroys). */
+   LM_TAG_WALL, caps with other tags; s is not modified: a copy is meshed whose cap points, rims included,
+   are first projected on their cap's plane, so the caps are planar to rounding).  Output: a new
+   volume *v (caller destroys). */
 PETSC_EXTERN PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s, LmVolume *v);
 PETSC_EXTERN PetscErrorCode LmVolumeMesherGetReport(LmVolumeMesher vm, LmVolumeReport *r);
 PETSC_EXTERN PetscErrorCode LmVolumeMesherReportView(LmVolumeMesher vm);

@@ -69,15 +69,67 @@ static double now(void)
   return (double)t;
 }
 
-PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s, LmVolume *vout)
+/* Project every point of each cap (rim included) on the cap's plane (area-weighted normal through the
+   area-weighted centroid), so that caps are planar to rounding whatever the input; returns the largest
+   move.  A point on two caps is left alone (the layer stage rejects it). */
+static PetscErrorCode flatten_caps(LmSurface s, double *maxmove)
+{
+  LmInt *cap;
+
+  PetscFunctionBegin;
+  *maxmove = 0;
+  PetscCall(PetscMalloc1(s->np, &cap));
+  for (LmInt k = 0; k < s->tags.n; k++) {
+    LmInt  g = s->tags.id[k];
+    double n[3] = {0, 0, 0}, c[3] = {0, 0, 0}, A = 0, l;
+    if (g == LM_TAG_WALL) continue;
+    for (LmInt i = 0; i < s->np; i++) cap[i] = 0;
+    for (LmInt f = 0; f < s->ntri; f++) {
+      const LmInt *q = &s->tri[3 * f];
+      double       u[3], w[3], x[3], a;
+      if (s->tag[f] != g) continue;
+      LmSub3(&s->xyz[3 * q[1]], &s->xyz[3 * q[0]], u);
+      LmSub3(&s->xyz[3 * q[2]], &s->xyz[3 * q[0]], w);
+      LmCross3(u, w, x);
+      a = 0.5 * LmNorm3(x);
+      for (int i = 0; i < 3; i++) {
+        n[i] += x[i];
+        c[i] += a * (s->xyz[3 * q[0] + i] + s->xyz[3 * q[1] + i] + s->xyz[3 * q[2] + i]) / 3;
+        cap[q[i]] = 1;
+      }
+      A += a;
+    }
+    l = LmNorm3(n);
+    if (A == 0 || l == 0) continue;
+    for (int i = 0; i < 3; i++) {
+      n[i] /= l;
+      c[i] /= A;
+    }
+    for (LmInt p = 0; p < s->np; p++) {
+      double d[3], h;
+      if (!cap[p]) continue;
+      LmSub3(&s->xyz[3 * p], c, d);
+      h = LmDot3(d, n);
+      for (int i = 0; i < 3; i++) s->xyz[3 * p + i] -= h * n[i];
+      *maxmove = PetscMax(*maxmove, PetscAbsReal(h));
+    }
+  }
+  PetscCall(PetscFree(cap));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s_in, LmVolume *vout)
 {
   LmVolume           v;
-  LmSurface          core;
+  LmSurface          core, s;
   LmVolumeConformity cf;
   double             t0 = now();
 
   PetscFunctionBegin;
   PetscCall(PetscMemzero(&vm->rep, sizeof(vm->rep)));
+  PetscCall(LmSurfaceDuplicate(s_in, &s));
+  PetscCall(PetscSNPrintf(s->name, sizeof(s->name), "%s", s_in->name));
+  PetscCall(flatten_caps(s, &vm->rep.cap_flatten));
   if (vm->opt.no_layers) {
     PetscCall(LmVolumeCreate(&v));
     PetscCall(PetscSNPrintf(v->name, sizeof(v->name), "%s", s->name));
@@ -111,6 +163,7 @@ PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s, LmVolume *vou
   vm->rep.core_max_dihedral = cf.max_dihedral;
   vm->rep.nnonpositive      = cf.nnonpositive;
   PetscCheck(cf.nnonpositive == 0 && cf.nfaces_overshared == 0 && cf.nboundary_untagged == 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "%s: the volume mesh is invalid (%d non-positive cells, %d over-shared faces, %d untagged boundary faces)", s->name, (int)cf.nnonpositive, (int)cf.nfaces_overshared, (int)cf.nboundary_untagged);
+  PetscCall(LmSurfaceDestroy(&s));
   *vout = v;
   PetscFunctionReturn(0);
 }
@@ -128,6 +181,7 @@ PetscErrorCode LmVolumeMesherReportView(LmVolumeMesher vm)
 
   PetscFunctionBegin;
   if (!vm->opt.no_layers) PetscCall(LmLayersReportView(&r->layers));
+  if (r->cap_flatten > 0) PetscCall(PetscPrintf(PETSC_COMM_SELF, "caps flattened onto their planes: largest move %.3g\n", r->cap_flatten));
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "volume: %d points, %d core tets, %d layer cells%s; core dihedral %.2f..%.2f deg; %d non-positive cells; layers %.2f s, core %.2f s\n", (int)r->np, (int)r->ncore, (int)r->nlayer, r->nsolid ? " (+ wall solid)" : "", r->core_min_dihedral, r->core_max_dihedral, (int)r->nnonpositive, r->time_layers, r->time_core));
   if (r->nsolid) PetscCall(PetscPrintf(PETSC_COMM_SELF, "  wall solid: %d cells\n", (int)r->nsolid));
   PetscFunctionReturn(0);

@@ -59,25 +59,29 @@ static PetscErrorCode vcheck(LmVolume v, LmSurface in, VCheck *r)
   }
   PetscCall(LmSurfaceFindIntersection(b, NULL, &t1, &t2, where));
   r->crossing = t1;
-  /* caps: planes of the input caps */
-  PetscCall(LmSurfaceBoundingBox(in, bb, &diag));
+  /* caps: each output cap's points against the plane of its faces (area-weighted normal through the
+     mean of its points) */
+  PetscCall(LmSurfaceBoundingBox(in->np ? in : b, bb, &diag));
   for (LmInt k = 0; k < in->tags.n; k++) {
-    LmInt  g = in->tags.id[k];
-    double n[3] = {0, 0, 0}, c[3] = {0, 0, 0}, A = 0;
+    LmInt  g = in->tags.id[k], cnt = 0;
+    double n[3] = {0, 0, 0}, c[3] = {0, 0, 0};
     if (g == LM_TAG_WALL) continue;
-    for (LmInt f = 0; f < in->ntri; f++) {
-      if (in->tag[f] != g) continue;
+    for (LmInt f = 0; f < b->ntri; f++) {
+      if (b->tag[f] != g) continue;
       double u[3], w[3], x[3];
-      LmSub3(&in->xyz[3 * in->tri[3 * f + 1]], &in->xyz[3 * in->tri[3 * f]], u);
-      LmSub3(&in->xyz[3 * in->tri[3 * f + 2]], &in->xyz[3 * in->tri[3 * f]], w);
+      LmSub3(&b->xyz[3 * b->tri[3 * f + 1]], &b->xyz[3 * b->tri[3 * f]], u);
+      LmSub3(&b->xyz[3 * b->tri[3 * f + 2]], &b->xyz[3 * b->tri[3 * f]], w);
       LmCross3(u, w, x);
       for (int i = 0; i < 3; i++) n[i] += x[i];
-      for (int i = 0; i < 3; i++) c[i] = in->xyz[3 * in->tri[3 * f] + i];
-      A += 1;
+      for (int q = 0; q < 3; q++, cnt++)
+        for (int i = 0; i < 3; i++) c[i] += b->xyz[3 * b->tri[3 * f + q] + i];
     }
-    if (A == 0) continue;
+    if (!cnt) continue;
     double l = LmNorm3(n);
-    for (int i = 0; i < 3; i++) n[i] /= l;
+    for (int i = 0; i < 3; i++) {
+      n[i] /= l;
+      c[i] /= cnt;
+    }
     for (LmInt f = 0; f < b->ntri; f++) {
       if (b->tag[f] != g) continue;
       for (int i = 0; i < 3; i++) {

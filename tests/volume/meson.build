@@ -1,2 +1,2 @@
-# tests of volume: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
-# test('volume_x', e, env : test_env, suite : ['volume', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)
+e = executable('test_volume', 'test_volume.c', dependencies : lumen_dep, include_directories : test_inc)
+test('volume_fill_pipeline', e, env : test_env, suite : ['volume'], timeout : 300)

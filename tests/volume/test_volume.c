@@ -1,0 +1,174 @@
+/* Volume meshing: the TetGen fill on its own (conformity, exact boundary, quality), unsuitable input
+ * caught before TetGen, the full pipeline cross-checked by meshcheck.py through an MSH file, and the
+ * real carotid bifurcation (repair + layers + core) meeting issue 4's acceptance figures. */
+#include "lmvolume.h"
+#include "lmio.h"
+#include "lmrepair.h"
+#include "lmtest.h"
+#include "../layers/synth.h"
+#include "../layers/vcheck.h"
+
+/* meshcheck.py on path: the value of "key": N in its JSON output (-1 if absent) */
+static PetscErrorCode meshcheck(const char *path, int nkeys, const char *keys[], double vals[])
+{
+  char  cmd[2 * PETSC_MAX_PATH_LEN], buf[1 << 16];
+  FILE *p;
+  size_t n;
+
+  PetscFunctionBegin;
+  PetscCall(PetscSNPrintf(cmd, sizeof(cmd), "/usr/bin/python3 %s/../shared/tools/meshcheck.py %s --json", LmTestSourceRoot(), path));
+  p = popen(cmd, "r");
+  PetscCheck(p, PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot run %s", cmd);
+  n      = fread(buf, 1, sizeof(buf) - 1, p);
+  buf[n] = 0;
+  pclose(p);
+  for (int k = 0; k < nkeys; k++) {
+    char  pat[128];
+    char *q;
+    PetscCall(PetscSNPrintf(pat, sizeof(pat), "\"%s\": ", keys[k]));
+    q       = strstr(buf, pat);
+    vals[k] = q ? atof(q + strlen(pat)) : -1;
+  }
+  PetscFunctionReturn(0);
+}
+
+int main(int argc, char **argv)
+{
+  LmSurface       s = NULL, bad = NULL;
+  LmVolume        v = NULL;
+  LmVolumeOptions vo;
+  VCheck          ck;
+  double          R = 1;
+  char            path[PETSC_MAX_PATH_LEN];
+
+  LM_TEST_BEGIN(argc, argv);
+  PetscCall(PetscMemzero(&vo, sizeof(vo)));
+  vo.ratio       = 1.3;
+  vo.mindihedral = 12;
+  vo.maxdihedral = 150;
+  /* 1. TetGen fill on its own: the boundary is exactly the input triangles */
+  LM_TRY(synth_tube(40, 30, 4.0, 0, 0, synth_circle, &R, &s));
+  LM_TRY(LmVolumeCreate(&v));
+  for (LmInt i = 0; i < s->np; i++) LM_TRY(LmVolumeAddPoint(v, &s->xyz[3 * i], NULL));
+  for (LmInt f = 0; f < s->ntri; f++) LM_TRY(LmVolumeAddBoundaryTri(v, &s->tri[3 * f], s->tag[f], NULL));
+  LM_TRY(LmCoreFill(s, &vo, LM_REGION_FLUID_CORE, v));
+  LM_TRY(vcheck(v, s, &ck));
+  VCHECK_EXPECT(v, ck, "TetGen fill");
+  LM_EXPECT(ck.cf.nfaces_boundary == s->ntri, "fill: %d boundary faces for %d input triangles", (int)ck.cf.nfaces_boundary, (int)s->ntri);
+  LM_EXPECT(ck.cf.min_dihedral >= 10, "fill: min dihedral %.2f", ck.cf.min_dihedral);
+  {
+    LmInt moved = 0;
+    for (LmInt i = 0; i < 3 * s->np; i++) moved += v->xyz[i] != s->xyz[i];
+    LM_EXPECT(moved == 0, "fill moved %d boundary coordinates", (int)moved);
+  }
+  PetscCall(PetscPrintf(PETSC_COMM_SELF, "fill: %d tets, dihedral %.2f..%.2f, volume %.6g (enclosed %.6g)\n", (int)v->ntet, ck.cf.min_dihedral, ck.cf.max_dihedral, ck.vol_cells, ck.vol_boundary));
+  LM_TRY(LmVolumeDestroy(&v));
+  /* with a core size bound: more, smaller tets */
+  {
+    LmInt n0;
+    LM_TRY(LmVolumeCreate(&v));
+    for (LmInt i = 0; i < s->np; i++) LM_TRY(LmVolumeAddPoint(v, &s->xyz[3 * i], NULL));
+    LM_TRY(LmCoreFill(s, &vo, LM_REGION_FLUID_CORE, v));
+    n0 = v->ntet;
+    LM_TRY(LmVolumeDestroy(&v));
+    vo.size = 0.08;
+    LM_TRY(LmVolumeCreate(&v));
+    for (LmInt i = 0; i < s->np; i++) LM_TRY(LmVolumeAddPoint(v, &s->xyz[3 * i], NULL));
+    LM_TRY(LmCoreFill(s, &vo, LM_REGION_FLUID_CORE, v));
+    LM_EXPECT(v->ntet > 2 * n0, "-volume_size 0.08: %d tets vs %d graded", (int)v->ntet, (int)n0);
+    vo.size = 0;
+    LM_TRY(LmVolumeDestroy(&v));
+  }
+  /* 2. unsuitable input is caught before TetGen: a wall point pushed through the opposite wall */
+  {
+    PetscErrorCode e;
+    LM_TRY(LmSurfaceDuplicate(s, &bad));
+    bad->xyz[3 * (15 * 40 + 3)] *= -1.6; /* ring 15, point 3: across the axis, beyond the wall */
+    bad->xyz[3 * (15 * 40 + 3) + 1] *= -1.6;
+    LM_TRY(LmVolumeCreate(&v));
+    for (LmInt i = 0; i < bad->np; i++) LM_TRY(LmVolumeAddPoint(v, &bad->xyz[3 * i], NULL));
+    LM_TRY(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    e = LmCoreFill(bad, &vo, LM_REGION_FLUID_CORE, v);
+    LM_TRY(PetscPopErrorHandler());
+    LM_EXPECT(e == PETSC_ERR_USER_INPUT, "self-intersecting boundary: error %d", (int)e);
+    LM_TRY(LmVolumeDestroy(&v));
+    bad->ntri -= 1; /* open */
+    LM_TRY(LmSurfaceInvalidate(bad));
+    LM_TRY(LmVolumeCreate(&v));
+    for (LmInt i = 0; i < bad->np; i++) LM_TRY(LmVolumeAddPoint(v, &bad->xyz[3 * i], NULL));
+    LM_TRY(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    e = LmCoreFill(bad, &vo, LM_REGION_FLUID_CORE, v);
+    LM_TRY(PetscPopErrorHandler());
+    LM_EXPECT(e == PETSC_ERR_USER_INPUT, "open boundary: error %d", (int)e);
+    LM_TRY(LmVolumeDestroy(&v));
+    LM_TRY(LmSurfaceDestroy(&bad));
+  }
+  /* 3. full pipeline (5 layers, D/sqrt(450)), written as MSH 4.1 and checked by meshcheck.py */
+  {
+    LmVolumeMesher   vm;
+    LmLayersOptions *lo;
+    LmVolumeReport   rep;
+    const char      *keys[] = {"tet_nonpositive_volume", "tri_faces_overshared", "boundary_faces_not_in_surface", "tetrahedra", "tri_faces_boundary"};
+    double           val[5];
+    LM_TRY(LmVolumeMesherCreate(&vm));
+    LM_TRY(LmVolumeMesherSetFromOptions(vm));
+    LM_TRY(LmVolumeMesherGetOptions(vm, NULL, &lo));
+    lo->thickness_re = 450;
+    LM_TRY(LmVolumeMesherApply(vm, s, &v));
+    LM_TRY(LmVolumeMesherGetReport(vm, &rep));
+    LM_TRY(PetscSNPrintf(path, sizeof(path), "test_volume_tube.msh"));
+    LM_TRY(LmVolumeWrite(v, path));
+    LM_TRY(meshcheck(path, 5, keys, val));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "meshcheck %s: %g tets, %g non-positive, %g over-shared faces, %g boundary faces (%d tagged), %g not in the surface\n", path, val[3], val[0], val[1], val[4], (int)v->nbtri, val[2]));
+    LM_EXPECT(val[0] == 0 && val[1] == 0 && val[2] == 0, "meshcheck: %g non-positive, %g over-shared, %g boundary faces not tagged", val[0], val[1], val[2]);
+    LM_EXPECT(val[3] == v->ntet && val[4] == v->nbtri, "meshcheck read %g tets and %g boundary faces, wrote %d and %d", val[3], val[4], (int)v->ntet, (int)v->nbtri);
+    LM_TRY(LmVolumeDestroy(&v));
+    /* prisms kept: meshcheck's prism Jacobians */
+    lo->keep_prisms = PETSC_TRUE;
+    LM_TRY(LmVolumeMesherApply(vm, s, &v));
+    LM_TRY(LmVolumeWrite(v, "test_volume_tube_prisms.msh"));
+    {
+      const char *k2[] = {"prism_invalid", "prisms", "quad_faces_overshared", "tri_faces_overshared"};
+      double      v2[4];
+      LM_TRY(meshcheck("test_volume_tube_prisms.msh", 4, k2, v2));
+      LM_EXPECT(v2[0] == 0 && v2[1] == v->nprism && v2[2] == 0 && v2[3] == 0, "meshcheck prisms: %g invalid of %g (wrote %d), %g/%g over-shared", v2[0], v2[1], (int)v->nprism, v2[2], v2[3]);
+    }
+    LM_TRY(LmVolumeDestroy(&v));
+    LM_TRY(LmVolumeMesherDestroy(&vm));
+  }
+  LM_TRY(LmSurfaceDestroy(&s));
+  /* 4. real anatomy: the carotid bifurcation (crotch), repaired then meshed with 5 layers, D/sqrt(450) */
+  {
+    LmRepair         rp;
+    LmVolumeMesher   vm;
+    LmLayersOptions *lo;
+    LmVolumeReport   rep;
+    const char      *keys[] = {"tet_nonpositive_volume", "tri_faces_overshared", "boundary_faces_not_in_surface", "tetrahedra"};
+    double           val[4];
+    LM_TRY(LmSurfaceRead(LmTestSharedCase("carotid_bifurcation/bifurcation.stl"), &s));
+    LM_TRY(LmRepairCreate(&rp));
+    LM_TRY(LmRepairSetFromOptions(rp));
+    LM_TRY(LmRepairApply(rp, s));
+    LM_TRY(LmRepairDestroy(&rp));
+    LM_TRY(LmVolumeMesherCreate(&vm));
+    LM_TRY(LmVolumeMesherSetFromOptions(vm));
+    LM_TRY(LmVolumeMesherGetOptions(vm, NULL, &lo));
+    lo->thickness_re = 450;
+    LM_TRY(LmVolumeMesherApply(vm, s, &v));
+    LM_TRY(LmVolumeMesherGetReport(vm, &rep));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "--- carotid bifurcation (repaired), 5 layers, D/sqrt(450)\n"));
+    LM_TRY(LmVolumeMesherReportView(vm));
+    LM_TRY(vcheck(v, s, &ck));
+    VCHECK_EXPECT(v, ck, "carotid");
+    LM_EXPECT(rep.layers.full_fraction >= 0.99, "carotid: full stack on %.4f", rep.layers.full_fraction);
+    LM_EXPECT(rep.core_min_dihedral >= 10, "carotid: core min dihedral %.2f", rep.core_min_dihedral);
+    LM_TRY(LmVolumeWrite(v, "test_volume_carotid.msh"));
+    LM_TRY(meshcheck("test_volume_carotid.msh", 4, keys, val));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "meshcheck carotid: %g tets, %g non-positive, %g over-shared faces, %g boundary faces not in the surface\n", val[3], val[0], val[1], val[2]));
+    LM_EXPECT(val[0] == 0 && val[1] == 0 && val[2] == 0 && val[3] == v->ntet, "meshcheck carotid: %g non-positive, %g over-shared, %g untagged, %g tets", val[0], val[1], val[2], val[3]);
+    LM_TRY(LmVolumeDestroy(&v));
+    LM_TRY(LmVolumeMesherDestroy(&vm));
+    LM_TRY(LmSurfaceDestroy(&s));
+  }
+  LM_TEST_END();
+}
