@@ -415,6 +415,12 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
     }
   }
   if (!r->nreduced) PetscCall(PetscArrayzero(r->reduced_bbox, 6));
+  r->wall_min_scale = nst > 1 ? 1 : 0;
+  for (LmInt v = 0; v < t.np && nst > 1; v++) {
+    if (t.widx[v] < 0) continue;
+    r->wall_nfull += st[1].scale[v] >= BL_FULL;
+    r->wall_min_scale = PetscMin(r->wall_min_scale, st[1].scale[v]);
+  }
   r->full_fraction = t.nw ? (double)r->nfull / t.nw : 1;
   if (!o->keep_prisms) PetscCall(LmVolumeSplitPrisms(vol));
   r->ncells = vol->ntet + vol->nprism;

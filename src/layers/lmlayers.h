@@ -50,6 +50,8 @@ typedef struct {
   double min_cell_ratio;               /* worst 6V/(2 A h) over layer tets (1 for a right prism) */
   LmInt  ncells;           /* layer cells (tets or prisms) */
   LmInt  iterations;       /* collision passes */
+  LmInt  wall_nfull;       /* with -bl_wall: wall vertices with the full outward stack */
+  double wall_min_scale;   /* with -bl_wall: smallest outward stack fraction */
 } LmLayersReport;
 
 typedef struct _p_LmLayers *LmLayers;

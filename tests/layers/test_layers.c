@@ -116,5 +116,32 @@ int main(int argc, char **argv)
     LM_TRY(LmVolumeDestroy(&v));
     LM_TRY(LmSurfaceDestroy(&s));
   }
+  /* 6. narrow gap between two vessels (0.15 apart) with a wall stack of 0.2: the outward stacks shrink */
+  {
+    LmSurface s2;
+    LM_TRY(synth_tube(32, 20, 3.0, 0, 0, synth_circle, &R, &s));
+    LM_TRY(synth_tube(32, 20, 3.0, 0, 0, synth_circle, &R, &s2));
+    {
+      LmInt off = s->np;
+      for (LmInt i = 0; i < s2->np; i++) {
+        double x[3] = {s2->xyz[3 * i] + 2 * R + 0.15, s2->xyz[3 * i + 1], s2->xyz[3 * i + 2]};
+        LM_TRY(LmSurfaceAddPoint(s, x, NULL));
+      }
+      for (LmInt f = 0; f < s2->ntri; f++) LM_TRY(LmSurfaceAddTriangle(s, off + s2->tri[3 * f], off + s2->tri[3 * f + 1], off + s2->tri[3 * f + 2], s2->tag[f] == LM_TAG_WALL ? LM_TAG_WALL : s2->tag[f] + 2, NULL));
+      LM_TRY(LmTagTableSetStandard(&s->tags, LM_TAG_OUTLET0 + 2));
+      LM_TRY(LmTagTableSetStandard(&s->tags, LM_TAG_OUTLET0 + 3));
+    }
+    LM_TRY(mesh_case("two vessels 0.15 apart, wall stack 0.2", s, 3, 450, 0, 0.2, PETSC_FALSE, &v, &rep));
+    {
+      LmVolumeConformity cf;
+      LM_TRY(LmVolumeComputeConformity(v, LM_REGION_FLUID_CORE, &cf));
+      LM_EXPECT(cf.nnonpositive == 0 && cf.nfaces_overshared == 0 && cf.nboundary_untagged == 0, "two vessels: %d non-positive, %d over-shared, %d untagged", (int)cf.nnonpositive, (int)cf.nfaces_overshared, (int)cf.nboundary_untagged);
+      LM_EXPECT(rep.layers.wall_min_scale < 0.5 && rep.layers.wall_min_scale > 0.1 && rep.layers.wall_nfull < rep.layers.nwall && rep.layers.wall_nfull > rep.layers.nwall / 2, "two vessels: wall stack full on %d of %d, min fraction %g", (int)rep.layers.wall_nfull, (int)rep.layers.nwall, rep.layers.wall_min_scale);
+      LM_EXPECT(rep.layers.full_fraction >= 0.99, "two vessels: fluid stack full on %.4f", rep.layers.full_fraction);
+    }
+    LM_TRY(LmVolumeDestroy(&v));
+    LM_TRY(LmSurfaceDestroy(&s));
+    LM_TRY(LmSurfaceDestroy(&s2));
+  }
   LM_TEST_END();
 }
