@@ -80,7 +80,15 @@ PetscErrorCode LmCoreFill(LmSurface b, const LmVolumeOptions *o, LmInt region, L
     }
     PetscCall(PetscFree(gid));
     /* TetGen leaves a few slivers near the fixed boundary: relocate its interior points */
-    PetscCall(LmVolumeImproveSlivers(v, region, base, PetscMax(12.0, o->mindihedral + 2), NULL, NULL));
+    {
+      LmInt  nleft;
+      double worst;
+      PetscLogDouble t0, t1;
+      PetscCall(PetscTime(&t0));
+      PetscCall(LmVolumeImproveSlivers(v, region, base, PetscMax(12.0, o->mindihedral + 2), &nleft, &worst));
+      PetscCall(PetscTime(&t1));
+      if (o->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "core: %d tets, %d new points; after sliver removal (%.2f s) %d tets below %g degrees, smallest dihedral %.2f\n", (int)ntet, (int)(npout - n), (double)(t1 - t0), (int)nleft, PetscMax(12.0, o->mindihedral + 2), worst));
+    }
   }
   PetscCall(PetscFree(xyzout));
   PetscCall(PetscFree(tet));

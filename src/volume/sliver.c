@@ -3,9 +3,12 @@
  * quality of the tetrahedra around it).  For each tet whose smallest dihedral angle is below the
  * target, each of its movable vertices is tried at a few candidate positions (the centroid of its star,
  * points between, and small deterministic perturbations of the size of the local edges); the best one
- * is kept when it raises the star's smallest dihedral angle and every tet of the star stays positive. */
+ * is kept when it raises the star's smallest dihedral angle and every tet of the star stays positive.
+ * Tets whose four points are all fixed (boundary slivers) are then handled by 2-3 and 3-2 flips. */
 #include "lmvolume.h"
+#include "predicates.h"
 #include <math.h>
+#include <stdlib.h>
 
 static double tet_min_dihedral(const double *a, const double *b, const double *c, const double *d)
 {
@@ -43,13 +46,9 @@ static double star_quality(const LmVolume v, const LmInt *off, const LmInt *adj,
   return q;
 }
 
-/* LmVolumeImproveSlivers - relocates the points with index >= nfixed (the others stay: boundary and
-   layer points) to raise the smallest dihedral angle of the tets of `region` above target degrees.
-   Output: *nleft tets of the region still below target (may be NULL), *worst their smallest angle. */
-PetscErrorCode LmVolumeImproveSlivers(LmVolume v, LmInt region, LmInt nfixed, double target, LmInt *nleft, double *worst)
+static PetscErrorCode build_adj(LmVolume v, LmInt region, LmInt **off_out, LmInt **adj_out)
 {
-  LmInt *off, *adj, *cnt, left = 0;
-  double wmin = 180;
+  LmInt *off, *adj, *cnt;
 
   PetscFunctionBegin;
   PetscCall(PetscCalloc1(v->np + 1, &off));
@@ -65,6 +64,157 @@ PetscErrorCode LmVolumeImproveSlivers(LmVolume v, LmInt region, LmInt nfixed, do
         LmInt p                 = v->tet[4 * t + i];
         adj[off[p] + cnt[p]++] = t;
       }
+  PetscCall(PetscFree(cnt));
+  *off_out = off;
+  *adj_out = adj;
+  PetscFunctionReturn(0);
+}
+
+static int has(const LmInt *c, LmInt x) { return c[0] == x || c[1] == x || c[2] == x || c[3] == x; }
+
+static double q_of(const LmVolume v, const LmInt *c) { return tet_min_dihedral(&v->xyz[3 * c[0]], &v->xyz[3 * c[1]], &v->xyz[3 * c[2]], &v->xyz[3 * c[3]]); }
+
+static double orient(const LmVolume v, const LmInt *c) { return LmOrient3d(&v->xyz[3 * c[0]], &v->xyz[3 * c[1]], &v->xyz[3 * c[2]], &v->xyz[3 * c[3]]); }
+
+/* the tets n[k] must all have orientation sign `sign` (exact); they are then made positive (a swap when
+   sign < 0) and the smallest quality is returned, else -1 */
+static double orient_set(const LmVolume v, int m, LmInt (*n)[4], int *sign)
+{
+  double q = 180;
+  for (int k = 0; k < m; k++) {
+    double o = orient(v, n[k]);
+    if (!(o * sign[k] > 0)) return -1;
+  }
+  for (int k = 0; k < m; k++) {
+    if (sign[k] < 0) {
+      LmInt x = n[k][2];
+      n[k][2] = n[k][3];
+      n[k][3] = x;
+    }
+    q = PetscMin(q, q_of(v, n[k]));
+  }
+  return q;
+}
+
+/* Topological improvement of the tets below target (Joe, "Construction of three-dimensional improved-
+   quality triangulations using local transformations", SISC 16, 1995): 2-3 flips through an interior
+   face and 3-2 flips removing an edge of degree three, kept when they raise the local worst dihedral.
+   A tet or vertex touched by a flip is left alone for the rest of the pass.  Deleted tets get region -1. */
+static PetscErrorCode flip_pass(LmVolume v, LmInt region, double target, LmInt *nflips)
+{
+  LmInt *off, *adj;
+  char  *touched;
+
+  PetscFunctionBegin;
+  *nflips = 0;
+  PetscCall(build_adj(v, region, &off, &adj));
+  PetscCall(PetscCalloc1(v->np, &touched));
+  for (LmInt t = 0, nt0 = v->ntet; t < nt0; t++) {
+    LmInt *c = &v->tet[4 * t];
+    int    skip = 0, done = 0;
+    if (v->tet_region[t] != region) continue;
+    for (int i = 0; i < 4; i++) skip |= touched[c[i]];
+    if (skip || q_of(v, c) >= target) continue;
+    double q0 = q_of(v, c);
+    /* 2-3 through each face */
+    for (int f = 0; f < 4 && !done; f++) {
+      LmInt a = c[(f + 1) % 4], b = c[(f + 2) % 4], cc = c[(f + 3) % 4], d = c[f], u = -1;
+      for (LmInt k = off[a]; k < off[a + 1]; k++) {
+        LmInt w = adj[k];
+        if (w != t && v->tet_region[w] == region && has(&v->tet[4 * w], b) && has(&v->tet[4 * w], cc)) u = w;
+      }
+      if (u < 0) continue;
+      LmInt *cu = &v->tet[4 * u], e = -1;
+      for (int i = 0; i < 4; i++)
+        if (cu[i] != a && cu[i] != b && cu[i] != cc) e = cu[i];
+      if (touched[e]) continue;
+      double qold = PetscMin(q0, q_of(v, cu));
+      /* segment de must cross triangle abc: the three new tets have one orientation sign */
+      LmInt  n[3][4] = {{d, e, a, b}, {d, e, b, cc}, {d, e, cc, a}};
+      int    sg      = orient(v, n[0]) > 0 ? 1 : -1, sgn[3] = {sg, sg, sg};
+      double qn      = orient_set(v, 3, n, sgn);
+      if (qn < 0 || qn <= qold) continue;
+      PetscCall(PetscArraycpy(&v->tet[4 * t], n[0], 4));
+      PetscCall(PetscArraycpy(&v->tet[4 * u], n[1], 4));
+      PetscCall(LmVolumeAddTet(v, n[2], region, NULL));
+      c = &v->tet[4 * t];
+      touched[a] = touched[b] = touched[cc] = touched[d] = touched[e] = 1;
+      done = 1;
+    }
+    /* 3-2 removing each edge of degree three */
+    for (int i = 0; i < 4 && !done; i++)
+      for (int j = i + 1; j < 4 && !done; j++) {
+        LmInt p = c[i], q = c[j], ring[8], nr = 0, ov[8], no = 0;
+        for (LmInt k = off[p]; k < off[p + 1] && nr < 8; k++) {
+          LmInt w = adj[k];
+          if (v->tet_region[w] == region && has(&v->tet[4 * w], q)) ring[nr++] = w;
+        }
+        if (nr != 3) continue;
+        for (int r = 0; r < 3; r++)
+          for (int k = 0; k < 4; k++) {
+            LmInt x = v->tet[4 * ring[r] + k];
+            int   seen = 0;
+            if (x == p || x == q) continue;
+            for (int z = 0; z < no; z++) seen |= ov[z] == x;
+            if (!seen && no < 8) ov[no++] = x;
+          }
+        if (no != 3 || touched[ov[0]] || touched[ov[1]] || touched[ov[2]]) continue;
+        double qold = 180, vold = 0;
+        for (int r = 0; r < 3; r++) {
+          const LmInt *cr = &v->tet[4 * ring[r]];
+          qold = PetscMin(qold, q_of(v, cr));
+          vold += orient(v, cr);
+        }
+        /* p and q on opposite sides of xyz, and pq through the triangle xyz (the two tile the three) */
+        LmInt  n[2][4] = {{ov[0], ov[1], ov[2], p}, {ov[0], ov[1], ov[2], q}};
+        int    sg      = orient(v, n[0]) > 0 ? 1 : -1, sgn[2] = {sg, -sg};
+        double qn      = orient_set(v, 2, n, sgn);
+        if (qn < 0 || qn <= qold) continue;
+        double vnew = orient(v, n[0]) + orient(v, n[1]);
+        if (PetscAbsReal(vnew - vold) > 1e-10 * PetscAbsReal(vold)) continue;
+        PetscCall(PetscArraycpy(&v->tet[4 * ring[0]], n[0], 4));
+        PetscCall(PetscArraycpy(&v->tet[4 * ring[1]], n[1], 4));
+        v->tet_region[ring[2]] = -1;
+        touched[p] = touched[q] = touched[ov[0]] = touched[ov[1]] = touched[ov[2]] = 1;
+        done = 1;
+      }
+    *nflips += done;
+  }
+  PetscCall(PetscFree(touched));
+  PetscCall(PetscFree(off));
+  PetscCall(PetscFree(adj));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode compact(LmVolume v)
+{
+  LmInt n = 0;
+
+  PetscFunctionBegin;
+  for (LmInt t = 0; t < v->ntet; t++) {
+    if (v->tet_region[t] < 0) continue;
+    if (n != t) {
+      PetscCall(PetscArraycpy(&v->tet[4 * n], &v->tet[4 * t], 4));
+      v->tet_region[n] = v->tet_region[t];
+    }
+    n++;
+  }
+  v->ntet = n;
+  PetscFunctionReturn(0);
+}
+
+/* LmVolumeImproveSlivers - relocates the points with index >= nfixed (the others stay: boundary and
+   layer points) to raise the smallest dihedral angle of the tets of `region` above target degrees.
+   Output: *nleft tets of the region still below target (may be NULL), *worst their smallest angle. */
+PetscErrorCode LmVolumeImproveSlivers(LmVolume v, LmInt region, LmInt nfixed, double target, LmInt *nleft, double *worst)
+{
+  LmInt *off, *adj, left = 0;
+  double wmin = 180;
+
+  PetscFunctionBegin;
+  for (int round = 0; round < 4; round++) {
+  LmInt nflips = 0;
+  PetscCall(build_adj(v, region, &off, &adj));
   for (int pass = 0; pass < 8; pass++) {
     LmInt nbad = 0;
     for (LmInt t = 0; t < v->ntet; t++) {
@@ -111,17 +261,23 @@ PetscErrorCode LmVolumeImproveSlivers(LmVolume v, LmInt region, LmInt nfixed, do
     }
     if (!nbad) break;
   }
+  PetscCall(PetscFree(off));
+  PetscCall(PetscFree(adj));
+  PetscCall(flip_pass(v, region, target, &nflips));
+  PetscCall(compact(v));
+  if (!nflips) break;
+  }
   for (LmInt t = 0; t < v->ntet; t++) {
     const LmInt *c = &v->tet[4 * t];
     if (v->tet_region[t] != region) continue;
     double q = tet_min_dihedral(&v->xyz[3 * c[0]], &v->xyz[3 * c[1]], &v->xyz[3 * c[2]], &v->xyz[3 * c[3]]);
-    if (q < target) left++;
+    if (q < target) {
+      left++;
+      if (getenv("LUMEN_SLIVER_DEBUG")) fprintf(stderr, "sliver %.2f deg, fixed vertices %d, at %g %g %g\n", q, (c[0] < nfixed) + (c[1] < nfixed) + (c[2] < nfixed) + (c[3] < nfixed), v->xyz[3 * c[0]], v->xyz[3 * c[0] + 1], v->xyz[3 * c[0] + 2]);
+    }
     wmin = PetscMin(wmin, q);
   }
   if (nleft) *nleft = left;
   if (worst) *worst = wmin;
-  PetscCall(PetscFree(off));
-  PetscCall(PetscFree(adj));
-  PetscCall(PetscFree(cnt));
   PetscFunctionReturn(0);
 }
