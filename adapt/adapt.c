@@ -128,13 +128,14 @@ static PetscErrorCode sweep_split(LmAMesh *M, LmInt *count)
     double    lbest = M->lmax;
     int       ebest = -1;
     PetscBool done;
-    if (c[0] < 0 || M->stamp[t] == M->curstamp) continue;
+    if (c[0] < 0 || M->stamp[t] == M->curstamp || M->fail[0][t] > M->stamp[t]) continue;
     for (int e = 0; e < 6; e++) {
       double l = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]);
       if (l > lbest) lbest = l, ebest = e;
     }
     if (ebest < 0) continue;
     PetscCall(LmAdaptSplitEdge(M, t, c[LmAEdge[ebest][0]], c[LmAEdge[ebest][1]], &done));
+    if (!done && M->tet[4 * t] >= 0) M->fail[0][t] = M->curstamp;
   }
   *count = M->rep->nsplit - c0;
   PetscFunctionReturn(0);
@@ -151,7 +152,7 @@ static PetscErrorCode sweep_collapse(LmAMesh *M, LmInt *count)
     double    lbest = M->lmin;
     int       ebest = -1;
     PetscBool done = PETSC_FALSE;
-    if (c[0] < 0 || M->stamp[t] == M->curstamp) continue;
+    if (c[0] < 0 || M->stamp[t] == M->curstamp || M->fail[1][t] > M->stamp[t]) continue;
     for (int e = 0; e < 6; e++) {
       double l = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]);
       if (l < lbest) lbest = l, ebest = e;
@@ -160,6 +161,7 @@ static PetscErrorCode sweep_collapse(LmAMesh *M, LmInt *count)
     a = c[LmAEdge[ebest][0]], b = c[LmAEdge[ebest][1]];
     PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
     if (!done && M->tet[4 * t] >= 0) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
+    if (!done && M->tet[4 * t] >= 0) M->fail[1][t] = M->curstamp;
   }
   *count = M->rep->ncollapse - c0;
   PetscFunctionReturn(0);
@@ -173,9 +175,10 @@ static PetscErrorCode sweep_swap(LmAMesh *M, double qswap, LmInt *count)
   M->curstamp++;
   for (LmInt t = 0; t < nt; t++) {
     PetscBool done = PETSC_FALSE;
-    if (M->tet[4 * t] < 0 || M->stamp[t] == M->curstamp || M->qual[t] >= qswap) continue;
+    if (M->tet[4 * t] < 0 || M->stamp[t] == M->curstamp || M->qual[t] >= qswap || M->fail[2][t] > M->stamp[t]) continue;
     for (int e = 0; e < 6 && !done; e++) PetscCall(LmAdaptSwapEdge(M, t, M->tet[4 * t + LmAEdge[e][0]], M->tet[4 * t + LmAEdge[e][1]], qswap, &done));
     for (int f = 0; f < 4 && !done; f++) PetscCall(LmAdaptSwapFace(M, t, f, &done));
+    if (!done && M->tet[4 * t] >= 0) M->fail[2][t] = M->curstamp;
   }
   *count = M->rep->nswap23 + M->rep->nswap32 + M->rep->nswapedge - c0;
   PetscFunctionReturn(0);
@@ -219,7 +222,16 @@ static PetscErrorCode sweep_bad(LmAMesh *M, double qbad, LmInt *count)
       PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
       if (!done) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
     }
-    if (!done) { /* split the longest edge, then relocate the new vertex */
+    if (!done) { /* a tet with two boundary faces: split the edge joining their opposite vertices */
+      LmInt *c = &M->tet[4 * t];
+      int    fb[4], nbf = 0;
+      for (int f = 0; f < 4; f++)
+        if (M->adj[4 * t + f] < 0) fb[nbf++] = f;
+      if (nbf == 2) {
+        PetscCall(LmAdaptSplitEdge(M, t, c[fb[0]], c[fb[1]], &done));
+      }
+    }
+    if (!done && M->tet[4 * t] >= 0) { /* split the longest edge, then relocate the new vertex */
       LmInt *c = &M->tet[4 * t];
       double lbest = 0;
       int    ebest = 0;
@@ -273,10 +285,10 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     /* stop when nothing changes, when the remaining work is a small fraction, or when it stalls
        (the same few edges split and collapse in turn) */
     if (ns + nc < best) best = ns + nc, stall = 0;
-    else stall++;
-    if (ns + nc == 0 || (it >= 3 && ns + nc < 0.002 * M.nalive) || stall >= 3) break;
+    else if (it >= 3) stall++;
+    if (ns + nc == 0 || (it >= 3 && (ns + nc < 0.002 * M.nalive || stall >= 3))) break;
   }
-  for (int k = 0; k < 3; k++) { /* final improvement */
+  for (int k = 0; k < 6; k++) { /* final improvement */
     LmInt nw = 0, nm = 0, nb = 0;
     PetscCall(sweep_bad(&M, 2 * a->qfloor, &nb));
     if (a->swap) PetscCall(sweep_swap(&M, a->qswap, &nw));

@@ -35,6 +35,7 @@ typedef struct {
   /* tets */
   LmInt   nt, tcap, nalive;
   LmInt  *tet, *adj, *ftag, *region, *stamp, *mark;
+  LmInt  *fail[3]; /* sweep stamp of the last failed split / collapse / swap attempt on the tet */
   double *qual;
   LmInt   mgen, curstamp;
   LmInt   nfree, freecap, *freelist;

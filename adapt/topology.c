@@ -226,7 +226,8 @@ static PetscErrorCode grow_tets(LmAMesh *M, LmInt need)
   PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)c, &M->stamp));
   PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)c, &M->mark));
   PetscCall(PetscRealloc(sizeof(double) * (size_t)c, &M->qual));
-  for (LmInt t = M->tcap; t < c; t++) M->mark[t] = 0, M->stamp[t] = 0;
+  for (int k = 0; k < 3; k++) PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)c, &M->fail[k]));
+  for (LmInt t = M->tcap; t < c; t++) M->mark[t] = 0, M->stamp[t] = 0, M->fail[0][t] = M->fail[1][t] = M->fail[2][t] = 0;
   M->tcap = c;
   PetscFunctionReturn(0);
 }
@@ -516,6 +517,7 @@ PetscErrorCode LmAMeshDestroy(LmAMesh *M)
   PetscCall(PetscFree(M->stamp));
   PetscCall(PetscFree(M->mark));
   PetscCall(PetscFree(M->qual));
+  for (int k = 0; k < 3; k++) PetscCall(PetscFree(M->fail[k]));
   PetscCall(PetscFree(M->freelist));
   PetscCall(PetscFree(M->plane_tag));
   PetscCall(PetscFree(M->plane));
@@ -683,6 +685,7 @@ PetscErrorCode LmAMeshReplace(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nn
     M->qual[t]   = q ? q[i] : LmAMeshTetQuality(M, &nv[4 * i]);
     M->stamp[t]  = M->curstamp;
     M->mark[t]   = 0;
+    M->fail[0][t] = M->fail[1][t] = M->fail[2][t] = 0;
   }
   for (LmInt i = 0; i < nnew; i++) {
     LmInt t = M->nslot[i];
