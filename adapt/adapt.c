@@ -7,6 +7,7 @@
  * (the scheme of MMG3D and MAdLib: Dobrzynski & Frey 2008, Compère et al. 2010). */
 #include "adaptimpl.h"
 #include <math.h>
+#include <time.h>
 
 struct _p_LmAdapt {
   PetscInt         maxit;
@@ -113,7 +114,7 @@ PetscErrorCode LmAdaptReportPrint(const LmAdaptReport *r)
   PetscFunctionBegin;
   PetscCall(LmMeshMetricStatsPrint(&r->before, "adapt: input "));
   PetscCall(LmMeshMetricStatsPrint(&r->after, "adapt: output"));
-  PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: %d iterations, %.3g s (%.0f output tets/s): %d splits, %d collapses, %d 3-2 swaps, %d edge swaps, %d 2-3 swaps, %d smoothings, %d refused\n", (int)r->iterations, r->seconds, r->seconds > 0 ? r->ntet_out / r->seconds : 0.0, (int)r->nsplit, (int)r->ncollapse, (int)r->nswap32, (int)r->nswapedge, (int)r->nswap23, (int)r->nsmooth, (int)r->nrejected));
+  PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: %d iterations, %.3g s wall, %.3g s cpu (%.0f output tets per cpu second): %d splits, %d collapses, %d 3-2 swaps, %d edge swaps, %d 2-3 swaps, %d smoothings, %d refused (%d splits, %d collapses)\n", (int)r->iterations, r->seconds, r->cpu_seconds, r->cpu_seconds > 0 ? r->ntet_out / r->cpu_seconds : 0.0, (int)r->nsplit, (int)r->ncollapse, (int)r->nswap32, (int)r->nswapedge, (int)r->nswap23, (int)r->nsmooth, (int)r->nrejected, (int)r->nrej_split, (int)r->nrej_collapse));
   PetscFunctionReturn(0);
 }
 
@@ -259,6 +260,7 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
   PetscCall(PetscMemzero(&a->rep, sizeof(a->rep)));
   PetscCall(LmMeshComputeMetricStats(in, met, &a->rep.before));
   PetscCall(PetscTime(&t0));
+  clock_t c0 = clock();
   a->rep.np_in   = in->np;
   a->rep.ntet_in = in->ntet;
   PetscCall(LmAMeshCreate(in, met, cos(a->ridge_angle * PETSC_PI / 180.0), &M));
@@ -297,7 +299,8 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
   }
   PetscCall(LmAMeshExport(&M, in, out, metout));
   PetscCall(PetscTime(&t1));
-  a->rep.seconds  = t1 - t0;
+  a->rep.seconds     = t1 - t0;
+  a->rep.cpu_seconds = (double)(clock() - c0) / CLOCKS_PER_SEC;
   a->rep.np_out   = (*out)->np;
   a->rep.ntet_out = (*out)->ntet;
   PetscCall(LmAMeshDestroy(&M));

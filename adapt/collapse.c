@@ -46,23 +46,21 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
     if (M->adj[4 * sh[i] + fa] < 0 || M->adj[4 * sh[i] + fb] < 0 || M->ftag[4 * sh[i] + fa] || M->ftag[4 * sh[i] + fb]) PetscFunctionReturn(0);
   }
   PetscCall(LmAMeshBall(M, a, &nb, ball));
-  if (nb < 0) PetscFunctionReturn(0);
-  PetscCall(LmAMeshBall(M, b, &nbb, ball2));
-  if (nbb < 0) PetscFunctionReturn(0);
-  /* link condition on vertices */
-  M->vgen += 3;
+  if (nb < 0 || nb > M->bcap / 4) PetscFunctionReturn(0);
+  M->vgen += 4;
   G = M->vgen;
-  for (LmInt i = 0; i < nbb; i++)
-    for (int k = 0; k < 4; k++) M->vmark[M->tet[4 * ball2[i] + k]] = G;
-  for (LmInt i = 0; i < (open ? n + 1 : n); i++) M->vmark[ring[i]] = G + 1;
+  /* cheap tests first: one region, and no new edge (b, w) too long */
   for (LmInt i = 0; i < nb; i++) {
     LmInt *c = &M->tet[4 * ball[i]];
     if (M->region[ball[i]] != M->region[ball[0]]) PetscFunctionReturn(0);
-    for (int k = 0; k < 4; k++)
-      if (c[k] != a && c[k] != b && M->vmark[c[k]] == G) PetscFunctionReturn(0);
     oldmin = PetscMin(oldmin, M->qual[ball[i]]);
+    for (int k = 0; k < 4; k++) {
+      LmInt w = c[k];
+      if (w == a || w == b || M->vmark[w] == G + 2) continue;
+      M->vmark[w] = G + 2;
+      if (LmAMeshEdgeLength(M, b, w) > (M->relax ? 2.0 : M->lcollmax)) goto reject;
+    }
   }
-  if (nb > M->bcap / 4) PetscFunctionReturn(0);
   for (LmInt i = 0; i < nb; i++) {
     LmInt *c = &M->tet[4 * ball[i]], *nv = &M->tv[4 * nn], *hi = &M->th[4 * nn];
     int    ia = LmALocal(c, a);
@@ -74,13 +72,6 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
     if (M->relax ? M->tq[nn] <= oldmin * 1.01 : M->tq[nn] < PetscMin(M->qfloor, oldmin)) goto reject;
     newmin    = PetscMin(newmin, M->tq[nn]);
     M->tr[nn] = M->region[ball[i]];
-    /* new edges (b, w) */
-    for (int k = 0; k < 4; k++) {
-      LmInt w = nv[k];
-      if (w == b || M->vmark[w] == G + 2) continue;
-      M->vmark[w] = G + 2;
-      if (LmAMeshEdgeLength(M, b, w) > (M->relax ? 2.0 : M->lcollmax)) goto reject;
-    }
     /* boundary faces keep their orientation (no folds on curved walls) */
     for (int f = 0; f < 4; f++) {
       double n0[3], n1[3], x0[3];
@@ -93,6 +84,17 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
     }
     nn++;
   }
+  /* link condition on vertices: the common neighbours of a and b are the ring of (a,b) */
+  PetscCall(LmAMeshBall(M, b, &nbb, ball2));
+  if (nbb < 0) goto reject;
+  for (LmInt i = 0; i < nbb; i++)
+    for (int k = 0; k < 4; k++) M->vmark[M->tet[4 * ball2[i] + k]] = G;
+  for (LmInt i = 0; i < (open ? n + 1 : n); i++) M->vmark[ring[i]] = G + 1;
+  for (LmInt i = 0; i < nb; i++) {
+    LmInt *c = &M->tet[4 * ball[i]];
+    for (int k = 0; k < 4; k++)
+      if (c[k] != a && c[k] != b && M->vmark[c[k]] == G) goto reject;
+  }
   (void)newmin;
   PetscCall(LmAMeshReplace(M, nb, ball, nn, M->tv, M->th, M->tr, M->tq, &ok));
   if (!ok) goto reject;
@@ -103,5 +105,6 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
   PetscFunctionReturn(0);
 reject:
   M->rep->nrejected++;
+  M->rep->nrej_collapse++;
   PetscFunctionReturn(0);
 }

@@ -111,9 +111,11 @@ typedef PetscErrorCode (*LmAdaptMetricFn)(void *ctx, const double x[3], double m
 typedef struct {
   LmInt  nsplit, ncollapse, nswap32, nswapedge, nswap23, nsmooth; /* accepted operations */
   LmInt  nrejected;                                               /* rejected attempts (validity, quality) */
+  LmInt  nrej_split, nrej_collapse;                               /* of which splits, collapses */
   LmInt  iterations;
   LmInt  np_in, ntet_in, np_out, ntet_out;
   double seconds;            /* wall time of LmAdaptApply */
+  double cpu_seconds;        /* processor time of LmAdaptApply (one core) */
   LmMeshMetricStats before, after;
 } LmAdaptReport;
 

@@ -74,5 +74,6 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
 reject:
   M->np--; /* drop m */
   M->rep->nrejected++;
+  M->rep->nrej_split++;
   PetscFunctionReturn(0);
 }
