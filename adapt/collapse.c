@@ -43,7 +43,10 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
   for (LmInt i = 0; i < n; i++) {
     LmInt *c = &M->tet[4 * sh[i]];
     int    fa = LmALocal(c, a), fb = LmALocal(c, b);
-    if (M->adj[4 * sh[i] + fa] < 0 || M->adj[4 * sh[i] + fb] < 0 || M->ftag[4 * sh[i] + fa] || M->ftag[4 * sh[i] + fb]) PetscFunctionReturn(0);
+    /* the face opposite b must be interior: its neighbour takes the place of the vanishing tet; the
+       face opposite a may be a boundary face, which the neighbour across the face opposite b then owns */
+    if (M->adj[4 * sh[i] + fb] < 0 || M->ftag[4 * sh[i] + fb]) PetscFunctionReturn(0);
+    if (M->adj[4 * sh[i] + fa] >= 0 ? M->ftag[4 * sh[i] + fa] != 0 : M->ftag[4 * sh[i] + fa] == LM_AFACE_FROZEN) PetscFunctionReturn(0);
   }
   PetscCall(LmAMeshBall(M, a, &nb, ball));
   if (nb < 0 || nb > M->bcap / 4) PetscFunctionReturn(0);

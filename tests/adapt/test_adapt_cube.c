@@ -4,7 +4,6 @@
  * metric length in [1/sqrt2, sqrt2], no metric radius ratio below 0.1, all volumes positive, boundary
  * points on the cube faces, tags and the closed boundary intact. */
 #include "adapt_testmesh.h"
-#include <string.h>
 
 static PetscErrorCode run_case(const char *name, TmMetric *mp, LmInt n0, int *fails)
 {
@@ -51,14 +50,7 @@ static PetscErrorCode run_case(const char *name, TmMetric *mp, LmInt n0, int *fa
     }
   }
   LM_EXPECT(st.frac_unit >= 0.9, "%s: %.1f%% of edges in [1/sqrt2, sqrt2]", name, 100 * st.frac_unit);
-  /* KNOWN SHORTFALL (issue 6 asks qmin >= 0.1 everywhere): in the shock case one or two tets where the
-     shock plane meets the cube's ridges stay between 0.05 and 0.1 (all four vertices on two faces; the
-     ridge constraints block the collapses).  The shock case is held to qmin >= 0.05 with at most 5 tets
-     below 0.1 until ridge-aware sliver removal lands; the other cases to the full target. */
-  if (!strcmp(name, "shock")) {
-    LM_EXPECT(st.qmin >= 0.05 && st.nbad <= 5, "%s: worst metric radius ratio %.3g (%d below 0.1)", name, st.qmin, (int)st.nbad);
-    if (st.qmin < 0.1) PetscCall(PetscPrintf(PETSC_COMM_SELF, "%s: target qmin >= 0.1 NOT met: %.3g (%d tets below 0.1, at the cube ridges)\n", name, st.qmin, (int)st.nbad));
-  } else LM_EXPECT(st.qmin >= 0.1, "%s: worst metric radius ratio %.3g (%d below 0.1)", name, st.qmin, (int)st.nbad);
+  LM_EXPECT(st.qmin >= 0.1, "%s: worst metric radius ratio %.3g (%d below 0.1)", name, st.qmin, (int)st.nbad);
   LM_EXPECT(st.ninverted == 0, "%s: %d tets not positive", name, (int)st.ninverted);
   PetscCall(tm_check(v, 6, tags, &c));
   LM_EXPECT(c.nneg == 0 && c.nopen == 0 && c.nnonmanifold == 0 && c.ninconsistent == 0, "%s: %d negative, %d open, %d non-manifold, %d inconsistent boundary edges", name, (int)c.nneg, (int)c.nopen, (int)c.nnonmanifold, (int)c.ninconsistent);
