@@ -26,6 +26,8 @@ PetscErrorCode LmCmdRepair(int, char **);
 extern const char LmCmdRepairUsage[];
 PetscErrorCode LmCmdQuality(int, char **);
 extern const char LmCmdQualityUsage[];
+PetscErrorCode LmCmdAdapt(int, char **);
+extern const char LmCmdAdaptUsage[];
 
 const LmCommand LmCommands[] = {
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
@@ -40,5 +42,6 @@ const LmCommand LmCommands[] = {
   {"quality", LmCmdQuality, "element quality and validity of a surface or volume mesh", LmCmdQualityUsage},
   {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
   {"convert", LmCmdConvert, "convert meshes between STL, OBJ, PLY, VTP/VTU/VTK, MSH 4.1, medit", LmCmdConvertUsage},
+  {"adapt", LmCmdAdapt, "anisotropic adaptation of a tet mesh to a metric (.sol)", LmCmdAdaptUsage},
   {NULL, NULL, NULL, NULL}
 };
