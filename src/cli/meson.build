@@ -1,4 +1,4 @@
-# One line per command file (merged with git's union driver: keep one file per line).
+# One line per command file (several branches add lines here).
 lumen_sources += files('cli.c')
 lumen_cli_sources += files('main.c', 'commands.c')
 lumen_cli_sources += files('cmd_info.c')
@@ -9,6 +9,4 @@ lumen_cli_sources += files('cmd_phantom.c')
 lumen_cli_sources += files('cmd_remesh.c')
 lumen_cli_sources += files('cmd_volume.c')
 lumen_cli_sources += files('cmd_mesh.c')
-lumen_cli_sources += files('main.c', 'commands.c', 'cmd_info.c', 'cmd_repair.c', 'cmd_quality.c')
-lumen_cli_sources += files('main.c', 'commands.c', 'cmd_info.c', 'cmd_repair.c')
 lumen_cli_sources += files('cmd_adapt.c')
