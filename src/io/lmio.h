@@ -15,12 +15,21 @@ typedef enum { LM_FORMAT_UNKNOWN, LM_FORMAT_STL, LM_FORMAT_OBJ, LM_FORMAT_PLY, L
 LmFormat LmFormatFromPath(const char *path);
 
 /* Surfaces.  Input: path.  Output: a new surface (caller destroys), tags and tag names where the
-   format carries them (STL: one solid per tag, named; VTP/VTK: cell array "tag" + field "tag_names";
-   MSH: physical groups; medit: triangle references; OBJ: groups "g NAME"; PLY: face property "tag"). */
+   format carries them (STL: one solid per tag, named; VTP/VTK: cell array "tag" (or CellEntityIds,
+   gmsh:physical, medit:ref) + field "tag_names"; MSH: physical groups; medit: triangle references;
+   OBJ: groups "g NAME"; PLY: face property "tag").  Formats without names get the standard names
+   (wall, inlet, outlet_k, tag_N).  Points keep the file's order (STL: order of first appearance).
+   Polygons are split into fans; a volume file (MSH, medit, VTU, VTK) gives its boundary triangles
+   and quads (split in two), unused points dropped.  Writers: .stl .obj .ply .vtp .vtu .msh .mesh
+   (legacy .vtk is read only).  Not collective. */
 PETSC_EXTERN PetscErrorCode LmSurfaceRead(const char *path, LmSurface *s);
 PETSC_EXTERN PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path);
 
-/* Volumes (MSH 4.1, VTU, medit .mesh).  Boundary faces and their tags, region tags and names. */
+/* Volumes: read MSH 4.1, VTU, legacy VTK unstructured grids, medit .mesh; write MSH 4.1, VTU, .mesh.
+   Tetrahedra, prisms, boundary triangles and quads with face tags, region tags, and their names
+   (MSH physical names, VTK field data; medit has none: standard names are given, regions 1 fluid,
+   2 fluid_layer, 3 wall_solid).  A file without tetrahedra or prisms is an error (see LmMeshRead).
+   Not collective. */
 PETSC_EXTERN PetscErrorCode LmVolumeRead(const char *path, LmVolume *v);
 PETSC_EXTERN PetscErrorCode LmVolumeWrite(LmVolume v, const char *path);
 
@@ -33,10 +42,16 @@ PETSC_EXTERN PetscErrorCode LmMeshRead(const char *path, LmSurface *s, LmVolume 
    dropped (the order of the others is kept).  Not collective. */
 PETSC_EXTERN PetscErrorCode LmVolumeBoundaryTriangulated(LmVolume v, LmSurface *s);
 
-/* Write options, read from the options database by the writers: -msh_binary (MSH 4.1 binary instead
-   of ASCII), -stl_ascii (ASCII STL instead of binary), -ply_binary (binary_little_endian PLY
-   instead of ASCII; meshio 5 cannot read binary PLY faces carrying a "tag"), -io_fsync (fsync before the rename).  Read option: -stl_merge 0 (keep the
-   STL triangle soup unmerged). */
+/* Options, read from the options database by the writers and readers:
+     -msh_binary      MSH 4.1 binary instead of ASCII
+     -stl_ascii       ASCII STL (one solid per tag) instead of binary
+     -ply_binary      binary_little_endian PLY instead of ASCII (meshio 5 cannot read binary PLY
+                      faces carrying a "tag", so ASCII is the default)
+     -vtu_boundary 0  leave the boundary faces out of VTU volumes
+     -io_fsync        fsync before the rename
+     -stl_merge 0     keep the STL triangle soup unmerged (3 points per triangle)
+   MSH layout: one entity and physical group per face tag (dimension 2) and per region (dimension
+   3), named; tag 0 is written as a physical group named "untagged" and read back as 0. */
 
 /* Named arrays for VTK output (the solver's velocity, pressure, WSS, ...): ncomp values per point
    (cell = PETSC_FALSE; np tuples) or per cell (cell = PETSC_TRUE; one tuple per triangle for VTP,
