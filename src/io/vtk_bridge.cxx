@@ -15,7 +15,10 @@
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
 #include <vtkIntArray.h>
+#include <vtkLogger.h>
 #include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkOutputWindow.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -53,8 +56,52 @@ void OnError(vtkObject *, unsigned long, void *cd, void *calldata)
     // keep the last line (VTK prefixes messages with the source file and object address)
     size_t k = c->msg.rfind('\n');
     if (k != std::string::npos) c->msg = c->msg.substr(k + 1);
+    // drop the object address: "vtkXMLDataParser (0x55e0...): text" -> "vtkXMLDataParser: text"
+    size_t a = c->msg.find(" (0x");
+    size_t b = a == std::string::npos ? a : c->msg.find("): ", a);
+    if (b != std::string::npos) c->msg.erase(a, b + 1 - a);
   }
 }
+
+// Collects what VTK objects without an observer (XML parser, executive) report, instead of printing
+// it; installed while a file is read or written.
+class CaptureWindow : public vtkOutputWindow {
+public:
+  static CaptureWindow *New();
+  vtkTypeMacro(CaptureWindow, vtkOutputWindow);
+  void DisplayErrorText(const char *t) override { Keep(t); }
+  void DisplayText(const char *) override {}
+  void DisplayWarningText(const char *) override {}
+  void DisplayGenericWarningText(const char *) override {}
+  void DisplayDebugText(const char *) override {}
+  Catcher *sink = nullptr;
+
+private:
+  void Keep(const char *t)
+  {
+    if (sink) OnError(nullptr, 0, sink, const_cast<char *>(t));
+  }
+};
+vtkStandardNewMacro(CaptureWindow);
+
+struct WindowGuard {
+  vtkSmartPointer<vtkOutputWindow> old;
+  vtkNew<CaptureWindow>            win;
+  vtkLogger::Verbosity             verb;
+  explicit WindowGuard(Catcher *c)
+  {
+    old       = vtkOutputWindow::GetInstance();
+    win->sink = c;
+    vtkOutputWindow::SetInstance(win);
+    verb = vtkLogger::GetCurrentVerbosityCutoff();
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF); // VTK's logger would print errors too
+  }
+  ~WindowGuard()
+  {
+    vtkOutputWindow::SetInstance(old);
+    vtkLogger::SetStderrVerbosity(verb);
+  }
+};
 
 int Fail(char *err, size_t n, const char *path, const std::string &what)
 {
@@ -160,9 +207,8 @@ extern "C" int LmVtkRead(const char *path, int kind, LmVtkData *d, char *err, si
   vtkNew<vtkCallbackCommand> cb;
   cb->SetCallback(OnError);
   cb->SetClientData(&catcher);
-  int                         warn = vtkObject::GetGlobalWarningDisplay();
-  vtkObject::GlobalWarningDisplayOff(); // messages come back through the observer instead
-  int rc = 0;
+  WindowGuard guard(&catcher); // messages come back through the observer and the window
+  int         rc = 0;
   try {
     vtkSmartPointer<vtkAlgorithm> reader;
     if (kind == 0) {
@@ -195,7 +241,6 @@ extern "C" int LmVtkRead(const char *path, int kind, LmVtkData *d, char *err, si
   } catch (const std::exception &e) {
     rc = Fail(err, errlen, path, std::string("VTK failed: ") + e.what());
   }
-  vtkObject::SetGlobalWarningDisplay(warn);
   if (rc) LmVtkDataFree(d);
   return rc;
 }
@@ -206,7 +251,8 @@ extern "C" int LmVtkWrite(const char *path, int kind, int64_t np, const double *
   vtkNew<vtkCallbackCommand> cb;
   cb->SetCallback(OnError);
   cb->SetClientData(&catcher);
-  int rc = 0;
+  WindowGuard guard(&catcher);
+  int         rc = 0;
   try {
     vtkNew<vtkDoubleArray> pts;
     pts->SetNumberOfComponents(3);

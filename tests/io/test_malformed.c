@@ -1,6 +1,6 @@
 /* Malformed inputs: each of the files generated here must fail with an error that names the file and
    the problem, both through the library (LmMeshRead) and through `lumen convert BAD -o out.stl`
-   (env LUMEN_EXE; 28 of them, covering every format and kind of damage), which must exit non-zero and
+   (env LUMEN_EXE; 29 of them, covering every format and kind of damage), which must exit non-zero and
    leave nothing in its output folder.  The command runs go 4 at a time (start-up dominates). */
 #include "iotest.h"
 #include "iopriv.h"
@@ -13,9 +13,9 @@ typedef struct {
 } Case;
 
 /* the files also run through the executable (start-up costs ~0.2 s of CPU each): every format and
-   every kind of damage, 28 files */
+   every kind of damage, 29 files */
 static const char *cli_cases[] = {"empty.stl", "truncated.stl", "wrongcount.stl", "huge.stl", "nan.stl", "inf_ascii.stl", "unterminated.stl", "random.stl", "image.stl", "image.obj", "range.obj", "nan.obj", "badheader.ply", "range.ply",
-                                  "inf.ply", "nan.ply", "range.msh", "nan.msh", "noelements.msh", "huge.msh", "negative.msh", "v22.msh", "range.mesh", "negative.mesh", "range.vtu", "nan.vtu", "huge.vtk", "image.vtp", NULL};
+                                  "inf.ply", "nan.ply", "range.msh", "nan.msh", "noelements.msh", "huge.msh", "negative.msh", "v22.msh", "range.mesh", "negative.mesh", "range.vtu", "nan.vtu", "huge.vtk", "image.vtp", "truncated.vtu", NULL};
 
 static Case cases[64];
 static int  ncase = 0;
@@ -166,6 +166,23 @@ int main(int argc, char **argv)
     addtxt(dir, "nan.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 nan 0\nPOLYGONS 1 4\n3 0 1 2\n", "");
     addtxt(dir, "range.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n3 0 1 5\n", "refers to point 5");
     addtxt(dir, "notvtk.vtk", "hello\n", "not a legacy VTK file");
+    /* lumen's own VTU/VTP cut in half (raw appended data ends early) */
+    {
+      LmVolume  v = NULL;
+      LmSurface s = NULL;
+      char     *buf = NULL;
+      size_t    len = 0;
+      snprintf(p, sizeof(p), "%s/whole.vtu", dir);
+      if (!IoTestVolume(1.0, &v) && !LmVolumeWrite(v, p) && !LmIoReadFile(p, &buf, &len)) add(dir, "truncated.vtu", buf, len / 2, "VTK cannot read it");
+      PetscFree(buf);
+      unlink(p);
+      LmVolumeDestroy(&v);
+      snprintf(p, sizeof(p), "%s/whole.vtp", dir);
+      if (!IoTestSurface(1.0, &s) && !LmSurfaceWrite(s, p) && !LmIoReadFile(p, &buf, &len)) add(dir, "truncated.vtp", buf, len - 100, "VTK cannot read it");
+      PetscFree(buf);
+      unlink(p);
+      LmSurfaceDestroy(&s);
+    }
   }
   printf("%d malformed files\n", ncase);
   LM_EXPECT(ncase >= 25, "at least 25 malformed files (%d)", ncase);
