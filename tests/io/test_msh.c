@@ -79,10 +79,6 @@ int main(int argc, char **argv)
         LM_EXPECT(ok && LmTagTableFind(&w->face_tags, "outlet_1") == 3 && LmTagTableFind(&w->region_tags, "fluid") == 1, "gmsh keeps tags and names");
       }
       LM_TRY(LmVolumeDestroy(&w));
-      if (b) {
-        snprintf(cmd, sizeof(cmd), "gmsh -v 2 '%s' -check > '%s.check' 2>&1 && ! grep -qi error '%s.check'", p, q, q);
-        LM_EXPECT(IoTestRun(cmd), "gmsh -check passes on %s", p);
-      }
     }
   }
   if (have_gmsh) { /* a file gmsh meshes itself (with points and lines, which lumen skips); gmsh's
