@@ -99,6 +99,38 @@ int main(int argc, char **argv)
     LM_TRY(LmRepairDestroy(&r));
     LM_TRY(LmSurfaceDestroy(&s));
   }
+  /* the smoothed aortic arch damaged: every 20th triangle deleted (holes next to each other and to the
+     ends), 30% flipped, 3% duplicated, as an unwelded soup with 1e-9 noise: still 5 caps, closed */
+  {
+    LmSurface         s = NULL, d = NULL;
+    LmRepair          r = NULL;
+    LmSurfaceTopology t;
+    LM_TRY(LmSurfaceRead(LmTestSharedCase("aortic_arch/aorta2_smoothed.stl"), &s));
+    LM_TRY(LmSurfaceCreate(&d));
+    for (LmInt q = 0; q < s->ntri; q++) {
+      if (q % 20 == 7) continue;
+      int reps = q % 33 == 5 ? 2 : 1;
+      for (int rep = 0; rep < reps; rep++) {
+        LmInt id[3];
+        for (int i = 0; i < 3; i++) {
+          double x[3];
+          for (int k = 0; k < 3; k++) x[k] = s->xyz[3 * (size_t)s->tri[3 * q + i] + k] + 1e-9 * sin(1.0 * q + i + k);
+          LM_TRY(LmSurfaceAddPoint(d, x, &id[i]));
+        }
+        if (q % 10 < 3) LM_TRY(LmSurfaceAddTriangle(d, id[0], id[2], id[1], 0, NULL));
+        else LM_TRY(LmSurfaceAddTriangle(d, id[0], id[1], id[2], 0, NULL));
+      }
+    }
+    LM_TRY(LmRepairCreate(&r));
+    LM_TRY(LmRepairApply(r, d));
+    LM_TRY(LmSurfaceComputeTopology(d, &t));
+    printf("damaged aorta2_smoothed: %d -> %d triangles, welded %d, duplicates %d, flipped %d, holes %d, caps %d\n", (int)r->report.ntri_in, (int)d->ntri, (int)r->report.nwelded, (int)r->report.nduplicate, (int)r->report.nflipped, (int)r->report.nholes, (int)r->report.ncaps);
+    LM_EXPECT(t.nboundary_edges == 0 && t.nnonmanifold_edges == 0 && t.ninconsistent_edges == 0 && t.volume > 0 && t.genus == 0, "damaged: closed outward genus 0 (%d boundary, %d non-manifold, genus %d)", (int)t.nboundary_edges, (int)t.nnonmanifold_edges, (int)t.genus);
+    LM_EXPECT(r->report.ncaps == 5 && r->report.nholes > 400 && r->report.nduplicate > 300, "damaged: %d caps (5 expected), %d holes, %d duplicates", (int)r->report.ncaps, (int)r->report.nholes, (int)r->report.nduplicate);
+    LM_TRY(LmRepairDestroy(&r));
+    LM_TRY(LmSurfaceDestroy(&s));
+    LM_TRY(LmSurfaceDestroy(&d));
+  }
   rmdir(dir);
   LM_TEST_END();
 }
