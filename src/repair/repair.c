@@ -51,15 +51,15 @@ PetscErrorCode LmRepairSetFromOptions(LmRepair r)
   PetscCall(PetscOptionsBool("-repair_cap", "cap the open ends (0 leaves them open)", "LmRepairCapOpenEnds", o->cap, &o->cap, NULL));
   PetscCall(PetscOptionsBool("-repair_cap_refine", "interior points in the caps, spaced like the rim edges", "LmRepairTriangulateLoop", o->cap_refine, &o->cap_refine, NULL));
   PetscCall(PetscOptionsRealArray("-repair_inlet_point", "x,y,z: the cap nearest this point is the inlet (default: the largest cap)", "LmRepairCapOpenEnds", o->inlet_point, &n, &set));
-  if (set) {
-    PetscCheck(n == 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "-repair_inlet_point needs three numbers x,y,z, got %d", (int)n);
-    o->inlet_point_set = PETSC_TRUE;
-  }
   PetscCall(PetscOptionsReal("-repair_max_handle", "remove handles whose shortest loop is shorter than this length (0: keep all)", "LmRepairRemoveHandles", o->max_handle, &o->max_handle, NULL));
   PetscCall(PetscOptionsBool("-repair_flat_caps", "on closed input, tag flat end faces bounded by sharp edges as caps", "LmRepairCapOpenEnds", o->flat_caps, &o->flat_caps, NULL));
   PetscCall(PetscOptionsReal("-repair_flat_angle", "sharp-edge angle (degrees) bounding flat end faces", "LmRepairCapOpenEnds", o->flat_angle, &o->flat_angle, NULL));
   PetscCall(PetscOptionsBool("-repair_selfintersections", "detect and report self-intersections", "LmRepairFindSelfIntersections", o->selfint, &o->selfint, NULL));
   PetscOptionsEnd();
+  if (set) {
+    PetscCheck(n == 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "-repair_inlet_point needs three numbers x,y,z, got %d", (int)n);
+    o->inlet_point_set = PETSC_TRUE;
+  }
   PetscCheck(isfinite(o->weld_tol) && o->weld_tol >= 0 && o->weld_tol < 0.1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-repair_weld_tol %g: must be in [0, 0.1) (a fraction of the bounding-box diagonal)", o->weld_tol);
   PetscCheck(isfinite(o->min_component) && o->min_component >= 0 && o->min_component < 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-repair_min_component %g: must be in [0, 1)", o->min_component);
   PetscCheck(isfinite(o->max_hole) && o->max_hole >= 0 && o->max_hole <= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-repair_max_hole %g: must be in [0, 1]", o->max_hole);
