@@ -47,7 +47,7 @@ PetscErrorCode LmCmdPhantom(int argc, char **argv)
   PetscCall(LmSurfaceComputeTopology(s, &t));
   PetscCall(LmSurfaceWrite(s, out));
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "phantom %s: %d points, %d triangles, spacing %g mm, seed %d, %s; %.2f s\n", name, (int)s->np, (int)s->ntri, o.spacing * o.scale, (int)o.seed, o.open ? "open ends" : "closed", info.time_total));
-  PetscCall(PetscPrintf(PETSC_COMM_SELF, "  grid %d x %d x %d nodes, %d of %d bricks sampled (%d nodes); sampling %.2f s, marching cubes %.2f s\n", (int)info.grid[0], (int)info.grid[1], (int)info.grid[2], (int)info.nmixed, (int)info.nbricks, (int)info.nsampled, info.time_sample, info.time_mc));
+  PetscCall(PetscPrintf(PETSC_COMM_SELF, "  grid %d x %d x %d nodes, %d of %d bricks sampled (%d nodes); sampling %.2f s, marching cubes %.2f s; %d triangles dropped in small pieces\n", (int)info.grid[0], (int)info.grid[1], (int)info.grid[2], (int)info.nmixed, (int)info.nbricks, (int)info.nsampled, info.time_sample, info.time_mc, (int)info.ndropped));
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "  boundary loops %d, non-manifold edges %d, components %d, genus %d, area %.6g mm^2\n", (int)t.nboundary_loops, (int)t.nnonmanifold_edges, (int)t.ncomponents, (int)t.genus, t.area));
   for (int k = 0; k < info.nends; k++)
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "  end %-9s centre (%.3f %.3f %.3f) normal (%.3f %.3f %.3f) radius %.3f\n", info.end[k].name, info.end[k].center[0], info.end[k].center[1], info.end[k].center[2], info.end[k].normal[0], info.end[k].normal[1], info.end[k].normal[2], info.end[k].radius));

@@ -4,8 +4,8 @@
  * (ECA, x < 0, slightly anterior) diameter 4.5, 45 mm long; about 50 deg between the two.
  * -phantom_crotch round blends the daughters with 2 mm fillets; sharp joins the ECA with a hard union
  * (a crease at the flow divider).  -phantom_gap G > 0 bends the ICA back after the bulb so that from
- * z = 22 to the ends (ECA to z = 44, ICA to z = 50) the two daughters run parallel with a wall-to-wall
- * gap of G mm (boundary-layer stress test); the fillets fade out between 8 and 12 mm from the apex so
+ * z = 22 to z = 38 the two daughters run parallel with a wall-to-wall gap of G mm (then the ECA turns
+ * away, so that the ends are far apart) (boundary-layer stress test); the fillets fade out between 8 and 12 mm from the apex so
  * they do not bridge the gap, which the voxels resolve when G is above about 2 h. */
 #include "phantom_impl.h"
 
@@ -61,7 +61,7 @@ PetscErrorCode LmPhBuildBifurcation(const LmPhantomOptions *o, double h, LmPhant
       {{xi, 0, 42},        2.75},
       {{xi, 0, 50},        2.75}
     };
-    LmPhCtrl eca[8] = {
+    LmPhCtrl eca[10] = {
       {{0, 0, -3},     3.0 },
       {{-1.8, 0, 2},   2.6 },
       {{-4.2, 0, 7},   2.35},
@@ -69,11 +69,13 @@ PetscErrorCode LmPhBuildBifurcation(const LmPhantomOptions *o, double h, LmPhant
       {{xe, 0, 20},    2.25},
       {{xe, 0, 30},    2.25},
       {{xe, 0, 37},    2.25},
-      {{xe, 0, 44},    2.25}
+      {{xe - 1.0, 0, 42}, 2.25},
+      {{xe - 3.5, 0, 47}, 2.25},
+      {{xe - 6.0, 0, 52}, 2.25}
     };
     PetscCall(LmPhAddScaledVessel(m, o, h, 9, ica, blend_ica, LM_PH_END_BURIED, LM_PH_END_OPEN));
     LmPhModelLocalBlend(m, jc, 8 * o->scale, 12 * o->scale);
-    PetscCall(LmPhAddScaledVessel(m, o, h, 8, eca, blend_eca, LM_PH_END_BURIED, LM_PH_END_OPEN));
+    PetscCall(LmPhAddScaledVessel(m, o, h, 10, eca, blend_eca, LM_PH_END_BURIED, LM_PH_END_OPEN));
     LmPhModelLocalBlend(m, jc, 8 * o->scale, 12 * o->scale);
   }
   PetscFunctionReturn(0);
