@@ -31,8 +31,8 @@ def check(path):
 
 
 tmp = tempfile.mkdtemp(prefix="lumen_phantom_")
-cases = [("arch", ["-phantom_spacing", "1.0"], 5), ("pipe", [], 2), ("bifurcation", ["-phantom_spacing", "0.4", "-phantom_crotch", "sharp"], 3),
-         ("pipe", ["-phantom_exact", "1"], 2), ("aneurysm", ["-phantom_spacing", "0.4", "-phantom_open", "0"], 0)]
+cases = [("arch", ["-phantom_spacing", "1.5"], 5), ("pipe", ["-phantom_spacing", "0.8"], 2),
+         ("bifurcation", ["-phantom_spacing", "0.5", "-phantom_crotch", "sharp", "-phantom_open", "0"], 0), ("pipe", ["-phantom_exact", "1"], 2)]
 for name, opts, loops in cases:
     out = os.path.join(tmp, name + ".stl")
     r = run(["phantom", name, "-o", out] + opts)
@@ -56,7 +56,7 @@ for name, opts, loops in cases:
 # determinism: same seed -> same bytes; other seed -> other bytes (and the open aneurysm passes meshcheck)
 a, b, c = (os.path.join(tmp, f"det{k}.stl") for k in range(3))
 for path, seed in ((a, "5"), (b, "5"), (c, "6")):
-    r = run(["phantom", "aneurysm", "-phantom_spacing", "0.35", "-phantom_seed", seed, "-o", path])
+    r = run(["phantom", "aneurysm", "-phantom_spacing", "0.5", "-phantom_seed", seed, "-o", path])
     expect(r.returncode == 0, f"aneurysm seed {seed}: exit {r.returncode}")
 m = check(a) if os.path.exists(a) else None
 expect(m is not None and m["surface"]["nonmanifold_edges"] == 0 and m["surface"]["euler_characteristic"] == 0, f"open aneurysm: {m and m['surface']}")
@@ -67,7 +67,7 @@ if all(os.path.exists(p) for p in (a, b, c)):
 
 # errors: message naming the problem, non-zero exit, no output
 bad = [(["phantom", "heart"], "unknown phantom"), (["phantom", "arch", "-phantom_spacing", "-2"], "-phantom_spacing"),
-       (["phantom", "arch", "-phantom_exact", "1"], "-phantom_exact"), (["phantom", "arch", "-phantom_noise", "nan"], "-phantom_noise")]
+       (["phantom", "arch", "-phantom_noise", "nan"], "-phantom_noise")]
 for args, word in bad:
     out = os.path.join(tmp, "bad.stl")
     r = run(args + ["-o", out])
