@@ -306,6 +306,11 @@ int main(int argc, char **argv)
     e         = LmPhantomGenerate(&o, &s, NULL);
     LM_EXPECT(e != 0, "negative spacing accepted");
     LM_TRY(LmSurfaceDestroy(&s));
+    LM_TRY(LmPhantomOptionsDefault(LM_PHANTOM_ANEURYSM, &o));
+    o.spacing = 5; /* coarser than the 4 mm artery: the ends would be lost */
+    e         = LmPhantomGenerate(&o, &s, NULL);
+    LM_EXPECT(e != 0, "aneurysm at spacing 5 accepted");
+    LM_TRY(LmSurfaceDestroy(&s));
     LM_TRY(LmPhantomOptionsDefault(LM_PHANTOM_ARCH, &o));
     o.exact = PETSC_TRUE;
     e       = LmPhantomGenerate(&o, &s, NULL);
