@@ -3,20 +3,12 @@
  * is noise), and shows real marching-cubes artefacts; the exact pipe is an exact cylinder. */
 #include "lmphantom.h"
 #include "lmtest.h"
+#include "quality.h"
 #include <math.h>
 #include <string.h>
 
-/* kappa = 2 r_in / R_circ = 16 A^2 / ((a + b + c) a b c) */
-static double kappa(LmSurface s, LmInt t)
-{
-  const double *p = &s->xyz[3 * s->tri[3 * t]], *q = &s->xyz[3 * s->tri[3 * t + 1]], *r = &s->xyz[3 * s->tri[3 * t + 2]];
-  double        u[3], v[3], n[3], a = LmDist3(q, r), b = LmDist3(p, r), c = LmDist3(p, q), A2;
-  LmSub3(q, p, u);
-  LmSub3(r, p, v);
-  LmCross3(u, v, n);
-  A2 = 0.25 * LmDot3(n, n);
-  return a * b * c > 0 ? 16 * A2 / ((a + b + c) * a * b * c) : 0;
-}
+/* kappa = 2 r_in / R_circ of triangle t (the project's quality measure) */
+static double kappa(LmSurface s, LmInt t) { return LmTriangleKappa(&s->xyz[3 * s->tri[3 * t]], &s->xyz[3 * s->tri[3 * t + 1]], &s->xyz[3 * s->tri[3 * t + 2]]); }
 
 static double kappa_min(LmSurface s, double *frac_below)
 {
