@@ -1,9 +1,8 @@
 /* Flow rates, mean pressures and forces on tagged faces.
- * Flow rate: int u.n dA with the 6-point rule (exact for P2 u on flat faces).  Force on a surface: the
- * volume-integral ("consistent" or residual) form F_c = -sum_{n on TAG} R_{n,c}(u, p), where R is the momentum
- * residual without boundary conditions; by the weak form it equals -int (mu du/dn - p n) . sum_n phi_n e_c dA,
- * i.e. minus the traction on the fluid, the force of the fluid on the surface (superconvergent compared with
- * integrating the discrete gradient on the faces). */
+ * Flow rate: int u.n dA with the 6-point rule (exact for P2 u on flat faces).  Force of the fluid on a surface:
+ * F = -int sigma n dA, sigma = -p I + mu (grad u + grad u^T) from the P2 gradient of each face's tetrahedron and
+ * the P1 pressure (exact quadrature).  (The residual / volume-integral form -sum_{TAG nodes} R was tried: on a wall
+ * next to an inlet its rim test functions pick up the inlet pressure, 3 % off the force balance of a pipe.) */
 #include "nsimpl.h"
 #include <string.h>
 
@@ -67,26 +66,48 @@ PetscErrorCode LmNSForce(LmNS ns, const char *tag, double F[3])
 {
   LmP2Mesh *m  = &ns->m;
   LmInt     id = tag_id(ns, tag);
-  double   *R;
-  char     *on;
 
   PetscFunctionBegin;
   PetscCheck(ns->u, PETSC_COMM_SELF, PETSC_ERR_ORDER, "LmNSForce: call LmNSSolve first");
   PetscCheck(id > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "-ns_forces: no face tag named '%s'", tag);
-  PetscCall(PetscMalloc1(3 * ns->nnode, &R));
-  PetscCall(PetscCalloc1(ns->nnode, &on));
-  PetscCall(LmNSFullVelocityResidual(ns, R));
-  for (LmInt b = 0; b < m->nbf; b++)
-    if (m->bftag[b] == id)
-      for (int k = 0; k < 3; k++) {
-        on[m->bf[3 * b + k]]          = 1;
-        on[m->nv + m->bfe[3 * b + k]] = 1;
-      }
   F[0] = F[1] = F[2] = 0;
-  for (PetscInt n = 0; n < ns->nnode; n++)
-    if (on[n])
-      for (int c = 0; c < 3; c++) F[c] -= R[3 * n + c];
-  PetscCall(PetscFree(R));
-  PetscCall(PetscFree(on));
+  for (LmInt b = 0; b < m->nbf; b++) {
+    LmInt  nodes[10], lk[3] = {0, 0, 0};
+    double X[4][3], g[4][3], e1[3], e2[3], nr[3], ar, d[3];
+    int    opp = 0;
+    if (m->bftag[b] != id) continue;
+    LmP2TetNodes(m, m->bftet[b], nodes);
+    for (int k = 0; k < 4; k++)
+      for (int dd = 0; dd < 3; dd++) X[k][dd] = m->x[3 * nodes[k] + dd];
+    (void)LmTetGeometry(X, g);
+    for (int k = 0; k < 3; k++)
+      for (int j = 0; j < 4; j++)
+        if (nodes[j] == m->bf[3 * b + k]) lk[k] = j;
+    for (int j = 0; j < 4; j++)
+      if (j != lk[0] && j != lk[1] && j != lk[2]) opp = j;
+    LmSub3(X[lk[1]], X[lk[0]], e1);
+    LmSub3(X[lk[2]], X[lk[0]], e2);
+    LmCross3(e1, e2, nr);
+    ar = 0.5 * LmNorm3(nr);
+    LmSub3(X[opp], X[lk[0]], d);
+    {
+      const double sc = LmDot3(d, nr) > 0 ? -2 * ar : 2 * ar;
+      for (int k = 0; k < 3; k++) nr[k] /= sc;
+    }
+    for (int q = 0; q < LM_TRI_NQ; q++) {
+      double L[4] = {0, 0, 0, 0}, dphi[10][3], G[3][3] = {{0}}, pq = 0;
+      for (int k = 0; k < 3; k++) L[lk[k]] = LmTriQ6[q][k];
+      LmP2Grad(L, g, dphi);
+      for (int a = 0; a < 10; a++)
+        for (int c = 0; c < 3; c++)
+          for (int dd = 0; dd < 3; dd++) G[c][dd] += ns->u[3 * nodes[a] + c] * dphi[a][dd];
+      for (int k = 0; k < 4; k++) pq += L[k] * ns->p[nodes[k]];
+      for (int c = 0; c < 3; c++) {
+        double t = -pq * nr[c];
+        for (int dd = 0; dd < 3; dd++) t += ns->mu * (G[c][dd] + G[dd][c]) * nr[dd];
+        F[c] -= LmTriQ6[q][3] * ar * t;
+      }
+    }
+  }
   PetscFunctionReturn(0);
 }

@@ -70,8 +70,8 @@ PETSC_EXTERN PetscErrorCode LmNSComputeErrors(LmNS ns, LmNSExactFn exact, void *
 /* LmNSFlowRate - int u.n dA over the faces with tag name (n outward from the fluid; < 0 for inflow), the area
    and the mean pressure there.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmNSFaceIntegrals(LmNS ns, const char *tag, double *flow, double *area, double *mean_p);
-/* LmNSForce - force exerted by the fluid on the faces of tag, -int sigma n_out dA, by the volume-integral
-   (residual) form.  Not collective. */
+/* LmNSForce - force exerted by the fluid on the faces of tag, -int sigma n_out dA (P2 gradient, P1 pressure,
+   exact face quadrature).  Not collective. */
 PETSC_EXTERN PetscErrorCode LmNSForce(LmNS ns, const char *tag, double F[3]);
 
 /* Wall shear stress on the wall faces (every face whose tag is neither inlet* nor outlet*): quadratic
@@ -79,8 +79,9 @@ PETSC_EXTERN PetscErrorCode LmNSForce(LmNS ns, const char *tag, double F[3]);
    the face's tetrahedron, averaged to nodes weighted by face area. */
 typedef struct {
   LmInt   nnode, ntri;
+  LmInt   tri_nodes; /* 6: quadratic triangles (LmNSComputeWSS); 3: linear (LmWallFieldReadVTP) */
   double *xyz;   /* 3*nnode, mesh units */
-  LmInt  *tri;   /* 6*ntri: 3 vertices, then mid-edge nodes of (0,1),(1,2),(2,0) (VTK quadratic triangle) */
+  LmInt  *tri;   /* tri_nodes*ntri: 3 vertices, then mid-edge nodes of (0,1),(1,2),(2,0) (VTK quadratic triangle) */
   LmInt  *tag;   /* ntri */
   double *wss;   /* 3*nnode (Pa) */
 } LmWallField;

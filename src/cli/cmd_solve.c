@@ -1,0 +1,47 @@
+/* lumen solve MESH -o OUTDIR: steady Navier-Stokes (P2-P1) with wall shear stress. */
+#include "cli.h"
+#include "lmio.h"
+#include "lmsolver.h"
+
+const char LmCmdSolveUsage[] =
+  "usage: lumen solve MESH -o OUTDIR [-ns_flow_rate Q | -ns_re Re] [options]\n"
+  "  Steady incompressible Navier-Stokes, Taylor-Hood P2-P1, Newton from a Stokes guess.  Faces tagged inlet*\n"
+  "  get a parabolic inflow (Poisson profile on the cap), outlet* are traction-free, all others no-slip walls.\n"
+  "  Writes OUTDIR/flow.vtu (velocity, pressure), OUTDIR/wall.vtp (WSS, WSS_magnitude), OUTDIR/summary.json.\n"
+  "  -mesh_unit mm|cm|m      mesh length unit (default m)\n"
+  "  -ns_rho R -ns_mu M      density kg/m^3, viscosity Pa s (default blood 1060, 3.5e-3)\n"
+  "  -ns_flow_rate Q         inflow m^3/s of each inlet;  -ns_re Re: from Re = rho U D_h / mu of the inlet cap\n"
+  "  -ns_re_steps N          continuation in Re (N Newton solves at inflow k/N)\n"
+  "  -ns_gamma G             grad-div parameter factor (gamma = G max(mu, rho U D_h))\n"
+  "  -ns_direct              MUMPS LU instead of the FGMRES + field-split Schur preconditioner\n"
+  "  -ns_forces TAG[,TAG]    forces on these tags into summary.json\n"
+  "  PETSc options (-snes_monitor, -ksp_monitor, -snes_view, ...) pass through; run in parallel with mpiexec.\n";
+
+PetscErrorCode LmCmdSolve(int argc, char **argv)
+{
+  const char *in;
+  char        out[PETSC_MAX_PATH_LEN];
+  LmVolume    v = NULL;
+  LmNS        ns;
+  LmNSStats   st;
+
+  PetscFunctionBegin;
+  PetscCall(LmNSCreate(PETSC_COMM_WORLD, &ns));
+  if (LmCliWantsHelp()) {
+    PetscCall(LmNSSetFromOptions(ns));
+    PetscCall(LmNSDestroy(&ns));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(LmCliRequireInput(argc, argv, "solve", &in));
+  PetscCall(LmCliRequireOutput("solve", out, sizeof(out)));
+  PetscCall(LmVolumeRead(in, &v));
+  PetscCall(LmNSSetMesh(ns, v));
+  PetscCall(LmVolumeDestroy(&v));
+  PetscCall(LmNSSetFromOptions(ns));
+  PetscCall(LmNSSolve(ns));
+  PetscCall(LmNSWriteResults(ns, out));
+  PetscCall(LmNSGetStats(ns, &st));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s: %d unknowns, %d Newton iterations, %d Krylov iterations, %.3g s, Jacobian %.0f tets/s per rank, mass imbalance %.1e -> %s\n", in, (int)st.ndofs, (int)st.newton_its, (int)st.krylov_its, st.time_solve, st.jacobian_rate, st.mass_imbalance, out));
+  PetscCall(LmNSDestroy(&ns));
+  PetscFunctionReturn(0);
+}
