@@ -183,7 +183,7 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
 {
   LmPatch  p;
   LmInt   *gs, *ga, A, B, *dof, ndof = 0, newid, which = part[gtri[0]], *lt;
-  double  *d, D, *fix, *f, *key;
+  double  *d, D, *fix, *f, *key, cut_value = 0.5, *dB;
   Mat      M;
   Vec      b, x;
 
@@ -197,12 +197,36 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
     dof[v] = (v == A || v == B) ? -1 : ndof++;
     fix[v] = v == B ? 1.0 : 0.0;
   }
+  PetscCall(PetscMalloc1((size_t)p.nv + 1, &dB));
+  {
+    LmInt fB;
+    PetscCall(dijkstra(&p, gs, ga, B, dB, &fB));
+  }
   if (ndof > 0) {
     const PetscScalar *xa;
-    /* the Laplacian map: non-negative weights keep the maximum principle (no spurious extrema) */
+    PetscScalar       *xw;
+    KSP                ksp;
+    PC                 pc;
+    /* the Laplacian map: non-negative weights keep the maximum principle (no spurious extrema);
+       only its median level set is needed, so a few preconditioned CG iterations from the
+       geodesic guess dA/(dA+dB) suffice (multiscale: the guess carries the large scales) */
     PetscCall(LmCotmatrixAssemble(&p, dof, ndof, PETSC_FALSE, PETSC_TRUE, PETSC_FALSE, fix, &M, &b));
     PetscCall(VecDuplicate(b, &x));
-    PetscCall(LmRemeshSolve(M, b, x, PETSC_TRUE));
+    PetscCall(VecGetArray(x, &xw));
+    for (LmInt v = 0; v < p.nv; v++)
+      if (dof[v] >= 0) xw[dof[v]] = d[v] / PetscMax(d[v] + dB[v], PETSC_SMALL);
+    PetscCall(VecRestoreArray(x, &xw));
+    PetscCall(KSPCreate(PETSC_COMM_SELF, &ksp));
+    PetscCall(KSPSetOptionsPrefix(ksp, "remesh_partition_"));
+    PetscCall(KSPSetOperators(ksp, M, M));
+    PetscCall(KSPSetType(ksp, KSPCG));
+    PetscCall(KSPGetPC(ksp, &pc));
+    PetscCall(PCSetType(pc, PCICC));
+    PetscCall(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE));
+    PetscCall(KSPSetTolerances(ksp, 1e-4, 1e-12, PETSC_DEFAULT, 300));
+    PetscCall(KSPSetFromOptions(ksp));
+    PetscCall(KSPSolve(ksp, b, x)); /* not converging within 300 iterations is fine: a smooth field */
+    PetscCall(KSPDestroy(&ksp));
     PetscCall(VecGetArrayRead(x, &xa));
     for (LmInt v = 0; v < p.nv; v++) f[v] = dof[v] >= 0 ? xa[dof[v]] : fix[v];
     PetscCall(VecRestoreArrayRead(x, &xa));
@@ -215,6 +239,7 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
   PetscCall(PetscMalloc2(ntri, &key, ntri, &lt));
   {
     double *area, tot = 0, acc = 0, cut = 0.5;
+    cut_value = 0.5;
     PetscCall(PetscMalloc1(ntri, &area));
     for (LmInt t = 0; t < ntri; t++) {
       const LmInt *v = p.tri + 3 * t;
@@ -240,7 +265,8 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
       for (LmInt i = 0; i < ntri; i++) {
         acc += area[idx[i]];
         if (acc >= 0.5 * tot) {
-          cut = key[idx[i]];
+          cut       = key[idx[i]];
+          cut_value = cut;
           break;
         }
       }
@@ -275,6 +301,16 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
     }
     if (!changed) break;
   }
+  {
+    LmInt nhi = 0;
+    for (LmInt t = 0; t < ntri; t++) nhi += lt[t];
+    if (nhi == 0 || nhi == ntri) /* the smoothing emptied a side: split by halves of the field order */
+      for (LmInt t = 0; t < ntri; t++) lt[t] = key[t] > cut_value ? 1 : 0;
+    nhi = 0;
+    for (LmInt t = 0; t < ntri; t++) nhi += lt[t];
+    if (nhi == 0 || nhi == ntri)
+      for (LmInt t = 0; t < ntri; t++) lt[t] = t >= ntri / 2;
+  }
   for (LmInt t = 0; t < ntri; t++) part[gtri[t]] = lt[t] ? newid : which;
   /* each side may fall apart into several components */
   {
@@ -291,42 +327,90 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
   PetscCall(PetscFree2(key, lt));
   PetscCall(PetscFree3(dof, fix, f));
   PetscCall(PetscFree(d));
+  PetscCall(PetscFree(dB));
   PetscCall(PetscFree(gs));
   PetscCall(PetscFree(ga));
   PetscCall(LmPatchFree(&p));
   PetscFunctionReturn(0);
 }
 
-/* triangles of part `which` */
-static PetscErrorCode part_list(LmSurface s, const LmInt *part, LmInt which, LmInt *n, LmInt **list)
+PetscErrorCode LmPartListsFree(LmPartLists *L)
 {
   PetscFunctionBegin;
-  *n = 0;
-  for (LmInt t = 0; t < s->ntri; t++) *n += part[t] == which;
-  PetscCall(PetscMalloc1((size_t)*n + 1, list));
-  *n = 0;
-  for (LmInt t = 0; t < s->ntri; t++)
-    if (part[t] == which) (*list)[(*n)++] = t;
+  for (LmInt i = 0; i < L->n; i++) PetscCall(PetscFree(L->tri[i]));
+  PetscCall(PetscFree(L->tri));
+  PetscCall(PetscFree(L->cnt));
+  PetscCall(PetscMemzero(L, sizeof(*L)));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *npart)
+static PetscErrorCode lists_grow(LmPartLists *L, LmInt n)
 {
-  LmInt n, *list;
+  PetscFunctionBegin;
+  if (n > L->cap) {
+    LmInt   cap = PetscMax(2 * L->cap, n + 16), *cnt;
+    LmInt **tri;
+    PetscCall(PetscCalloc1(cap, &cnt));
+    PetscCall(PetscCalloc1(cap, &tri));
+    if (L->n) {
+      PetscCall(PetscArraycpy(cnt, L->cnt, L->n));
+      PetscCall(PetscArraycpy(tri, L->tri, L->n));
+    }
+    PetscCall(PetscFree(L->cnt));
+    PetscCall(PetscFree(L->tri));
+    L->cnt = cnt, L->tri = tri, L->cap = cap;
+  }
+  for (LmInt i = L->n; i < n; i++) L->cnt[i] = 0, L->tri[i] = NULL;
+  if (n > L->n) L->n = n;
+  PetscFunctionReturn(0);
+}
+
+/* after a split of the triangles `list` (previously all part `which`): lists of which and new ids */
+static PetscErrorCode lists_update(LmPartLists *L, const LmInt *part, LmInt which, LmInt np0, LmInt np1, LmInt nl, const LmInt *list)
+{
+  PetscFunctionBegin;
+  PetscCall(lists_grow(L, np1));
+  for (LmInt i = 0; i < nl; i++) {
+    LmInt q = part[list[i]];
+    if (q == which || q >= np0) L->cnt[q]++;
+  }
+  LmInt *keep = L->tri[which];
+  L->tri[which] = NULL;
+  for (LmInt q = np0; q < np1; q++) PetscCall(PetscMalloc1(L->cnt[q] + 1, &L->tri[q]));
+  PetscCall(PetscMalloc1(L->cnt[which] - nl + 1 > 0 ? L->cnt[which] - nl + 1 : 1, &L->tri[which]));
+  for (LmInt q = np0; q < np1; q++) L->cnt[q] = 0;
+  L->cnt[which] = 0;
+  for (LmInt i = 0; i < nl; i++) {
+    LmInt q = part[list[i]];
+    L->tri[q][L->cnt[q]++] = list[i];
+  }
+  PetscCall(PetscFree(keep));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *npart, LmPartLists *L)
+{
+  LmInt n = L->cnt[which], *list, np0 = *npart;
 
   PetscFunctionBegin;
   PetscCall(LmSurfaceBuildAdjacency(s));
-  PetscCall(part_list(s, part, which, &n, &list));
-  if (n > 1) PetscCall(bisect(s, part, n, list, npart));
+  if (n <= 1) PetscFunctionReturn(0);
+  PetscCall(PetscMalloc1(n, &list));
+  PetscCall(PetscArraycpy(list, L->tri[which], n));
+  L->cnt[which] += n; /* lists_update subtracts the old count */
+  PetscCall(bisect(s, part, n, list, npart));
+  L->cnt[which] -= n;
+  PetscCall(lists_update(L, part, which, np0, *npart, n, list));
   PetscCall(PetscFree(list));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, LmInt *part, LmInt *npart)
+PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt *part, LmInt *npart, LmPartLists *L)
 {
-  LmInt *stack, n, *order, *ostart, cap;
+  LmInt *stack, n;
 
   PetscFunctionBegin;
+  PetscCall(PetscMemzero(L, sizeof(*L)));
   PetscCall(LmSurfaceBuildAdjacency(s));
   /* components of equal tag (tag changes and non-manifold edges cut) */
   for (LmInt t = 0; t < s->ntri; t++) part[t] = -1;
@@ -349,33 +433,44 @@ PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, LmInt *part, Lm
     }
   }
   PetscCall(PetscFree(stack));
-  /* recursive bisection, processing parts in creation order; triangle lists bucketed once per round */
-  cap = 0;
-  (void)cap;
-  (void)order;
-  (void)ostart;
+  PetscCall(lists_grow(L, *npart));
+  for (LmInt t = 0; t < s->ntri; t++) L->cnt[part[t]]++;
+  for (LmInt q = 0; q < *npart; q++) {
+    PetscCall(PetscMalloc1(L->cnt[q] + 1, &L->tri[q]));
+    L->cnt[q] = 0;
+  }
+  for (LmInt t = 0; t < s->ntri; t++) L->tri[part[t]][L->cnt[part[t]]++] = t;
+  /* recursive bisection: a bisected part keeps its id for one side and is looked at again */
   for (LmInt which = 0; which < *npart; which++) {
-    LmInt  *list, nl, chi, genus;
+    LmInt   nl = L->cnt[which], chi, genus;
     LmPatch p;
-    double  aspect;
-    PetscCall(part_list(s, part, which, &nl, &list));
-    if (nl == 0) {
-      PetscCall(PetscFree(list));
-      continue;
-    }
-    PetscCall(LmPatchBuild(s, nl, list, &p));
+    double  aspect = 0;
+    if (nl <= 1) continue;
+    PetscCall(LmPatchBuild(s, nl, L->tri[which], &p));
     LmPatchGenus(&p, &chi, &genus);
     PetscBool disc = genus == 0 && p.nloops == 1;
+    LmInt     nloops = p.nloops;
     PetscCall(LmPatchFree(&p));
-    aspect = 0;
-    if (disc) PetscCall(LmPartitionAspect(s, nl, list, &aspect));
-    if ((!disc || aspect > maxaspect) && nl > 1) PetscCall(bisect(s, part, nl, list, npart));
-    else if (!disc && nl <= 1) {
-      /* a single triangle is always a disc; nothing to do */
+    p.nloops = nloops;
+    /* a patch smaller than minarea (a few output triangles) needs no well-shaped map: it is never
+       split for its aspect ratio (raw staircase pieces are needle-like at every scale) */
+    if (disc && nl >= 64) {
+      double area = 0;
+      for (LmInt i = 0; i < nl; i++) {
+        const LmInt *v = s->tri + 3 * L->tri[which][i];
+        double       e1[3], e2[3], c[3];
+        LmSub3(s->xyz + 3 * v[1], s->xyz + 3 * v[0], e1);
+        LmSub3(s->xyz + 3 * v[2], s->xyz + 3 * v[0], e2);
+        LmCross3(e1, e2, c);
+        area += 0.5 * LmNorm3(c);
+      }
+      if (area > minarea) PetscCall(LmPartitionAspect(s, nl, L->tri[which], &aspect));
     }
-    /* a bisected part keeps its id for one side: look at it again */
-    if ((!disc || aspect > maxaspect) && nl > 1) which--;
-    PetscCall(PetscFree(list));
+    if (getenv("LUMEN_DEBUG_PARTITION") && (!disc || aspect > maxaspect)) fprintf(stderr, "partition: part %d, %d triangles, genus %d, loops %d, aspect %g: split\n", (int)which, (int)nl, (int)genus, (int)p.nloops, aspect);
+    if (!disc || aspect > maxaspect) {
+      PetscCall(LmPartitionSplit(s, part, which, npart, L));
+      which--;
+    }
   }
   PetscFunctionReturn(0);
 }

@@ -233,26 +233,22 @@ static PetscErrorCode outpts_add(OutPts *o, const double x[3], LmInt host, unsig
 }
 
 /* map every part; split parts that are not discs or whose map folds.  pm grows with *npart. */
-static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *npart, PatchMap **pm_out, LmInt *pmcap)
+static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *npart, LmPartLists *L, PatchMap **pm_out, LmInt *pmcap)
 {
   PatchMap *pm = *pm_out;
-  LmInt    *list;
 
   PetscFunctionBegin;
-  PetscCall(PetscMalloc1((size_t)s->ntri + 1, &list));
   for (LmInt which = 0; which < *npart; which++) {
     if (*npart > *pmcap) {
       PatchMap *n;
       LmInt     cap = 2 * *npart + 16;
       PetscCall(PetscCalloc1(cap, &n));
-      PetscCall(PetscArraycpy(n, pm, *pmcap));
+      if (pm) PetscCall(PetscArraycpy(n, pm, *pmcap));
       PetscCall(PetscFree(pm));
       pm     = n;
       *pmcap = cap;
     }
-    LmInt nl = 0;
-    for (LmInt t = 0; t < s->ntri; t++)
-      if (part[t] == which) list[nl++] = t;
+    LmInt nl = L->cnt[which], *list = L->tri[which];
     if (!nl) continue;
     PatchMap *q = &pm[which];
     if (q->valid) {
@@ -266,7 +262,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
     LmPatchGenus(&q->p, &chi, &genus);
     if (!(genus == 0 && q->p.nloops == 1) && nl > 1) {
       PetscCall(LmPatchFree(&q->p));
-      PetscCall(LmPartitionSplit(s, part, which, npart));
+      PetscCall(LmPartitionSplit(s, part, which, npart, L));
       which--;
       continue;
     }
@@ -274,11 +270,11 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
     if (r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, q->uv));
     else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, q->uv));
     PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
-    if ((nf > 0 || dist > r->maxdistortion) && nl > 200) {
+    if ((nf > 0 || (dist > r->maxdistortion && nl > 400)) && nl > 200) {
       if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d (%d triangles) map folds %d triangles (distortion %.3g): split\n", (int)which, (int)nl, (int)nf, dist));
       PetscCall(LmPatchFree(&q->p));
       PetscCall(PetscFree(q->uv));
-      PetscCall(LmPartitionSplit(s, part, which, npart));
+      PetscCall(LmPartitionSplit(s, part, which, npart, L));
       r->rep.nfold_splits++;
       which--;
       continue;
@@ -292,7 +288,6 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
     r->rep.distortion_max = PetscMax(r->rep.distortion_max, dist);
     q->valid              = 1;
   }
-  PetscCall(PetscFree(list));
   *pm_out = pm;
   PetscFunctionReturn(0);
 }
@@ -521,12 +516,13 @@ static PetscErrorCode outtris_add(OutTris *o, LmInt a, LmInt b, LmInt c, LmInt t
 }
 
 /* mesh one patch in its parameter plane */
-static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap *q, LmInt nc, const Curve *cs, LmInt *g2l, LmInt *k_of_gid, OutPts *o, OutTris *ot, LmInt *nfail)
+static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap *q, LmInt nc, const Curve *cs, LmInt *g2l, LmInt *k_of_gid, OutPts *o, OutTris *ot, PetscBool *ok)
 {
   LmDel2    d;
   LmMapBack mb;
   double    bb[4] = {PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -PETSC_MAX_REAL};
-  LmInt     nins = 0, *ins;
+  LmInt     nins = 0, *ins, nfail_patch = 0;
+  LmInt    *nfail = &nfail_patch;
   PetscFunctionBegin;
   for (LmInt v = 0; v < q->p.nv; v++) {
     g2l[q->p.gv[v]] = v;
@@ -556,6 +552,7 @@ static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap 
       LmMapBackMetric(&mb, uv, F);
       PetscCall(LmDel2Insert(&d, uv, PETSC_FALSE, F, NULL, 0, &id));
       if (id < 0) {
+        if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d: boundary point (%g, %g) not inserted\n", (int)which, uv[0], uv[1]));
         (*nfail)++;
         continue;
       }
@@ -573,22 +570,52 @@ static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap 
       PetscBool ok;
       if (a < 0 || b < 0) continue;
       PetscCall(LmDel2Recover(&d, a, b, &ok));
+      if (!ok && r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d: segment (%g, %g)-(%g, %g) not recovered\n", (int)which, d.uv[2 * a], d.uv[2 * a + 1], d.uv[2 * b], d.uv[2 * b + 1]));
       if (!ok) (*nfail)++;
     }
   }
   PetscCall(LmDel2Classify(&d));
   PetscCall(LmPlanarRefine(&d, &mb, r->sf, 1.0, r->mesher == LM_REMESH_MESHER_FRONTAL, 50 * q->p.ntri + 100000));
-  /* output */
-  for (LmInt k = 3; k < d.np; k++) {
-    if (d.gid[k] >= 0) continue;
-    PetscCall(outpts_add(o, d.xyz + 3 * k, d.host[k], 0, &d.gid[k]));
+  {
+    double ain = 0, aout = 0;
+    for (LmInt t = 0; t < q->p.ntri; t++) {
+      const LmInt *v = q->p.tri + 3 * t;
+      double       e1[3], e2[3], c[3];
+      LmSub3(q->p.xyz + 3 * v[1], q->p.xyz + 3 * v[0], e1);
+      LmSub3(q->p.xyz + 3 * v[2], q->p.xyz + 3 * v[0], e2);
+      LmCross3(e1, e2, c);
+      ain += 0.5 * LmNorm3(c);
+    }
+    for (LmInt t = 0; t < d.nt; t++) {
+      if (d.dead[t] || !d.inside[t]) continue;
+      LmInt  a = d.t[3 * t], b = d.t[3 * t + 1], c = d.t[3 * t + 2];
+      double e1[3], e2[3], n[3];
+      if (a < 3 || b < 3 || c < 3) continue;
+      LmSub3(d.xyz + 3 * b, d.xyz + 3 * a, e1);
+      LmSub3(d.xyz + 3 * c, d.xyz + 3 * a, e2);
+      LmCross3(e1, e2, n);
+      aout += 0.5 * LmNorm3(n);
+    }
+    /* the patch must be covered: every boundary point and segment in, and the same area */
+    /* chords of staircase boundaries cut corners: a loose area check; a patch with no interior point is a
+       triangulated polygon of nins - 2 triangles */
+    LmInt ntin = 0;
+    for (LmInt t = 0; t < d.nt; t++) ntin += !d.dead[t] && d.inside[t];
+    *ok = nfail_patch == 0 && ((aout > 0.6 * ain && aout < 1.5 * ain) || (d.np - 3 == nins && ntin == nins - 2));
+    if (!*ok && r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d: %d failures, area %g of %g\n", (int)which, (int)nfail_patch, aout, ain));
   }
-  for (LmInt t = 0; t < d.nt; t++) {
-    if (d.dead[t] || !d.inside[t]) continue;
-    LmInt a = d.t[3 * t], b = d.t[3 * t + 1], c = d.t[3 * t + 2];
-    if (a < 3 || b < 3 || c < 3) continue;
-    PetscCall(outtris_add(ot, d.gid[a], d.gid[b], d.gid[c], q->p.tag));
-  }
+  if (*ok)
+    for (LmInt k = 3; k < d.np; k++) {
+      if (d.gid[k] >= 0) continue;
+      PetscCall(outpts_add(o, d.xyz + 3 * k, d.host[k], 0, &d.gid[k]));
+    }
+  if (*ok)
+    for (LmInt t = 0; t < d.nt; t++) {
+      if (d.dead[t] || !d.inside[t]) continue;
+      LmInt a = d.t[3 * t], b = d.t[3 * t + 1], c = d.t[3 * t + 2];
+      if (a < 3 || b < 3 || c < 3) continue;
+      PetscCall(outtris_add(ot, d.gid[a], d.gid[b], d.gid[c], q->p.tag));
+    }
   if (r->verbose) {
     LmInt cntt = 0;
     for (LmInt t = 0; t < d.nt; t++) cntt += !d.dead[t] && d.inside[t];
@@ -640,10 +667,12 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   }
   /* partition and maps */
   PetscCall(PetscMalloc1((size_t)s->ntri + 1, &part));
-  PetscCall(LmPartitionSurface(s, r->maxaspect, part, &npart));
+  LmPartLists L;
+  PetscCall(LmPartitionSurface(s, r->maxaspect, 30 * r->rep.h * r->rep.h * hscale * hscale, part, &npart, &L));
   PetscCall(PetscTime(&t1));
   r->rep.t_partition = t1 - t0;
-  PetscCall(map_patches(r, s, part, &npart, &pm, &pmcap));
+  PetscCall(map_patches(r, s, part, &npart, &L, &pm, &pmcap));
+  PetscCall(LmPartListsFree(&L));
   {
     PetscLogDouble t2;
     PetscCall(PetscTime(&t2));
@@ -681,14 +710,27 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
     {
       double save = hscale;
       PetscCall(LmSizeFieldScale(r->sf, hscale));
-      for (LmInt p = 0; p < npart; p++)
-        if (pm[p].valid) PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, g2l, kog, &o, &ot, &nfail));
+      for (LmInt p = 0; p < npart; p++) {
+        PetscBool ok;
+        if (!pm[p].valid) continue;
+        PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, g2l, kog, &o, &ot, &ok));
+        if (!ok) { /* fall back to Tutte's map: a convex boundary polygon, one-to-one (Floater) */
+          LmInt  nf;
+          double dist;
+          if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d not covered with its map: Tutte fall-back\n", (int)p));
+          PetscCall(LmHarmonicMap(&pm[p].p, PETSC_TRUE, pm[p].uv));
+          PetscCall(LmMapCheck(&pm[p].p, pm[p].uv, &nf, &dist));
+          r->rep.nfallback++;
+          PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, g2l, kog, &o, &ot, &ok));
+          if (!ok) nfail++;
+        }
+      }
       PetscCall(LmSizeFieldScale(r->sf, 1.0 / save));
     }
     for (LmInt c = 0; c < nc; c++) PetscCall(PetscFree4(cs[c].gid, cs[c].ea, cs[c].eb, cs[c].t));
     PetscCall(PetscFree(kog));
     PetscCall(PetscFree2(vgid, g2l));
-    if (nfail && r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: %d boundary points or segments could not be inserted\n", (int)nfail));
+    PetscCheck(!nfail, PETSC_COMM_SELF, PETSC_ERR_LIB, "%s: %d patches could not be meshed in their parameter plane (even with Tutte's map)", in->name, (int)nfail);
     PetscCall(LmSurfaceDestroy(&res));
     PetscCall(LmSurfaceCreate(&res));
     PetscCall(LmSurfaceSetSize(res, o.np, ot.n));

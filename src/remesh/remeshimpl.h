@@ -50,12 +50,19 @@ PetscErrorCode LmLSCMMap(const LmPatch *p, double *uv);
 PetscErrorCode LmMapCheck(const LmPatch *p, double *uv, LmInt *nfolded, double *distortion);
 
 /* ---- partition.c ---------------------------------------------------------------------------- */
+/* Triangle lists of the parts (kept in step with part[] by the functions below). */
+typedef struct {
+  LmInt   n, cap;
+  LmInt  *cnt;
+  LmInt **tri;
+} LmPartLists;
+PetscErrorCode LmPartListsFree(LmPartLists *L);
 /* Partition s (with adjacency) into patches that are discs (genus 0, one boundary loop) of aspect
-   ratio <= maxaspect; tags are patch boundaries.  part: ntri output, *npart. */
-PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, LmInt *part, LmInt *npart);
-/* Split part `which` of part[] into two or more new parts (by the Laplacian field between its two
-   farthest vertices, median cut, smoothed); new part ids from *npart upwards. */
-PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *npart);
+   ratio <= maxaspect (patches of area below minarea are not split for aspect); tags are patch boundaries.  part: ntri output, *npart, L: the lists. */
+PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt *part, LmInt *npart, LmPartLists *L);
+/* Split part `which` into two or more new parts (by the Laplacian field between its two farthest
+   vertices, median cut, smoothed); new part ids from *npart upwards; L updated. */
+PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *npart, LmPartLists *L);
 /* Geometric aspect ratio pi D^2 / (4 A) of a set of triangles (D: geodesic diameter estimate). */
 PetscErrorCode LmPartitionAspect(LmSurface s, LmInt ntri, const LmInt *gtri, double *aspect);
 
