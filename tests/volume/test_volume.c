@@ -136,8 +136,40 @@ int main(int argc, char **argv)
     LM_TRY(LmVolumeDestroy(&v));
     LM_TRY(LmVolumeMesherDestroy(&vm));
   }
+  /* 4. the command line: lumen volume on the tube (MSH in, MSH out), user directions, and a bad option
+     that must fail without leaving an output */
+  if (getenv("LUMEN_EXE")) {
+    char  cmd[4 * PETSC_MAX_PATH_LEN];
+    FILE *fp;
+    int   rc;
+    LM_TRY(LmSurfaceWrite(s, "test_volume_tube_surface.msh"));
+    fp = fopen("test_volume_dirs.txt", "w");
+    for (LmInt i = 0; i < s->np; i++) {
+      double x = s->xyz[3 * i], y = s->xyz[3 * i + 1], r = sqrt(x * x + y * y);
+      if (r > 0.999 * R) fprintf(fp, "%.17g %.17g 0\n", -x / r, -y / r); /* exact inward normals on the wall */
+      else fprintf(fp, "0 0 1\n");
+    }
+    fclose(fp);
+    remove("test_volume_cli.msh");
+    PetscCall(PetscSNPrintf(cmd, sizeof(cmd), "%s volume test_volume_tube_surface.msh -o test_volume_cli.msh -bl_thickness_re 450 -bl_directions test_volume_dirs.txt > test_volume_cli.log 2>&1", getenv("LUMEN_EXE")));
+    rc = system(cmd);
+    LM_EXPECT(rc == 0 && (fp = fopen("test_volume_cli.msh", "r")) != NULL, "lumen volume with -bl_directions: exit %d", rc);
+    if (fp) fclose(fp);
+    {
+      const char *k3[] = {"tet_nonpositive_volume", "tri_faces_overshared", "boundary_faces_not_in_surface"};
+      double      v3[3];
+      LM_TRY(meshcheck("test_volume_cli.msh", 3, k3, v3));
+      LM_EXPECT(v3[0] == 0 && v3[1] == 0 && v3[2] == 0, "meshcheck cli: %g non-positive, %g over-shared, %g untagged", v3[0], v3[1], v3[2]);
+    }
+    remove("test_volume_bad.msh");
+    PetscCall(PetscSNPrintf(cmd, sizeof(cmd), "%s volume test_volume_tube_surface.msh -o test_volume_bad.msh -bl_layers 0 > test_volume_bad.log 2>&1", getenv("LUMEN_EXE")));
+    rc = system(cmd);
+    fp = fopen("test_volume_bad.msh", "r");
+    LM_EXPECT(rc != 0 && fp == NULL, "-bl_layers 0: exit %d, output %s", rc, fp ? "written" : "absent");
+    if (fp) fclose(fp);
+  }
   LM_TRY(LmSurfaceDestroy(&s));
-  /* 4. real anatomy: the carotid bifurcation (crotch), repaired then meshed with 5 layers, D/sqrt(450) */
+  /* 5. real anatomy: the carotid bifurcation (crotch), repaired then meshed with 5 layers, D/sqrt(450) */
   {
     LmRepair         rp;
     LmVolumeMesher   vm;
