@@ -16,11 +16,20 @@ static PetscErrorCode group_begin(LmPhantomModel m, double blend)
     PetscCall(PetscFree(m->group));
     m->group = g;
   }
+  PetscCall(PetscMemzero(&m->group[m->ngroup], sizeof(m->group[m->ngroup])));
   m->group[m->ngroup].first = m->nprim;
   m->group[m->ngroup].n     = 0;
   m->group[m->ngroup].blend = blend;
   m->ngroup++;
   PetscFunctionReturn(0);
+}
+
+void LmPhModelLocalBlend(LmPhantomModel m, const double jc[3], double r0, double r1)
+{
+  LmPhGroup *g = &m->group[m->ngroup - 1];
+  for (int d = 0; d < 3; d++) g->jc[d] = jc[d];
+  g->jr0 = r0;
+  g->jr1 = r1;
 }
 
 static void group_end(LmPhantomModel m) { m->group[m->ngroup - 1].n = m->nprim - m->group[m->ngroup - 1].first; }
@@ -61,7 +70,7 @@ static PetscErrorCode add_end(LmPhantomModel m, const double e[3], const double 
     m->end[k].center[d] = e[d];
     m->end[k].normal[d] = n[d];
     q[d]                = e[d] + ext * n[d];
-    b[d]                = e[d] + (ext + r + 1.0) * n[d];
+    b[d]                = e[d] + (ext + 0.25 * r) * n[d]; /* past the plane, which cuts its round end */
   }
   m->end[k].radius = r;
   if (k == 0) PetscCall(PetscSNPrintf(m->end[k].name, sizeof(m->end[k].name), "inlet"));
