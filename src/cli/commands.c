@@ -13,25 +13,7 @@ LM_DECLARE(LmCmdPhantom)
 LM_DECLARE(LmCmdRemesh)
 LM_DECLARE(LmCmdVolume)
 LM_DECLARE(LmCmdMesh)
-
-const LmCommand LmCommands[] = {
-  {"phantom", LmCmdPhantom, "synthetic segmentation-like vessel surface (arch, pipe, bifurcation, aneurysm)", LmCmdPhantomUsage},
-  {"repair", LmCmdRepair, "weld, clean, orient, close and tag a segmented surface", LmCmdRepairUsage},
-  {"remesh", LmCmdRemesh, "remesh a surface by harmonic / conformal maps (isotropic or graded)", LmCmdRemeshUsage},
-  {"volume", LmCmdVolume, "boundary layers + TetGen core inside a capped surface", LmCmdVolumeUsage},
-  {"mesh", LmCmdMesh, "raw STL to volume mesh in one step (repair + remesh + volume)", LmCmdMeshUsage},
-PetscErrorCode LmCmdInfo(int, char **);
-extern const char LmCmdInfoUsage[];
-PetscErrorCode LmCmdRepair(int, char **);
-extern const char LmCmdRepairUsage[];
-PetscErrorCode LmCmdQuality(int, char **);
-extern const char LmCmdQualityUsage[];
-PetscErrorCode LmCmdAdapt(int, char **);
-extern const char LmCmdAdaptUsage[];
-
-const LmCommand LmCommands[] = {
-  {"info", LmCmdInfo, "topology and size of a surface or volume mesh", LmCmdInfoUsage},
-  {"repair", LmCmdRepair, "weld, clean, orient, close and tag a segmented surface", LmCmdRepairUsage},
+LM_DECLARE(LmCmdAdapt)
 
 const LmCommand LmCommands[] = {
   {"phantom", LmCmdPhantom, "synthetic segmentation-like vessel surface (arch, pipe, bifurcation, aneurysm)", LmCmdPhantomUsage},
