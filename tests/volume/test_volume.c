@@ -1,36 +1,12 @@
 /* Volume meshing: the TetGen fill on its own (conformity, exact boundary, quality), unsuitable input
  * caught before TetGen, the full pipeline cross-checked by meshcheck.py through an MSH file, and the
- * real carotid bifurcation (repair + layers + core) meeting issue 4's acceptance figures. */
+ * command line (real anatomy: test_volume_cases.c). */
 #include "lmvolume.h"
 #include "lmio.h"
-#include "lmrepair.h"
 #include "lmtest.h"
 #include "../layers/synth.h"
 #include "../layers/vcheck.h"
-
-/* meshcheck.py on path: the value of "key": N in its JSON output (-1 if absent) */
-static PetscErrorCode meshcheck(const char *path, int nkeys, const char *keys[], double vals[])
-{
-  char  cmd[2 * PETSC_MAX_PATH_LEN], buf[1 << 16];
-  FILE *p;
-  size_t n;
-
-  PetscFunctionBegin;
-  PetscCall(PetscSNPrintf(cmd, sizeof(cmd), "/usr/bin/python3 %s/../shared/tools/meshcheck.py %s --json", LmTestSourceRoot(), path));
-  p = popen(cmd, "r");
-  PetscCheck(p, PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot run %s", cmd);
-  n      = fread(buf, 1, sizeof(buf) - 1, p);
-  buf[n] = 0;
-  pclose(p);
-  for (int k = 0; k < nkeys; k++) {
-    char  pat[128];
-    char *q;
-    PetscCall(PetscSNPrintf(pat, sizeof(pat), "\"%s\": ", keys[k]));
-    q       = strstr(buf, pat);
-    vals[k] = q ? atof(q + strlen(pat)) : -1;
-  }
-  PetscFunctionReturn(0);
-}
+#include "meshcheck.h"
 
 int main(int argc, char **argv)
 {
@@ -169,38 +145,5 @@ int main(int argc, char **argv)
     if (fp) fclose(fp);
   }
   LM_TRY(LmSurfaceDestroy(&s));
-  /* 5. real anatomy: the carotid bifurcation (crotch), repaired then meshed with 5 layers, D/sqrt(450) */
-  {
-    LmRepair         rp;
-    LmVolumeMesher   vm;
-    LmLayersOptions *lo;
-    LmVolumeReport   rep;
-    const char      *keys[] = {"tet_nonpositive_volume", "tri_faces_overshared", "boundary_faces_not_in_surface", "tetrahedra"};
-    double           val[4];
-    LM_TRY(LmSurfaceRead(LmTestSharedCase("carotid_bifurcation/bifurcation.stl"), &s));
-    LM_TRY(LmRepairCreate(&rp));
-    LM_TRY(LmRepairSetFromOptions(rp));
-    LM_TRY(LmRepairApply(rp, s));
-    LM_TRY(LmRepairDestroy(&rp));
-    LM_TRY(LmVolumeMesherCreate(&vm));
-    LM_TRY(LmVolumeMesherSetFromOptions(vm));
-    LM_TRY(LmVolumeMesherGetOptions(vm, NULL, &lo));
-    lo->thickness_re = 450;
-    LM_TRY(LmVolumeMesherApply(vm, s, &v));
-    LM_TRY(LmVolumeMesherGetReport(vm, &rep));
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "--- carotid bifurcation (repaired), 5 layers, D/sqrt(450)\n"));
-    LM_TRY(LmVolumeMesherReportView(vm));
-    LM_TRY(vcheck(v, s, &ck));
-    VCHECK_EXPECT(v, ck, "carotid");
-    LM_EXPECT(rep.layers.full_fraction >= 0.99, "carotid: full stack on %.4f", rep.layers.full_fraction);
-    LM_EXPECT(rep.core_min_dihedral >= 10, "carotid: core min dihedral %.2f", rep.core_min_dihedral);
-    LM_TRY(LmVolumeWrite(v, "test_volume_carotid.msh"));
-    LM_TRY(meshcheck("test_volume_carotid.msh", 4, keys, val));
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "meshcheck carotid: %g tets, %g non-positive, %g over-shared faces, %g boundary faces not in the surface\n", val[3], val[0], val[1], val[2]));
-    LM_EXPECT(val[0] == 0 && val[1] == 0 && val[2] == 0 && val[3] == v->ntet, "meshcheck carotid: %g non-positive, %g over-shared, %g untagged, %g tets", val[0], val[1], val[2], val[3]);
-    LM_TRY(LmVolumeDestroy(&v));
-    LM_TRY(LmVolumeMesherDestroy(&vm));
-    LM_TRY(LmSurfaceDestroy(&s));
-  }
   LM_TEST_END();
 }
