@@ -223,7 +223,8 @@ PETSC_EXTERN PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *l
 PETSC_EXTERN PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume mesh, const double *u, double *met);
 /* LmAdaptLoop - runs lp->cycles times solve -> metric -> adapt -> transfer, printing per cycle the
    elements, metric edge-length histogram and worst quality (and the solver summary).  *mesh is replaced
-   by the last adapted mesh; *u, *p (may be NULL) receive the last solution (PetscFree). */
+   by the last adapted mesh; *u (3 per vertex: the vertex part of the P2 velocity) and *p (1 per vertex)
+   receive the last solution (may be NULL; PetscFree). */
 PETSC_EXTERN PetscErrorCode LmAdaptLoop(LmAdapt ad, const LmAdaptLoopParams *lp, const LmAdaptSolver *solver, LmVolume *mesh, double **u, double **p);
 
 #endif

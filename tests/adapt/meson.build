@@ -5,3 +5,5 @@ e = executable('test_adapt_ops', 'test_adapt_ops.c', dependencies : lumen_dep, i
 test('adapt_ops', e, env : test_env, suite : ['adapt', 'asan'], timeout : 300)
 e = executable('test_adapt_metric', 'test_adapt_metric.c', dependencies : lumen_dep, include_directories : test_inc)
 test('adapt_metric', e, env : test_env, suite : ['adapt', 'asan'], timeout : 300)
+e = executable('test_adapt_loop', 'test_adapt_loop.c', dependencies : lumen_dep, include_directories : test_inc)
+test('adapt_loop', e, env : test_env, suite : ['adapt', 'asan'], timeout : 300)
