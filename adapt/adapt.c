@@ -275,7 +275,7 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
   M.lmin     = a->lmin;
   M.lcollmax = a->lcollmax;
   M.cos_bdy  = cos(a->bdy_angle * PETSC_PI / 180.0);
-  LmInt best = LM_INT_MAX, stall = 0;
+  LmInt prev = LM_INT_MAX, stall = 0;
   for (LmInt it = 0; it < a->maxit; it++) {
     LmInt ns = 0, nc = 0, nw = 0, nm = 0;
     PetscCall(sweep_split(&M, &ns));
@@ -286,8 +286,10 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (a->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: iteration %d: %d tets, %d splits, %d collapses, %d swaps, %d smoothings\n", (int)it, (int)M.nalive, (int)ns, (int)nc, (int)nw, (int)nm));
     /* stop when nothing changes, when the remaining work is a small fraction, or when it stalls
        (the same few edges split and collapse in turn) */
-    if (ns + nc < best) best = ns + nc, stall = 0;
-    else if (it >= 3) stall++;
+    /* oscillation: as many collapses as splits, and the work no longer shrinking */
+    if (it >= 3 && nc > 0.3 * ns && ns + nc >= 0.8 * prev) stall++;
+    else stall = 0;
+    prev = ns + nc;
     if (ns + nc == 0 || (it >= 3 && (ns + nc < 0.002 * M.nalive || stall >= 3))) break;
   }
   for (int k = 0; k < 6; k++) { /* final improvement */

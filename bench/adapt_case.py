@@ -9,7 +9,7 @@ import sys
 
 def main():
     n, kind, prefix = int(sys.argv[1]), sys.argv[2], sys.argv[3]
-    h0, ht, delta = (float(a) for a in sys.argv[4:7]) if len(sys.argv) >= 7 else (0.005, 0.1, 0.05)
+    h0, ht, delta = ([float(a) for a in sys.argv[4:7]] + [0.005, 0.1, 0.05][len(sys.argv[4:7]):])[:3]
     idx = lambda i, j, k: (k * (n + 1) + j) * (n + 1) + i
     pts = [(i / n, j / n, k / n) for k in range(n + 1) for j in range(n + 1) for i in range(n + 1)]
     perms = [(0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)]
