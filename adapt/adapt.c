@@ -290,7 +290,7 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (it >= 3 && nc > 0.3 * ns && ns + nc >= 0.8 * prev) stall++;
     else stall = 0;
     prev = ns + nc;
-    if (ns + nc == 0 || (it >= 3 && (ns + nc < 0.002 * M.nalive || stall >= 3))) break;
+    if (ns + nc == 0 || (it >= 3 && (ns + nc < 0.01 * M.nalive || stall >= 3))) break;
   }
   for (int k = 0; k < 6; k++) { /* final improvement */
     LmInt nw = 0, nm = 0, nb = 0;

@@ -17,6 +17,22 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
   PetscFunctionBegin;
   *done = PETSC_FALSE;
   if (M->vflag[a] & (LM_AV_CORNER | LM_AV_DEAD)) PetscFunctionReturn(0);
+  PetscCall(LmAMeshBall(M, a, &nb, ball));
+  if (nb < 0 || nb > M->bcap / 4) PetscFunctionReturn(0);
+  M->vgen += 4;
+  G = M->vgen;
+  /* cheap tests first: one region, and no new edge (b, w) too long */
+  for (LmInt i = 0; i < nb; i++) {
+    LmInt *c = &M->tet[4 * ball[i]];
+    if (M->region[ball[i]] != M->region[ball[0]]) PetscFunctionReturn(0);
+    oldmin = PetscMin(oldmin, M->qual[ball[i]]);
+    for (int k = 0; k < 4; k++) {
+      LmInt w = c[k];
+      if (w == a || w == b || M->vmark[w] == G + 2) continue;
+      M->vmark[w] = G + 2;
+      if (LmAMeshEdgeLength(M, b, w) > (M->relax ? 2.0 : M->lcollmax)) goto reject;
+    }
+  }
   PetscCall(LmAMeshShell(M, t, a, b, &n, sh, ring, &open));
   if (n <= 0) PetscFunctionReturn(0);
   if (M->vflag[a] & LM_AV_BDY) {
@@ -47,22 +63,6 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
        face opposite a may be a boundary face, which the neighbour across the face opposite b then owns */
     if (M->adj[4 * sh[i] + fb] < 0 || M->ftag[4 * sh[i] + fb]) PetscFunctionReturn(0);
     if (M->adj[4 * sh[i] + fa] >= 0 ? M->ftag[4 * sh[i] + fa] != 0 : M->ftag[4 * sh[i] + fa] == LM_AFACE_FROZEN) PetscFunctionReturn(0);
-  }
-  PetscCall(LmAMeshBall(M, a, &nb, ball));
-  if (nb < 0 || nb > M->bcap / 4) PetscFunctionReturn(0);
-  M->vgen += 4;
-  G = M->vgen;
-  /* cheap tests first: one region, and no new edge (b, w) too long */
-  for (LmInt i = 0; i < nb; i++) {
-    LmInt *c = &M->tet[4 * ball[i]];
-    if (M->region[ball[i]] != M->region[ball[0]]) PetscFunctionReturn(0);
-    oldmin = PetscMin(oldmin, M->qual[ball[i]]);
-    for (int k = 0; k < 4; k++) {
-      LmInt w = c[k];
-      if (w == a || w == b || M->vmark[w] == G + 2) continue;
-      M->vmark[w] = G + 2;
-      if (LmAMeshEdgeLength(M, b, w) > (M->relax ? 2.0 : M->lcollmax)) goto reject;
-    }
   }
   for (LmInt i = 0; i < nb; i++) {
     LmInt *c = &M->tet[4 * ball[i]], *nv = &M->tv[4 * nn], *hi = &M->th[4 * nn];
