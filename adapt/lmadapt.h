@@ -53,7 +53,8 @@ PETSC_EXTERN void LmMetricInterpolate(LmMetricInterp mode, int n, const double w
    non-positive eigenvalues are taken as |lambda| (an absolute Hessian).  In place. */
 PETSC_EXTERN void LmMetricClampSizes(LmInt n, double *met, double hmin, double hmax, double amax);
 /* LmMetricComplexity - C = sum over tets of vol * mean_vertices sqrt(det M), the continuous
-   number of vertices (Loseille & Alauzet, SIAM J. Numer. Anal. 2011).  ~ ntet/6 for a unit mesh. */
+   number of vertices (Loseille & Alauzet, SIAM J. Numer. Anal. 2011); a unit mesh has about
+   C / (1/(6 sqrt 2)) = 8.5 C tets (the volume of the unit regular tet) and 1.5 C vertices. */
 PETSC_EXTERN PetscErrorCode LmMetricComplexity(LmVolume v, const double *met, double *complexity);
 /* LmMetricNormalizeLp - turn absolute Hessians h (6 per vertex, in place) into the L^p-optimal metric
    of complexity N for the interpolation error of a P1 field (Loseille & Alauzet 2011, eq. (19)):
@@ -208,7 +209,7 @@ typedef struct {
 
 typedef struct {
   LmInt            cycles;     /* -adapt_cycles (4) */
-  double           complexity; /* -adapt_complexity (target N, default: ntet/6 of the input) */
+  double           complexity; /* -adapt_complexity (target N, default: ntet/8.5 of the input) */
   double           p;          /* -adapt_lp (2) */
   double           hmin, hmax, amax, gradation; /* -adapt_hmin, -adapt_hmax, -adapt_amax, -adapt_gradation (1.3) */
   PetscBool        use_bl;     /* -adapt_bl: intersect with the boundary-layer metric */

@@ -25,7 +25,7 @@ PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp)
   PetscCall(LmBLMetricSetFromOptions(&lp->bl));
   PetscOptionsBegin(PETSC_COMM_SELF, NULL, "Adaptation loop (lumen adapt)", NULL);
   PetscCall(PetscOptionsInt("-adapt_cycles", "solve -> adapt cycles", NULL, lp->cycles, &lp->cycles, NULL));
-  PetscCall(PetscOptionsReal("-adapt_complexity", "target complexity N (about ntet/6 vertices; default: that of the input)", NULL, lp->complexity, &lp->complexity, NULL));
+  PetscCall(PetscOptionsReal("-adapt_complexity", "target complexity N (a unit mesh has about 8.5 N tets; default: that of the input mesh)", NULL, lp->complexity, &lp->complexity, NULL));
   PetscCall(PetscOptionsReal("-adapt_lp", "L^p norm of the interpolation error the metric minimises", NULL, lp->p, &lp->p, NULL));
   PetscCall(PetscOptionsReal("-adapt_hmin", "smallest size", NULL, lp->hmin, &lp->hmin, NULL));
   PetscCall(PetscOptionsReal("-adapt_hmax", "largest size", NULL, lp->hmax, &lp->hmax, NULL));
@@ -52,7 +52,7 @@ PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume v, const 
   double *f, *h, N = lp->complexity;
 
   PetscFunctionBegin;
-  if (N <= 0) N = v->ntet / 6.0;
+  if (N <= 0) N = v->ntet / 8.485;
   PetscCall(PetscMalloc2((size_t)v->np + 1, &f, 6 * (size_t)v->np + 6, &h));
   for (int comp = -1; comp < 3; comp++) { /* |u|, then u_x, u_y, u_z */
     for (LmInt i = 0; i < v->np; i++) f[i] = comp < 0 ? LmNorm3(&u[3 * i]) : u[3 * i + comp];
@@ -93,7 +93,7 @@ PetscErrorCode LmAdaptLoop(LmAdapt ad, const LmAdaptLoopParams *lp, const LmAdap
 
   PetscFunctionBegin;
   PetscCheck(solver && solver->solve, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "LmAdaptLoop: no solver given");
-  if (q.complexity <= 0) q.complexity = v->ntet / 6.0;
+  if (q.complexity <= 0) q.complexity = v->ntet / 8.485;
   PetscCall(LmVolumeEdges(v, &ne, &edges));
   PetscCall(PetscCalloc2(3 * ((size_t)v->np + ne), &u, (size_t)v->np + 1, &p));
   PetscCall(solver->solve(solver->ctx, v, ne, edges, PETSC_FALSE, u, p));

@@ -65,8 +65,8 @@ int main(int argc, char **argv)
   LM_TRY(LmAdaptLoop(ad, &lp, &s, &v, &u, &p));
   LM_EXPECT(c.nsolve == 4 && c.nguess == 3, "%d solves, %d with a guess", c.nsolve, c.nguess);
   for (int k = 1; k < c.nsolve; k++) {
-    double cpx = c.ntet[k] / 6.0;
-    LM_EXPECT(cpx > 0.4 * lp.complexity && cpx < 2.5 * lp.complexity, "cycle %d: %d tets for complexity %g", k, (int)c.ntet[k], lp.complexity);
+    double cpx = c.ntet[k] / (6 * sqrt(2.0)); /* tets of a unit mesh: C / vol(unit regular tet) */
+    LM_EXPECT(cpx > 0.5 * lp.complexity && cpx < 2.0 * lp.complexity, "cycle %d: %d tets for complexity %g", k, (int)c.ntet[k], lp.complexity);
   }
   for (int k = 0; k < c.nguess; k++) LM_EXPECT(c.guess_err[k] < 0.1, "cycle %d: transferred guess off by %g", k + 1, c.guess_err[k]);
   LM_EXPECT(c.guess_err[c.nguess - 1] < c.guess_err[0] || c.guess_err[0] < 1e-3, "the guess improves as the mesh adapts: %g -> %g", c.guess_err[0], c.guess_err[c.nguess - 1]);
