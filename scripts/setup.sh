@@ -68,7 +68,7 @@ case "$mode" in
     run_suite build release || rc=1
     build_asan
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      run_suite build-asan sanitizers --suite asan || rc=1
+      run_suite build-asan sanitizers --suite asan --timeout-multiplier 4 || rc=1
     python3 - build/meson-logs/testlog.json build-asan/meson-logs/testlog.json <<'PY'
 import json, sys
 ok = bad = 0
