@@ -11,7 +11,8 @@
  * (interior nodes) using them.  Element tags number triangles, quads, tetrahedra, prisms in this
  * order from 1, so reading sorts elements back into lumen's order.  The reader takes any MSH 4.1
  * file (as written by Gmsh 4.x): tags = first physical tag of the element's entity (or the entity
- * tag when the file has no physical groups of that dimension); points and lines are skipped. */
+ * tag when the file has no physical groups of that dimension); points and lines are skipped.
+ * ASCII MSH 2.2 is read too (element tag = its physical tag, else its elementary tag). */
 #include "iopriv.h"
 #include <math.h>
 #include <stdlib.h>
@@ -47,6 +48,7 @@ typedef struct {
   uint64_t *enode[4];
   int      *eent[4], *edim[4];
   int       have_format, have_nodes, have_elements;
+  int       v2; /* MSH 2.2 (ASCII): eent holds the element's tag directly */
 } MshData;
 
 static const int kind_nv[4] = {3, 4, 4, 6};
@@ -195,8 +197,10 @@ static PetscErrorCode rd_format(Msh *m, MshData *d)
   PetscFunctionBegin;
   PetscCheck(lm_tok_word(&m->t, w, sizeof(w)), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: $MeshFormat is empty", m->t.path);
   ver = strtod(w, NULL);
-  PetscCheck(!strcmp(w, "4.1"), PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: MSH version %s is not supported: lumen reads MSH 4.1 (convert with: gmsh FILE -save -format msh41 -o NEW.msh)", m->t.path, isfinite(ver) && ver > 0 ? w : "(unreadable)");
+  d->v2 = !strcmp(w, "2.2") || !strcmp(w, "2.1") || !strcmp(w, "2") || !strcmp(w, "2.0");
+  PetscCheck(d->v2 || !strcmp(w, "4.1"), PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: MSH version %s is not supported: lumen reads MSH 4.1 and ASCII 2.2 (convert with: gmsh FILE -save -format msh41 -o NEW.msh)", m->t.path, isfinite(ver) && ver > 0 ? w : "(unreadable)");
   PetscCall(lm_tok_long(&m->t, "file type", 0, 1, &ft));
+  PetscCheck(!(d->v2 && ft), PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: binary MSH %s is not supported: lumen reads binary MSH 4.1 and ASCII 2.2 (convert with: gmsh FILE -save -format msh41 -o NEW.msh)", m->t.path, w);
   PetscCall(lm_tok_long(&m->t, "data size", 0, 64, &ds));
   PetscCheck(ds == 8, PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: data size %ld is not supported (8 expected)", m->t.path, ds);
   m->binary = (int)ft;
@@ -376,6 +380,37 @@ static int type_nodes(int type)
   }
 }
 
+/* room for need elements of a kind */
+static PetscErrorCode grow_kind(MshData *d, int kind, size_t need)
+{
+  PetscFunctionBegin;
+  if (need > d->ecap[kind]) {
+    size_t    cap = PetscMax(2 * d->ecap[kind], need);
+    uint64_t *t, *v;
+    int      *e, *dm;
+    PetscCall(PetscMalloc1(cap, &t));
+    PetscCall(PetscMalloc1(cap * kind_nv[kind], &v));
+    PetscCall(PetscMalloc1(cap, &e));
+    PetscCall(PetscMalloc1(cap, &dm));
+    if (d->ne[kind]) {
+      PetscCall(PetscArraycpy(t, d->etag[kind], d->ne[kind]));
+      PetscCall(PetscArraycpy(v, d->enode[kind], d->ne[kind] * kind_nv[kind]));
+      PetscCall(PetscArraycpy(e, d->eent[kind], d->ne[kind]));
+      PetscCall(PetscArraycpy(dm, d->edim[kind], d->ne[kind]));
+    }
+    PetscCall(PetscFree(d->etag[kind]));
+    PetscCall(PetscFree(d->enode[kind]));
+    PetscCall(PetscFree(d->eent[kind]));
+    PetscCall(PetscFree(d->edim[kind]));
+    d->etag[kind]  = t;
+    d->enode[kind] = v;
+    d->eent[kind]  = e;
+    d->edim[kind]  = dm;
+    d->ecap[kind]  = cap;
+  }
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode rd_elements(Msh *m, MshData *d)
 {
   size_t      nb, ne, mn, mx, seen = 0;
@@ -403,30 +438,7 @@ static PetscErrorCode rd_elements(Msh *m, MshData *d)
     PetscCheck(kind >= 0 || type == 15 || type == 1 || type == 8, PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: $Elements: element type %d (%d nodes) is not supported: lumen takes linear triangles, quadrangles, tetrahedra and prisms", m->t.path, type, nv);
     if (m->binary) PetscCall(need(m, n * 8 * (size_t)(1 + nv), sec));
     else PetscCall(check_count(m, n, 2 * (size_t)(1 + nv), sec, "elements"));
-    if (kind >= 0 && d->ne[kind] + n > d->ecap[kind]) {
-      size_t    cap = PetscMax(2 * d->ecap[kind], d->ne[kind] + n);
-      uint64_t *t, *v;
-      int      *e, *dm;
-      PetscCall(PetscMalloc1(cap, &t));
-      PetscCall(PetscMalloc1(cap * kind_nv[kind], &v));
-      PetscCall(PetscMalloc1(cap, &e));
-      PetscCall(PetscMalloc1(cap, &dm));
-      if (d->ne[kind]) {
-        PetscCall(PetscArraycpy(t, d->etag[kind], d->ne[kind]));
-        PetscCall(PetscArraycpy(v, d->enode[kind], d->ne[kind] * kind_nv[kind]));
-        PetscCall(PetscArraycpy(e, d->eent[kind], d->ne[kind]));
-        PetscCall(PetscArraycpy(dm, d->edim[kind], d->ne[kind]));
-      }
-      PetscCall(PetscFree(d->etag[kind]));
-      PetscCall(PetscFree(d->enode[kind]));
-      PetscCall(PetscFree(d->eent[kind]));
-      PetscCall(PetscFree(d->edim[kind]));
-      d->etag[kind]  = t;
-      d->enode[kind] = v;
-      d->eent[kind]  = e;
-      d->edim[kind]  = dm;
-      d->ecap[kind]  = cap;
-    }
+    if (kind >= 0) PetscCall(grow_kind(d, kind, d->ne[kind] + n));
     for (size_t i = 0; i < n; i++) {
       uint64_t tg, v;
       PetscCall(rd_tag(m, sec, "element tag", &tg));
@@ -444,6 +456,71 @@ static PetscErrorCode rd_elements(Msh *m, MshData *d)
     seen += n;
   }
   PetscCheck(seen == ne, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: $Elements declares %zu elements but its blocks hold %zu", m->t.path, ne, seen);
+  PetscCall(expect_end(m, sec));
+  d->have_elements = 1;
+  PetscFunctionReturn(0);
+}
+
+/* MSH 2.2 ASCII: "$Nodes n / id x y z", "$Elements n / id type ntags tags... nodes"; the element's
+   tag is its physical tag (first tag), or its elementary tag (second) when that is 0. */
+static PetscErrorCode rd_nodes_v2(Msh *m, MshData *d)
+{
+  size_t      nn;
+  const char *sec = "$Nodes";
+
+  PetscFunctionBegin;
+  PetscCheck(!d->have_nodes, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: two $Nodes sections", m->t.path);
+  PetscCall(rd_size(m, sec, "number of nodes", &nn));
+  PetscCall(check_count(m, nn, 8, sec, "nodes"));
+  PetscCheck(nn < (size_t)LM_INT_MAX, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: %zu nodes are more than 32-bit indices allow", m->t.path, nn);
+  PetscCall(PetscMalloc1(nn + 1, &d->ntag));
+  PetscCall(PetscMalloc1(3 * nn + 3, &d->xyz));
+  for (size_t i = 0; i < nn; i++) {
+    PetscCall(rd_tag(m, sec, "node tag", &d->ntag[i]));
+    for (int c = 0; c < 3; c++) PetscCall(rd_dbl(m, sec, "node coordinate", 1, &d->xyz[3 * i + c]));
+  }
+  d->nn = nn;
+  PetscCall(expect_end(m, sec));
+  d->have_nodes = 1;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode rd_elements_v2(Msh *m, MshData *d)
+{
+  size_t      ne;
+  const char *sec = "$Elements";
+
+  PetscFunctionBegin;
+  PetscCheck(!d->have_elements, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: two $Elements sections", m->t.path);
+  PetscCall(rd_size(m, sec, "number of elements", &ne));
+  PetscCall(check_count(m, ne, 8, sec, "elements"));
+  for (size_t i = 0; i < ne; i++) {
+    uint64_t tg, v;
+    int      type, ntags, nv, kind, tags[2] = {0, 0};
+    PetscCall(rd_tag(m, sec, "element tag", &tg));
+    PetscCall(rd_int(m, sec, "element type", 1, 1000, &type));
+    PetscCall(rd_int(m, sec, "number of tags", 0, 1000, &ntags));
+    for (int k = 0; k < ntags; k++) {
+      int x;
+      PetscCall(rd_int(m, sec, "element tag value", INT32_MIN + 1, INT32_MAX, &x));
+      if (k < 2) tags[k] = x < 0 ? -x : x;
+    }
+    nv = type_nodes(type);
+    PetscCheck(nv > 0, PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: line %ld: unknown element type %d", m->t.path, m->t.line, type);
+    kind = type_kind(type);
+    PetscCheck(kind >= 0 || type == 15 || type == 1 || type == 8, PETSC_COMM_SELF, PETSC_ERR_SUP, "%s: line %ld: element type %d (%d nodes) is not supported: lumen takes linear triangles, quadrangles, tetrahedra and prisms", m->t.path, m->t.line, type, nv);
+    if (kind >= 0) PetscCall(grow_kind(d, kind, d->ne[kind] + 1));
+    for (int c = 0; c < nv; c++) {
+      PetscCall(rd_tag(m, sec, "node tag", &v));
+      if (kind >= 0) d->enode[kind][kind_nv[kind] * d->ne[kind] + c] = v;
+    }
+    if (kind >= 0) {
+      d->etag[kind][d->ne[kind]] = tg;
+      d->eent[kind][d->ne[kind]] = tags[0] ? tags[0] : tags[1];
+      d->edim[kind][d->ne[kind]] = kind < 2 ? 2 : 3;
+      d->ne[kind]++;
+    }
+  }
   PetscCall(expect_end(m, sec));
   d->have_elements = 1;
   PetscFunctionReturn(0);
@@ -470,8 +547,8 @@ static PetscErrorCode msh_parse(const char *path, const char *buf, size_t len, M
       PetscCall(rd_format(&m, d));
     } else if (!strcmp(w, "$PhysicalNames")) PetscCall(rd_physical_names(&m, d));
     else if (!strcmp(w, "$Entities")) PetscCall(rd_entities(&m, d));
-    else if (!strcmp(w, "$Nodes")) PetscCall(rd_nodes(&m, d));
-    else if (!strcmp(w, "$Elements")) PetscCall(rd_elements(&m, d));
+    else if (!strcmp(w, "$Nodes")) PetscCall(d->v2 ? rd_nodes_v2(&m, d) : rd_nodes(&m, d));
+    else if (!strcmp(w, "$Elements")) PetscCall(d->v2 ? rd_elements_v2(&m, d) : rd_elements(&m, d));
     else if (!strncmp(w, "$End", 4)) SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s: line %ld: %s without its section", path, m.t.line, w);
     else PetscCall(skip_section(&m, w));
   }
@@ -625,7 +702,7 @@ static PetscErrorCode fill_cells(const char *path, MshData *d, const NodeMap *nm
   for (size_t i = 0; i < d->ne[kind] && !ierr; i++) {
     size_t e = ord[i];
     for (int c = 0; c < kind_nv[kind] && !ierr; c++) ierr = nodemap_find(path, nm, d->enode[kind][kind_nv[kind] * e + c], kind_name[kind], (size_t)d->etag[kind][e], &cells[kind_nv[kind] * i + c]);
-    tags[i] = elem_tag(d, d->edim[kind][e] ? d->edim[kind][e] : dim, d->eent[kind][e]);
+    tags[i] = d->v2 ? d->eent[kind][e] : elem_tag(d, d->edim[kind][e] ? d->edim[kind][e] : dim, d->eent[kind][e]);
   }
   /* the physical group lumen names "untagged" holds tag 0 */
   for (size_t k = 0; k < d->npn; k++)

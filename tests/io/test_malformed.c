@@ -123,7 +123,9 @@ int main(int argc, char **argv)
     addtxt(dir, "negative.msh", b, "out of range");
     snprintf(b, sizeof(b), "%s$Nodes\n1 4 1 4\n2 1 0 4\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n", msh_ok_head);
     addtxt(dir, "shortnodes.msh", b, "node tag");
-    addtxt(dir, "v22.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n$Elements\n1\n1 2 2 1 1 1 2 3\n$EndElements\n", "version 2.2 is not supported");
+    addtxt(dir, "v22.msh", "$MeshFormat\n2.2 1 8\n$EndMeshFormat\n", "binary MSH 2.2 is not supported");
+    addtxt(dir, "v10.msh", "$MeshFormat\n1.0 0 8\n$EndMeshFormat\n", "version 1.0 is not supported");
+    addtxt(dir, "v22range.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n$Elements\n1\n1 2 2 1 1 1 2 4\n$EndElements\n", "refers to node 4");
     addtxt(dir, "stl_named.msh", "solid x\nendsolid x\n", "not a Gmsh MSH file");
     /* binary MSH cut inside $Nodes */
     {

@@ -87,9 +87,9 @@ int main(int argc, char **argv)
     char        g[600], m2[600];
     snprintf(g, sizeof(g), "%s/box.geo", dir);
     LM_EXPECT(IoTestWriteBytes(g, geo, strlen(geo)), "write");
-    for (int b = 0; b < 1; b++) {
+    for (int b = 0; b < 2; b++) { /* MSH 4.1 ASCII, then MSH 2.2 ASCII */
       snprintf(m2, sizeof(m2), "%s/box%d.msh", dir, b);
-      snprintf(cmd, sizeof(cmd), "gmsh -v 1 -3 '%s' -format msh41 %s -o '%s' > /dev/null 2>&1", g, b ? "-bin" : "", m2);
+      snprintf(cmd, sizeof(cmd), "gmsh -v 1 -3 '%s' -format %s -o '%s' > /dev/null 2>&1", g, b ? "msh22" : "msh41", m2);
       LM_EXPECT(IoTestRun(cmd), "gmsh meshes a box");
       LM_TRY(LmVolumeRead(m2, &w));
       {
@@ -97,7 +97,7 @@ int main(int argc, char **argv)
         double vol = 0;
         for (LmInt i = 0; i < w->ntet; i++) vol += IoTestTetVol(&w->xyz[3 * w->tet[4 * i]], &w->xyz[3 * w->tet[4 * i + 1]], &w->xyz[3 * w->tet[4 * i + 2]], &w->xyz[3 * w->tet[4 * i + 3]]) / 6;
         for (LmInt i = 0; i < w->nbtri; i++) ok &= w->btri_tag[i] == LmTagTableFind(&w->face_tags, "wall") || w->btri_tag[i] == LmTagTableFind(&w->face_tags, "inlet") || w->btri_tag[i] == LmTagTableFind(&w->face_tags, "outlet_1");
-        LM_EXPECT(ok && PetscAbsReal(vol - 2.0) < 1e-9, "gmsh %s box: %d tets, volume %.12g, tags named", b ? "binary" : "ASCII", (int)w->ntet, vol);
+        LM_EXPECT(ok && PetscAbsReal(vol - 2.0) < 1e-9, "gmsh %s box: %d tets, volume %.12g, tags named", b ? "MSH 2.2" : "MSH 4.1", (int)w->ntet, vol);
       }
       LM_TRY(LmVolumeDestroy(&w));
     }
