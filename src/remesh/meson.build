@@ -1,1 +1,1 @@
-# sources of src/remesh (append to lumen_sources)
+lumen_sources += files('cotmatrix.c', 'harmonic.c', 'lscm.c', 'partition.c', 'planar_delaunay.c', 'planar_frontal.c', 'mapback.c', 'optimise.c', 'smooth.c', 'remesh.c')
