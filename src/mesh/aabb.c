@@ -396,6 +396,7 @@ static inline const double *Vtx(LmSurface s, LmInt tri, int k) { return &s->xyz[
 PetscErrorCode LmAABBTreeClosestPoint(LmAABBTree t, const double x[3], LmInt tag, double maxdist, LmAABBHit *hit)
 {
   LmInt    stack[LM_AABB_STACK], sp = 0;
+  double   sd2[LM_AABB_STACK]; /* box distances of the pending nodes */
   double   best2 = (maxdist > 0 && maxdist < PETSC_MAX_REAL) ? maxdist * maxdist : PETSC_MAX_REAL;
   uint64_t bit   = tag >= 0 ? 1ull << ((unsigned)tag & 63u) : ~0ull;
   LmSurface s    = t->s;
@@ -404,10 +405,11 @@ PetscErrorCode LmAABBTreeClosestPoint(LmAABBTree t, const double x[3], LmInt tag
   hit->tri  = -1;
   hit->dist = PETSC_MAX_REAL;
   if (t->nnodes == 0) PetscFunctionReturn(0);
+  sd2[sp]     = BoxDist2(&t->box[0], x);
   stack[sp++] = 0;
   while (sp > 0) {
     LmInt nd = stack[--sp];
-    if (!(t->tagmask[nd] & bit) || BoxDist2(&t->box[6 * (size_t)nd], x) > best2) continue;
+    if (!(t->tagmask[nd] & bit) || sd2[sp] > best2) continue;
     if (t->child[nd] < 0) {
       for (LmInt k = t->first[nd]; k < t->first[nd] + t->count[nd]; k++) {
         LmInt  tri = t->perm[k];
@@ -425,15 +427,20 @@ PetscErrorCode LmAABBTreeClosestPoint(LmAABBTree t, const double x[3], LmInt tag
         }
       }
     } else {
-      LmInt  l = t->child[nd], r = l + 1;
-      double dl = BoxDist2(&t->box[6 * (size_t)l], x), dr = BoxDist2(&t->box[6 * (size_t)r], x);
+      LmInt  l = t->child[nd], r = l + 1, n1 = l, n2 = r;
+      double dl = BoxDist2(&t->box[6 * (size_t)l], x), dr = BoxDist2(&t->box[6 * (size_t)r], x), d1 = dl, d2 = dr;
       PetscCheck(sp + 2 <= LM_AABB_STACK, PETSC_COMM_SELF, PETSC_ERR_PLIB, "AABB tree deeper than %d", LM_AABB_STACK);
-      if (dl <= dr) { /* nearer child popped first */
-        stack[sp++] = r;
-        stack[sp++] = l;
-      } else {
-        stack[sp++] = l;
-        stack[sp++] = r;
+      if (dl <= dr) { /* push the farther first, so the nearer is popped first */
+        n1 = r, d1 = dr;
+        n2 = l, d2 = dl;
+      }
+      if (d1 <= best2) {
+        sd2[sp]     = d1;
+        stack[sp++] = n1;
+      }
+      if (d2 <= best2) {
+        sd2[sp]     = d2;
+        stack[sp++] = n2;
       }
     }
   }
