@@ -11,7 +11,7 @@ const char LmCmdPhantomUsage[] = "usage: lumen phantom arch|pipe|bifurcation|ane
                                  "  arch         aortic arch, ascending/descending aorta, innominate, left carotid, left subclavian (5 ends)\n"
                                  "  pipe         straight pipe, diameter 10, length 60 (2 ends); -phantom_exact 1: exact cylinder\n"
                                  "  bifurcation  carotid bifurcation with bulb (3 ends); -phantom_crotch sharp|round, -phantom_gap G\n"
-                                 "  aneurysm     saccular aneurysm on a bend of a 4 mm artery (2 ends)\n"
+                                 "  aneurysm     saccular aneurysm on a bend of a 4 mm artery (2 ends); -phantom_site bifurcation: at an apex (3)\n"
                                  "options:\n"
                                  "  -phantom_spacing H   voxel spacing (default arch 0.5, pipe 0.5, bifurcation 0.25, aneurysm 0.2)\n"
                                  "  -phantom_noise A     smooth wall noise, fraction of the spacing (default 0.25)\n"

@@ -32,6 +32,7 @@ typedef struct {
   double        pipe_diameter, pipe_length; /* pipe (-phantom_diameter, -phantom_length) */
   PetscBool     crotch_round; /* bifurcation: rounded (smooth-union) crotch, else sharp (-phantom_crotch) */
   double        gap;          /* bifurcation: wall-to-wall gap of the daughters (-phantom_gap, 0 = anatomical) */
+  PetscInt      site;         /* aneurysm: 0 on a bend (2 ends), 1 at a bifurcation apex (3 ends) (-phantom_site bend|bifurcation) */
 } LmPhantomOptions;
 
 /* An open end of the phantom: the cut plane through center with outward unit normal, and the tube
@@ -57,7 +58,8 @@ PETSC_EXTERN PetscErrorCode LmPhantomTypeFromName(const char *name, LmPhantomTyp
 /* LmPhantomTypeName - the name of a type. */
 PETSC_EXTERN const char *LmPhantomTypeName(LmPhantomType type);
 /* LmPhantomOptionsDefault - defaults for a type (spacing: arch 0.5, pipe 0.5, bifurcation 0.25,
-   aneurysm 0.2; noise 0.25; blur 0.6; seed 1; open; scale 1; pipe 10 x 60; round crotch; gap 0). */
+   aneurysm 0.2; noise 0.25; blur 0.6; seed 1; open; scale 1; pipe 10 x 60; round crotch; gap 0;
+   aneurysm on a bend). */
 PETSC_EXTERN PetscErrorCode LmPhantomOptionsDefault(LmPhantomType type, LmPhantomOptions *o);
 /* LmPhantomOptionsFromCommandLine - overrides o (already defaulted for its type) with the -phantom_*
    options of the options database, inside PetscOptionsBegin/End so -help lists them; checks ranges

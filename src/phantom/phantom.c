@@ -44,6 +44,7 @@ PetscErrorCode LmPhantomOptionsDefault(LmPhantomType type, LmPhantomOptions *o)
 PetscErrorCode LmPhantomOptionsFromCommandLine(LmPhantomOptions *o)
 {
   const char *crotch[] = {"sharp", "round", "LmPhantomCrotch", "", NULL};
+  const char *site[]   = {"bend", "bifurcation", "LmPhantomSite", "", NULL};
   PetscInt    cr       = o->crotch_round ? 1 : 0;
 
   PetscFunctionBegin;
@@ -58,6 +59,7 @@ PetscErrorCode LmPhantomOptionsFromCommandLine(LmPhantomOptions *o)
   PetscCall(PetscOptionsReal("-phantom_diameter", "pipe diameter (mm)", "", o->pipe_diameter, &o->pipe_diameter, NULL));
   PetscCall(PetscOptionsReal("-phantom_length", "pipe length (mm)", "", o->pipe_length, &o->pipe_length, NULL));
   PetscCall(PetscOptionsEList("-phantom_crotch", "bifurcation flow divider", "", crotch, 2, crotch[cr], &cr, NULL));
+  PetscCall(PetscOptionsEList("-phantom_site", "aneurysm: on the outer wall of a bend (2 ends) or at a bifurcation apex (3 ends)", "", site, 2, site[o->site ? 1 : 0], &o->site, NULL));
   PetscCall(PetscOptionsReal("-phantom_gap", "bifurcation: wall-to-wall gap between the daughters (mm; 0 = anatomical)", "", o->gap, &o->gap, NULL));
   PetscOptionsEnd();
   o->crotch_round = cr ? PETSC_TRUE : PETSC_FALSE;

@@ -192,6 +192,21 @@ int main(int argc, char **argv)
   }
   LM_TRY(LmSurfaceDestroy(&s));
 
+  /* aneurysm at a bifurcation apex: 3 ends */
+  LM_TRY(LmPhantomOptionsDefault(LM_PHANTOM_ANEURYSM, &o));
+  o.site    = 1;
+  o.spacing = 0.3;
+  LM_TRY(LmPhantomGenerate(&o, &s, &info));
+  LM_TRY(LmSurfaceComputeTopology(s, &t));
+  LM_EXPECT(t.nboundary_loops == 3 && info.nends == 3 && t.nnonmanifold_edges == 0 && t.ncomponents == 1 && t.genus == 0, "tip aneurysm: %d loops, %d non-manifold edges, %d components, genus %d", (int)t.nboundary_loops, (int)t.nnonmanifold_edges, (int)t.ncomponents, (int)t.genus);
+  {
+    double top = -1e30; /* the dome: highest vertex near the axis */
+    for (LmInt v = 0; v < s->np; v++)
+      if (PetscAbsReal(s->xyz[3 * v]) < 1 && PetscAbsReal(s->xyz[3 * v + 1]) < 1) top = PetscMax(top, s->xyz[3 * v + 2]);
+    LM_EXPECT(top > 9.7 && top < 10.3 && t.bbox[3] > 28, "tip aneurysm: sac top %g (10 expected), x max %g", top, t.bbox[3]);
+  }
+  LM_TRY(LmSurfaceDestroy(&s));
+
   /* determinism: same seed, same surface; another seed, another surface */
   LM_TRY(LmPhantomOptionsDefault(LM_PHANTOM_ANEURYSM, &o));
   o.spacing = 0.4;
