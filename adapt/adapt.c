@@ -7,6 +7,7 @@
  * (the scheme of MMG3D and MAdLib: Dobrzynski & Frey 2008, Compère et al. 2010). */
 #include "adaptimpl.h"
 #include <math.h>
+#include <time.h>
 
 struct _p_LmAdapt {
   PetscInt         maxit;
@@ -113,7 +114,7 @@ PetscErrorCode LmAdaptReportPrint(const LmAdaptReport *r)
   PetscFunctionBegin;
   PetscCall(LmMeshMetricStatsPrint(&r->before, "adapt: input "));
   PetscCall(LmMeshMetricStatsPrint(&r->after, "adapt: output"));
-  PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: %d iterations, %.3g s (%.0f output tets/s): %d splits, %d collapses, %d 3-2 swaps, %d edge swaps, %d 2-3 swaps, %d smoothings, %d refused\n", (int)r->iterations, r->seconds, r->seconds > 0 ? r->ntet_out / r->seconds : 0.0, (int)r->nsplit, (int)r->ncollapse, (int)r->nswap32, (int)r->nswapedge, (int)r->nswap23, (int)r->nsmooth, (int)r->nrejected));
+  PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: %d iterations, %.3g s wall, %.3g s cpu (%.0f output tets per cpu second): %d splits, %d collapses, %d 3-2 swaps, %d edge swaps, %d 2-3 swaps, %d smoothings, %d refused (%d splits, %d collapses)\n", (int)r->iterations, r->seconds, r->cpu_seconds, r->cpu_seconds > 0 ? r->ntet_out / r->cpu_seconds : 0.0, (int)r->nsplit, (int)r->ncollapse, (int)r->nswap32, (int)r->nswapedge, (int)r->nswap23, (int)r->nsmooth, (int)r->nrejected, (int)r->nrej_split, (int)r->nrej_collapse));
   PetscFunctionReturn(0);
 }
 
@@ -128,13 +129,14 @@ static PetscErrorCode sweep_split(LmAMesh *M, LmInt *count)
     double    lbest = M->lmax;
     int       ebest = -1;
     PetscBool done;
-    if (c[0] < 0 || M->stamp[t] == M->curstamp) continue;
+    if (c[0] < 0 || M->stamp[t] == M->curstamp || M->fail[0][t] > M->stamp[t]) continue;
     for (int e = 0; e < 6; e++) {
       double l = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]);
       if (l > lbest) lbest = l, ebest = e;
     }
     if (ebest < 0) continue;
     PetscCall(LmAdaptSplitEdge(M, t, c[LmAEdge[ebest][0]], c[LmAEdge[ebest][1]], &done));
+    if (!done && M->tet[4 * t] >= 0) M->fail[0][t] = M->curstamp;
   }
   *count = M->rep->nsplit - c0;
   PetscFunctionReturn(0);
@@ -151,7 +153,7 @@ static PetscErrorCode sweep_collapse(LmAMesh *M, LmInt *count)
     double    lbest = M->lmin;
     int       ebest = -1;
     PetscBool done = PETSC_FALSE;
-    if (c[0] < 0 || M->stamp[t] == M->curstamp) continue;
+    if (c[0] < 0 || M->stamp[t] == M->curstamp || M->fail[1][t] > M->stamp[t]) continue;
     for (int e = 0; e < 6; e++) {
       double l = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]);
       if (l < lbest) lbest = l, ebest = e;
@@ -160,6 +162,7 @@ static PetscErrorCode sweep_collapse(LmAMesh *M, LmInt *count)
     a = c[LmAEdge[ebest][0]], b = c[LmAEdge[ebest][1]];
     PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
     if (!done && M->tet[4 * t] >= 0) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
+    if (!done && M->tet[4 * t] >= 0) M->fail[1][t] = M->curstamp;
   }
   *count = M->rep->ncollapse - c0;
   PetscFunctionReturn(0);
@@ -173,9 +176,10 @@ static PetscErrorCode sweep_swap(LmAMesh *M, double qswap, LmInt *count)
   M->curstamp++;
   for (LmInt t = 0; t < nt; t++) {
     PetscBool done = PETSC_FALSE;
-    if (M->tet[4 * t] < 0 || M->stamp[t] == M->curstamp || M->qual[t] >= qswap) continue;
+    if (M->tet[4 * t] < 0 || M->stamp[t] == M->curstamp || M->qual[t] >= qswap || M->fail[2][t] > M->stamp[t]) continue;
     for (int e = 0; e < 6 && !done; e++) PetscCall(LmAdaptSwapEdge(M, t, M->tet[4 * t + LmAEdge[e][0]], M->tet[4 * t + LmAEdge[e][1]], qswap, &done));
     for (int f = 0; f < 4 && !done; f++) PetscCall(LmAdaptSwapFace(M, t, f, &done));
+    if (!done && M->tet[4 * t] >= 0) M->fail[2][t] = M->curstamp;
   }
   *count = M->rep->nswap23 + M->rep->nswap32 + M->rep->nswapedge - c0;
   PetscFunctionReturn(0);
@@ -219,7 +223,16 @@ static PetscErrorCode sweep_bad(LmAMesh *M, double qbad, LmInt *count)
       PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
       if (!done) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
     }
-    if (!done) { /* split the longest edge, then relocate the new vertex */
+    if (!done) { /* a tet with two boundary faces: split the edge joining their opposite vertices */
+      LmInt *c = &M->tet[4 * t];
+      int    fb[4], nbf = 0;
+      for (int f = 0; f < 4; f++)
+        if (M->adj[4 * t + f] < 0) fb[nbf++] = f;
+      if (nbf == 2) {
+        PetscCall(LmAdaptSplitEdge(M, t, c[fb[0]], c[fb[1]], &done));
+      }
+    }
+    if (!done && M->tet[4 * t] >= 0) { /* split the longest edge, then relocate the new vertex */
       LmInt *c = &M->tet[4 * t];
       double lbest = 0;
       int    ebest = 0;
@@ -247,6 +260,7 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
   PetscCall(PetscMemzero(&a->rep, sizeof(a->rep)));
   PetscCall(LmMeshComputeMetricStats(in, met, &a->rep.before));
   PetscCall(PetscTime(&t0));
+  clock_t c0 = clock();
   a->rep.np_in   = in->np;
   a->rep.ntet_in = in->ntet;
   PetscCall(LmAMeshCreate(in, met, cos(a->ridge_angle * PETSC_PI / 180.0), &M));
@@ -261,7 +275,7 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
   M.lmin     = a->lmin;
   M.lcollmax = a->lcollmax;
   M.cos_bdy  = cos(a->bdy_angle * PETSC_PI / 180.0);
-  LmInt best = LM_INT_MAX, stall = 0;
+  LmInt prev = LM_INT_MAX, stall = 0;
   for (LmInt it = 0; it < a->maxit; it++) {
     LmInt ns = 0, nc = 0, nw = 0, nm = 0;
     PetscCall(sweep_split(&M, &ns));
@@ -272,11 +286,13 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (a->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: iteration %d: %d tets, %d splits, %d collapses, %d swaps, %d smoothings\n", (int)it, (int)M.nalive, (int)ns, (int)nc, (int)nw, (int)nm));
     /* stop when nothing changes, when the remaining work is a small fraction, or when it stalls
        (the same few edges split and collapse in turn) */
-    if (ns + nc < best) best = ns + nc, stall = 0;
-    else stall++;
-    if (ns + nc == 0 || (it >= 3 && ns + nc < 0.002 * M.nalive) || stall >= 3) break;
+    /* oscillation: as many collapses as splits, and the work no longer shrinking */
+    if (it >= 3 && nc > 0.3 * ns && ns + nc >= 0.8 * prev) stall++;
+    else stall = 0;
+    prev = ns + nc;
+    if (ns + nc == 0 || (it >= 3 && (ns + nc < 0.01 * M.nalive || stall >= 3))) break;
   }
-  for (int k = 0; k < 3; k++) { /* final improvement */
+  for (int k = 0; k < 6; k++) { /* final improvement */
     LmInt nw = 0, nm = 0, nb = 0;
     PetscCall(sweep_bad(&M, 2 * a->qfloor, &nb));
     if (a->swap) PetscCall(sweep_swap(&M, a->qswap, &nw));
@@ -285,7 +301,8 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
   }
   PetscCall(LmAMeshExport(&M, in, out, metout));
   PetscCall(PetscTime(&t1));
-  a->rep.seconds  = t1 - t0;
+  a->rep.seconds     = t1 - t0;
+  a->rep.cpu_seconds = (double)(clock() - c0) / CLOCKS_PER_SEC;
   a->rep.np_out   = (*out)->np;
   a->rep.ntet_out = (*out)->ntet;
   PetscCall(LmAMeshDestroy(&M));
