@@ -143,21 +143,27 @@ PetscErrorCode LmPhantomGenerate(const LmPhantomOptions *o, LmSurface *s, LmPhan
   else {
     PetscCall(LmPhantomModelCreate(o, &m));
     PetscCall(LmPhVoxelize(m, o, h, *s, &inf));
-    PetscCheck((*s)->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "phantom %s: marching cubes found no surface", LmPhantomTypeName(o->type));
+    if (!(*s)->ntri) {
+      PetscCall(LmPhantomModelDestroy(&m));
+      PetscCall(LmSurfaceDestroy(s));
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "phantom %s: marching cubes found no surface (-phantom_spacing %g too coarse?)", LmPhantomTypeName(o->type), o->spacing);
+    }
     if (o->open) PetscCall(LmPhClipEnds(*s, m->end, m->nends, h, LmPhEndExtension(o, h), o->noise));
     PetscCall(LmPhKeepLargestComponent(*s, &inf.ndropped));
     {
       /* a spacing too coarse for the smallest vessel loses or merges ends: refuse rather than mislead */
       LmSurfaceTopology t;
       double            rmin = PETSC_MAX_REAL;
+      int               want = o->open ? m->nends : 0;
       PetscCall(LmSurfaceComputeTopology(*s, &t));
       for (int k = 0; k < m->nends; k++) rmin = PetscMin(rmin, m->end[k].radius);
+      inf.nends = m->nends;
+      for (int k = 0; k < m->nends; k++) inf.end[k] = m->end[k];
+      PetscCall(LmPhantomModelDestroy(&m));
+      if (t.nnonmanifold_edges != 0 || t.nboundary_loops != want) PetscCall(LmSurfaceDestroy(s));
       PetscCheck(t.nnonmanifold_edges == 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "phantom %s: %d non-manifold edges in the marching-cubes surface", LmPhantomTypeName(o->type), (int)t.nnonmanifold_edges);
-      PetscCheck(t.nboundary_loops == (o->open ? m->nends : 0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "phantom %s: -phantom_spacing %g is too coarse: the surface has %d open ends instead of %d (the smallest end radius is %g mm; use a spacing below about %g)", LmPhantomTypeName(o->type), o->spacing, (int)t.nboundary_loops, o->open ? m->nends : 0, rmin / o->scale, 0.5 * rmin / o->scale);
+      PetscCheck(t.nboundary_loops == want, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "phantom %s: -phantom_spacing %g is too coarse: the surface has %d open ends instead of %d (the smallest end radius is %g mm; use a spacing below about %g)", LmPhantomTypeName(o->type), o->spacing, (int)t.nboundary_loops, want, rmin / o->scale, 0.5 * rmin / o->scale);
     }
-    inf.nends = m->nends;
-    for (int k = 0; k < m->nends; k++) inf.end[k] = m->end[k];
-    PetscCall(LmPhantomModelDestroy(&m));
   }
   PetscCall(LmSurfaceInvalidate(*s));
   PetscCall(PetscTime(&t1));
