@@ -67,7 +67,8 @@ PETSC_EXTERN PetscErrorCode LmPhantomOptionsDefault(LmPhantomType type, LmPhanto
 PETSC_EXTERN PetscErrorCode LmPhantomOptionsFromCommandLine(LmPhantomOptions *o);
 /* LmPhantomGenerate - builds the phantom surface.  Input: options.  Output: *s, a new surface (caller
    destroys; one edge-connected 2-manifold, outward oriented, tag LM_TAG_WALL, plus inlet/outlet tags
-   on the caps of the exact capped pipe) and, if info != NULL, figures and the ends. */
+   on the caps of the exact capped pipe) and, if info != NULL, figures and the ends.  Fails (with *s
+   NULL) on bad options and when the spacing is too coarse to keep every end open. */
 PETSC_EXTERN PetscErrorCode LmPhantomGenerate(const LmPhantomOptions *o, LmSurface *s, LmPhantomInfo *info);
 
 /* The noise-free implicit model of a phantom (the "true" surface a segmentation approximates). */
