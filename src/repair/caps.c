@@ -254,10 +254,13 @@ static PetscBool in_triangle(const Tri2 *T, LmInt t, const double *q, PetscBool 
   return o0 >= 0 && o1 >= 0 && o2 >= 0;
 }
 
-static LmInt tri2_locate(const Tri2 *T, LmInt start, const double *q, PetscBool *onedge)
+/* the triangle containing q: straight walk from start; where the walk leaves the (non-convex) domain or
+   takes too long, a breadth-first search from start over the adjacency (local, since the lattice points
+   come in rows).  stamp/queue: scratch of T->ntcap entries, stamp < *gen on entry. */
+static LmInt tri2_locate(const Tri2 *T, LmInt start, const double *q, PetscBool *onedge, LmInt *stamp, LmInt *queue, LmInt *gen)
 {
-  LmInt t = start;
-  for (LmInt step = 0; t >= 0 && step < T->nt; step++) {
+  LmInt t = start, maxstep = 64 + 4 * (LmInt)sqrt((double)T->nt), qh = 0, qt = 0;
+  for (LmInt step = 0; t >= 0 && step < maxstep; step++) {
     int moved = 0;
     for (int i = 0; i < 3; i++) {
       if (LmOrient2d(&T->p[2 * T->t[3 * t + i]], &T->p[2 * T->t[3 * t + (i + 1) % 3]], q) < 0) {
@@ -271,8 +274,20 @@ static LmInt tri2_locate(const Tri2 *T, LmInt start, const double *q, PetscBool 
       return t;
     }
   }
-  for (LmInt u = 0; u < T->nt; u++)
+  (*gen)++;
+  stamp[start] = *gen;
+  queue[qt++]  = start;
+  while (qh < qt) {
+    LmInt u = queue[qh++];
     if (in_triangle(T, u, q, onedge)) return u;
+    for (int i = 0; i < 3; i++) {
+      LmInt w = T->nb[3 * u + i];
+      if (w >= 0 && stamp[w] != *gen) {
+        stamp[w]    = *gen;
+        queue[qt++] = w;
+      }
+    }
+  }
   return -1;
 }
 
@@ -282,7 +297,7 @@ static LmInt tri2_locate(const Tri2 *T, LmInt start, const double *q, PetscBool 
 static PetscErrorCode tri2_refine(Tri2 *T, LmInt n, double h, const EdgeOracle *o)
 {
   double  lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {-PETSC_MAX_REAL, -PETSC_MAX_REAL}, dy = h * sqrt(3.0) / 2, *xc;
-  LmInt   last = 0, *stack, stackcap, nrow, ncol;
+  LmInt   last = 0, *stack, stackcap, nrow, ncol, *lstamp = NULL, *lqueue = NULL, lcap = 0, lgen = 0;
   char   *near;
 
   PetscFunctionBegin;
@@ -312,9 +327,11 @@ static PetscErrorCode tri2_refine(Tri2 *T, LmInt n, double h, const EdgeOracle *
   }
   stackcap = 64 * (n + 16);
   PetscCall(PetscMalloc1((size_t)stackcap, &stack));
+  LmInt rowfirst = -1; /* triangle of the first point of the previous row: the walk for a row's first
+                           point starts there (not across the whole cap from the previous row's end) */
   for (LmInt row = 0; row < nrow; row++) {
     double y = lo[1] + (row + 0.5) * dy, x0 = lo[0] + ((row & 1) ? 0.5 * h : 0);
-    LmInt  nx = 0;
+    LmInt  nx = 0, rowtri = -1;
     for (LmInt k = 0; k < n; k++) {
       const double *a = &T->p[2 * k], *b = &T->p[2 * ((k + 1) % n)];
       if ((a[1] <= y) != (b[1] <= y)) xc[nx++] = a[0] + (y - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
@@ -334,7 +351,15 @@ static PetscErrorCode tri2_refine(Tri2 *T, LmInt n, double h, const EdgeOracle *
         double    q[2] = {x0 + col * h, y};
         PetscBool onedge;
         if (near[(size_t)row * ncol + col]) continue;
-        LmInt t = tri2_locate(T, last < T->nt ? last : 0, q, &onedge);
+        if (T->nt + 2 > lcap) { /* scratch for the point location, as large as the triangle arrays */
+          PetscCall(PetscFree2(lstamp, lqueue));
+          lcap = 2 * T->nt + 64;
+          PetscCall(PetscMalloc2(lcap, &lstamp, lcap, &lqueue));
+          for (LmInt i = 0; i < lcap; i++) lstamp[i] = 0;
+          lgen = 0;
+        }
+        LmInt start = (rowtri < 0 && rowfirst >= 0) ? rowfirst : last;
+        LmInt t     = tri2_locate(T, start < T->nt ? start : 0, q, &onedge, lstamp, lqueue, &lgen);
         if (t < 0 || onedge) continue;
         /* 1-to-3 split of t = (a,b,c) by point p */
         LmInt p, a = T->t[3 * t], b = T->t[3 * t + 1], c = T->t[3 * t + 2];
@@ -368,12 +393,15 @@ static PetscErrorCode tri2_refine(Tri2 *T, LmInt n, double h, const EdgeOracle *
         stack[2] = t2;
         PetscCall(tri2_delaunay(T, o, stack, stackcap, 3));
         last = t2;
+        if (rowtri < 0) rowtri = t2;
       }
     }
+    if (rowtri >= 0) rowfirst = rowtri;
   }
   PetscCall(PetscFree(stack));
   PetscCall(PetscFree(near));
   PetscCall(PetscFree(xc));
+  PetscCall(PetscFree2(lstamp, lqueue));
   PetscFunctionReturn(0);
 }
 
