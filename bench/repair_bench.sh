@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Repair benchmark: a fine arch phantom (`lumen phantom arch -phantom_spacing 0.2`, about 1.7 million
+# Repair benchmark: a fine arch phantom (`lumen phantom arch -phantom_spacing 0.18`, about 2.1 million
 # triangles; with -tube a generated 2-million-triangle bent tube instead) as binary STL, then reading +
 # repairing it (weld, clean, split, orient, fill, cap, self-intersection check) timed in-process by
 # tests/repair/repair_bench (wall and CPU time, triangles per second), also without the self-intersection
@@ -16,8 +16,8 @@ exe=$build/tests/repair/repair_bench
 tmp=${TMPDIR:-/tmp}/lumen_repair_bench_$$
 mkdir -p "$tmp"
 trap 'rm -rf "$tmp"' EXIT
-if [ $tube = 0 ] && "$build/lumen" phantom arch -phantom_spacing 0.2 -o "$tmp/in.stl" > /dev/null 2>&1; then
-  echo "input: lumen phantom arch -phantom_spacing 0.2"
+if [ $tube = 0 ] && "$build/lumen" phantom arch -phantom_spacing 0.18 -o "$tmp/in.stl" > /dev/null 2>&1; then
+  echo "input: lumen phantom arch -phantom_spacing 0.18"
 else
   echo "input: generated bent tube"
   "$exe" -dir "$tmp" -keep "$tmp/in.stl" "$@" > /dev/null
