@@ -8,7 +8,8 @@
 const char LmCmdMeshUsage[] =
   "usage: lumen mesh IN.stl -o OUT.msh|OUT.vtu [-repair_* -remesh_* -bl_* -volume_* options]\n"
   "  From a raw segmented surface to a simulation-ready volume mesh: `lumen repair` (weld, clean, orient,\n"
-  "  close, cap and tag inlet/outlet_k), `lumen remesh` (isotropic surface by harmonic/conformal maps), then\n"
+  "  close, cap and tag inlet/outlet_k), `lumen remesh` (harmonic/conformal maps; sizes 0.4 x the local\n"
+  "  radius scaled to -remesh_triangles unless a -remesh_size* option is given), then\n"
   "  `lumen volume` (5 boundary layers of total thickness 0.1 R by default, TetGen core).  Options of all\n"
   "  stages apply (see `lumen repair -h`, `lumen remesh -h`, `lumen volume -h`).\n"
   "  -mesh_surface FILE        also write the surface given to the volume mesher\n"
@@ -28,6 +29,14 @@ PetscErrorCode LmCmdMesh(int argc, char **argv)
   PetscFunctionBegin;
   PetscCall(LmRepairCreate(&r));
   PetscCall(LmRepairSetFromOptions(r));
+  { /* default surface sizing for vessel trees: relative to the local radius, so small branches keep
+       enough points around (the user's -remesh_size* options win) */
+    PetscBool a, b, c;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-remesh_size", &a));
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-remesh_size_radius", &b));
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-remesh_size_curvature", &c));
+    if (!a && !b && !c) PetscCall(PetscOptionsSetValue(NULL, "-remesh_size_radius", "0.4"));
+  }
   PetscCall(LmRemeshCreate(PETSC_COMM_SELF, &rm));
   PetscCall(LmRemeshSetFromOptions(rm));
   PetscCall(LmVolumeMesherCreate(&vm));

@@ -169,6 +169,7 @@ PetscErrorCode LmBLComputeDirections(const LmBLTopo *t, const LmLayersOptions *o
   PetscCall(PetscFree(tmp));
   for (LmInt v = 0; v < t->np; v++) {
     if (t->widx[v] < 0) continue;
+    PetscCheck(st->mincos[v] > 1e-3 || t->kind[v] != LM_BL_RIM, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s: no valid layer direction in the plane of cap '%s' at its rim point %d (%g %g %g): the wall meets the cap almost tangentially there, or the cap rim has too few points (remesh finer)", s->name, LmTagTableName(&s->tags, t->cap_tag[t->vcap[v]]), (int)v, s->xyz[3 * v], s->xyz[3 * v + 1], s->xyz[3 * v + 2]);
     PetscCheck(st->mincos[v] > 1e-3, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s: no valid layer direction at point %d (%g %g %g): the wall folds by more than 180 degrees there", s->name, (int)v, s->xyz[3 * v], s->xyz[3 * v + 1], s->xyz[3 * v + 2]);
   }
   PetscFunctionReturn(0);

@@ -1,5 +1,5 @@
 /* Issue 4's acceptance on real anatomy (../shared/cases): each case repaired, remeshed (isotropic,
- * lumen remesh defaults) and meshed with 5 layers of thickness D/sqrt(450): positive cells, conforming,
+ * lumen remesh defaults, radius-relative sizes for the coronary tree) and meshed with 5 layers of thickness D/sqrt(450): positive cells, conforming,
  * boundary exactly wall + caps, no overlap, planar caps, >= 99 % of the wall with the full stack, core
  * dihedral >= 10 degrees; the first case is cross-checked by meshcheck.py. */
 #include "lmio.h"
@@ -10,7 +10,7 @@
 #include "../layers/vcheck.h"
 #include "meshcheck.h"
 
-static PetscErrorCode run_case(const char *rel, int check_file)
+static PetscErrorCode run_case(const char *rel, const char *size_radius, int check_file)
 {
   LmSurface        s, r;
   LmRepair         rp;
@@ -27,8 +27,10 @@ static PetscErrorCode run_case(const char *rel, int check_file)
   PetscCall(LmRepairSetFromOptions(rp));
   PetscCall(LmRepairApply(rp, s));
   PetscCall(LmRepairDestroy(&rp));
+  if (size_radius) PetscCall(PetscOptionsSetValue(NULL, "-remesh_size_radius", size_radius));
   PetscCall(LmRemeshCreate(PETSC_COMM_SELF, &rm));
   PetscCall(LmRemeshSetFromOptions(rm));
+  if (size_radius) PetscCall(PetscOptionsClearValue(NULL, "-remesh_size_radius"));
   PetscCall(LmRemeshApply(rm, s, &r));
   PetscCall(LmRemeshDestroy(&rm));
   PetscCall(LmVolumeMesherCreate(&vm));
@@ -62,9 +64,11 @@ static PetscErrorCode run_case(const char *rel, int check_file)
 int main(int argc, char **argv)
 {
   LM_TEST_BEGIN(argc, argv);
-  LM_TRY(run_case("carotid_bifurcation/bifurcation.stl", 1));
-  LM_TRY(run_case("aortic_arch/aorta2.stl", 0));
-  LM_TRY(run_case("cerebral_aneurysm/aneurysm.stl", 0));
-  LM_TRY(run_case("aorta_vmtk_raw/aorta-surface-open-ends.stl", 0));
+  LM_TRY(run_case("carotid_bifurcation/bifurcation.stl", NULL, 1));
+  LM_TRY(run_case("aortic_arch/aorta2.stl", NULL, 0));
+  LM_TRY(run_case("cerebral_aneurysm/aneurysm.stl", NULL, 0));
+  LM_TRY(run_case("aorta_vmtk_raw/aorta-surface-open-ends.stl", NULL, 0));
+  /* a tree with small branches: sizes relative to the local radius (as `lumen mesh` does) */
+  LM_TRY(run_case("coronary_tree/m1_fluid.stl", "0.4", 0));
   LM_TEST_END();
 }
