@@ -4,26 +4,31 @@
 # on the aortic arch, both meshes checked by ../shared/tools/meshcheck.py.
 #   bench/volume_bench.sh [SURFACE]   (default: the aortic arch repaired by lumen)
 # Env: LUMEN_EXE (default build/lumen), BENCH_OUT (default /tmp/lumen_volume_bench), NL (5), G (1.2),
-#      T (total thickness, default 0.1: the arch is in cm, D ~ 2.2, D/sqrt(450) ~ 0.1), VSIZE (core size 0.14).
+#      T (total thickness; default 1 mm for the phantom arch (mm, D ~ 25: D/sqrt(450) ~ 1.2), 0.1 for the
+#      real arch (cm)), NT (remesh triangles, 24000), VSIZE (core size bound, default none: graded).
 # Needs gmsh 4.8 and python3-gmsh (apt-get install -y gmsh python3-gmsh), python3-meshio.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 lumen=${LUMEN_EXE:-$here/build/lumen}
 out=${BENCH_OUT:-/tmp/lumen_volume_bench}
 check=$here/../shared/tools/meshcheck.py
-NL=${NL:-5} G=${G:-1.2} T=${T:-0.1} VSIZE=${VSIZE:-0.14}
+NL=${NL:-5} G=${G:-1.2} NT=${NT:-24000} VSIZE=${VSIZE:-}
 mkdir -p "$out"
 surf=${1:-}
 if [ -z "$surf" ]; then
   surf=$out/arch_surface.msh
   if "$lumen" -h | grep -q '^  remesh' && "$lumen" -h | grep -q '^  phantom'; then
     "$lumen" phantom arch -o "$out/arch_raw.stl" > /dev/null
-    "$lumen" repair "$out/arch_raw.stl" -o "$out/arch_repaired.msh" > /dev/null
-    "$lumen" remesh "$out/arch_repaired.msh" -o "$surf" > /dev/null
+    "$lumen" remesh "$out/arch_raw.stl" -o "$surf" -repair_cap 1 -remesh_triangles "$NT" > /dev/null
+    T=${T:-1.0}
   else
     "$lumen" repair "$here/../shared/cases/aortic_arch/aorta2_smoothed.stl" -o "$surf" > /dev/null
+    T=${T:-0.1}
   fi
 fi
+T=${T:-0.1}
+vs=()
+[ -n "$VSIZE" ] && vs=(-volume_size "$VSIZE")
 h0=$(python3 -c "g=$G; n=$NL; t=$T; print(t*(g-1)/(g**n-1) if g != 1 else t/n)")
 size=$(/usr/bin/python3 - "$surf" <<'PY'
 import sys, meshio, numpy as np
@@ -32,26 +37,24 @@ e = np.vstack([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
 print(float(np.mean(np.linalg.norm(p[e[:, 0]] - p[e[:, 1]], axis=1))))
 PY
 )
-echo "surface $surf: $NL layers, growth $G, thickness $T (first $h0), core size $VSIZE, gmsh surface size $size"
+echo "surface $surf: $NL layers, growth $G, thickness $T (first $h0), core size ${VSIZE:-graded}, gmsh surface size $size"
 
-t0=$(date +%s.%N)
-"$lumen" volume "$surf" -o "$out/lumen.msh" -bl_layers "$NL" -bl_growth "$G" -bl_thickness "$T" -volume_size "$VSIZE" | sed 's/^/  /'
-t1=$(date +%s.%N)
-tl=$(python3 -c "print(f'{$t1 - $t0:.2f}')")
-t0=$(date +%s.%N)
+# CPU time (user + system) is the figure compared: the machine may be shared, wall clock is printed too
+cpu() { python3 -c "import sys; e, u, s = open(sys.argv[1]).read().split(); print(f'{float(u) + float(s):.2f} {float(e):.2f}')" "$1"; }
+/usr/bin/time -f "%e %U %S" -o "$out/lumen.time" "$lumen" volume "$surf" -o "$out/lumen.msh" -bl_layers "$NL" -bl_growth "$G" -bl_thickness "$T" "${vs[@]}" | sed 's/^/  /'
+read -r tl wl <<< "$(cpu "$out/lumen.time")"
 gmsh_ok=1
-/usr/bin/python3 "$here/bench/volume_bench_gmsh.py" "$surf" "$out/gmsh.msh" "$NL" "$h0" "$G" "$size" | sed 's/^/  /' || gmsh_ok=0
-t1=$(date +%s.%N)
-tg=$(python3 -c "print(f'{$t1 - $t0:.2f}')")
+/usr/bin/time -f "%e %U %S" -o "$out/gmsh.time" /usr/bin/python3 "$here/bench/volume_bench_gmsh.py" "$surf" "$out/gmsh.msh" "$NL" "$h0" "$G" "$size" | sed 's/^/  /' || gmsh_ok=0
+read -r tg wg <<< "$(cpu "$out/gmsh.time")"
 
 summ() { /usr/bin/python3 "$check" "$1" --json | /usr/bin/python3 -c "
 import json, sys
 d = json.load(sys.stdin); f = d.get('volume_faces', {})
 print(f\"tets {d.get('tetrahedra', 0)}, prisms {d.get('prisms', 0)}, non-positive tets {d.get('tet_nonpositive_volume', 0)}, invalid prisms {d.get('prism_invalid', 0)}, over-shared faces {f.get('tri_faces_overshared', 0) + f.get('quad_faces_overshared', 0)}, min dihedral {d.get('dihedral_min_deg', 0):.2f}\")"; }
-echo "lumen: $tl s wall clock; $(summ "$out/lumen.msh")"
+echo "lumen: $tl s CPU ($wl s wall); $(summ "$out/lumen.msh")"
 if [ $gmsh_ok = 1 ]; then
-  echo "gmsh:  $tg s wall clock; $(summ "$out/gmsh.msh")"
-  python3 -c "print(f'ratio gmsh/lumen time: {$tg / $tl:.2f}')"
+  echo "gmsh:  $tg s CPU ($wg s wall); $(summ "$out/gmsh.msh")"
+  python3 -c "print(f'ratio gmsh/lumen CPU time: {$tg / $tl:.2f}')"
 else
   echo "gmsh:  failed after $tg s"
 fi

@@ -4,7 +4,8 @@
  * target, each of its movable vertices is tried at a few candidate positions (the centroid of its star,
  * points between, and small deterministic perturbations of the size of the local edges); the best one
  * is kept when it raises the star's smallest dihedral angle and every tet of the star stays positive.
- * Tets whose four points are all fixed (boundary slivers) are then handled by 2-3 and 3-2 flips. */
+ * Tets whose four points are all fixed (boundary slivers) are then handled by 2-3 and 3-2 flips, and by
+ * inserting a Steiner point beside them (Bowyer-Watson cavity). */
 #include "lmvolume.h"
 #include "predicates.h"
 #include <math.h>
@@ -186,6 +187,122 @@ static PetscErrorCode flip_pass(LmVolume v, LmInt region, double target, LmInt *
   PetscFunctionReturn(0);
 }
 
+/* the region tet across face i (opposite vertex i) of tet t, or -1 */
+static LmInt face_nbr(const LmVolume v, LmInt region, const LmInt *off, const LmInt *adj, LmInt t, int i)
+{
+  const LmInt *c = &v->tet[4 * t];
+  LmInt        a = c[(i + 1) % 4], b = c[(i + 2) % 4], d = c[(i + 3) % 4];
+  for (LmInt k = off[a]; k < off[a + 1]; k++) {
+    LmInt w = adj[k];
+    if (w != t && v->tet_region[w] == region && has(&v->tet[4 * w], b) && has(&v->tet[4 * w], d)) return w;
+  }
+  return -1;
+}
+
+/* Steiner point insertion for slivers whose four points are fixed (boundary slivers): a point x near the
+   sliver, pushed into the domain through its interior faces, is inserted by Bowyer and Watson's cavity
+   (the connected tets whose circumsphere holds x, never crossing the region's boundary); kept when x
+   sees every cavity face (all new tets positive) and the worst dihedral improves. */
+static PetscErrorCode insert_pass(LmVolume v, LmInt region, LmInt nfixed, double target, LmInt *ninserted)
+{
+  LmInt *off, *adj;
+
+  PetscFunctionBegin;
+  *ninserted = 0;
+  PetscCall(build_adj(v, region, &off, &adj));
+  for (LmInt t = 0, nt0 = v->ntet; t < nt0; t++) {
+    const LmInt *c = &v->tet[4 * t];
+    if (v->tet_region[t] != region || q_of(v, c) >= target) continue;
+    if (c[0] >= nfixed || c[1] >= nfixed || c[2] >= nfixed || c[3] >= nfixed) continue;
+    double g[3] = {0, 0, 0}, h = 0, bestq = q_of(v, c), bx[3];
+    LmInt  cav[64], ncav = 0, best = 0, bcav[64], nb = 0;
+    for (int i = 0; i < 4; i++)
+      for (int d = 0; d < 3; d++) g[d] += 0.25 * v->xyz[3 * c[i] + d];
+    for (int i = 0; i < 4; i++)
+      for (int j = i + 1; j < 4; j++) h += LmDist3(&v->xyz[3 * c[i]], &v->xyz[3 * c[j]]) / 6;
+    for (int f = 0; f < 4; f++) {
+      LmInt u = face_nbr(v, region, off, adj, t, f);
+      if (u < 0) continue;
+      /* outward normal of face f of t */
+      const double *a = &v->xyz[3 * c[(f + 1) % 4]], *b = &v->xyz[3 * c[(f + 2) % 4]], *e = &v->xyz[3 * c[(f + 3) % 4]];
+      double        n1[3], n2[3], nn[3], w[3], l;
+      LmSub3(b, a, n1);
+      LmSub3(e, a, n2);
+      LmCross3(n1, n2, nn);
+      LmSub3(&v->xyz[3 * c[f]], a, w);
+      l = LmNorm3(nn);
+      if (l == 0) continue;
+      if (LmDot3(nn, w) > 0) l = -l;
+      for (int si = 1; si <= 4; si++) {
+        double x[3], qmin = 180, qold = 180;
+        int    ok = 1;
+        for (int d = 0; d < 3; d++) x[d] = g[d] + 0.2 * si * h * nn[d] / l;
+        /* cavity by breadth-first search from t */
+        ncav      = 0;
+        cav[ncav++] = t;
+        for (LmInt k = 0; k < ncav && ok; k++)
+          for (int i = 0; i < 4 && ok; i++) {
+            LmInt w2 = face_nbr(v, region, off, adj, cav[k], i), seen = 0;
+            if (w2 < 0) continue;
+            for (LmInt z = 0; z < ncav; z++) seen |= cav[z] == w2;
+            if (seen) continue;
+            const LmInt *cw = &v->tet[4 * w2];
+            if (LmInsphere(&v->xyz[3 * cw[0]], &v->xyz[3 * cw[1]], &v->xyz[3 * cw[2]], &v->xyz[3 * cw[3]], x) > 0) {
+              if (ncav == 64) ok = 0;
+              else cav[ncav++] = w2;
+            }
+          }
+        if (!ok) continue;
+        /* new tets: x with each cavity face not shared by two cavity tets */
+        for (LmInt k = 0; k < ncav && ok; k++) {
+          const LmInt *ck = &v->tet[4 * cav[k]];
+          qold = PetscMin(qold, q_of(v, ck));
+          for (int i = 0; i < 4 && ok; i++) {
+            LmInt w2 = face_nbr(v, region, off, adj, cav[k], i), inside = 0;
+            for (LmInt z = 0; z < ncav; z++) inside |= cav[z] == w2;
+            if (inside) continue;
+            double P4[4][3];
+            for (int j = 0; j < 4; j++)
+              for (int d = 0; d < 3; d++) P4[j][d] = j == i ? x[d] : v->xyz[3 * ck[j] + d];
+            if (!(LmOrient3d(P4[0], P4[1], P4[2], P4[3]) > 0)) ok = 0;
+            else qmin = PetscMin(qmin, tet_min_dihedral(P4[0], P4[1], P4[2], P4[3]));
+          }
+        }
+        if (ok && qmin > bestq && qmin > qold) {
+          bestq = qmin;
+          best  = 1;
+          for (int d = 0; d < 3; d++) bx[d] = x[d];
+          nb = ncav;
+          for (LmInt z = 0; z < ncav; z++) bcav[z] = cav[z];
+        }
+      }
+    }
+    if (!best) continue;
+    {
+      LmInt xid, newt[4 * 256], nnew = 0;
+      PetscCall(LmVolumeAddPoint(v, bx, &xid));
+      for (LmInt k = 0; k < nb; k++) {
+        const LmInt *ck = &v->tet[4 * bcav[k]];
+        for (int i = 0; i < 4; i++) {
+          LmInt w2 = face_nbr(v, region, off, adj, bcav[k], i), inside = 0;
+          for (LmInt z = 0; z < nb; z++) inside |= bcav[z] == w2;
+          if (inside || nnew == 256) continue;
+          for (int j = 0; j < 4; j++) newt[4 * nnew + j] = j == i ? xid : ck[j];
+          nnew++;
+        }
+      }
+      for (LmInt k = 0; k < nb; k++) v->tet_region[bcav[k]] = -1;
+      for (LmInt k = 0; k < nnew; k++) PetscCall(LmVolumeAddTet(v, &newt[4 * k], region, NULL));
+      (*ninserted)++;
+      /* the adjacency is stale around the cavity: stop this pass */
+      break;
+    }
+  }
+  PetscCall(PetscFree(off));
+  PetscCall(PetscFree(adj));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode compact(LmVolume v)
 {
   LmInt n = 0;
@@ -265,6 +382,13 @@ PetscErrorCode LmVolumeImproveSlivers(LmVolume v, LmInt region, LmInt nfixed, do
   PetscCall(PetscFree(adj));
   PetscCall(flip_pass(v, region, target, &nflips));
   PetscCall(compact(v));
+  for (int k = 0; k < 16; k++) { /* one insertion per pass (the adjacency is rebuilt in between) */
+    LmInt nins;
+    PetscCall(insert_pass(v, region, nfixed, target, &nins));
+    PetscCall(compact(v));
+    if (!nins) break;
+    nflips += nins;
+  }
   if (!nflips) break;
   }
   for (LmInt t = 0; t < v->ntet; t++) {
