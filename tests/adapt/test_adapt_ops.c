@@ -328,6 +328,119 @@ static PetscErrorCode test_cylinder(void)
   PetscFunctionReturn(0);
 }
 
+/* a prism layer under a tet core: adaptation keeps the prisms as they are and the interface conforming */
+static PetscErrorCode test_prisms(void)
+{
+  const LmInt n = 4, nz = 5;
+  const double z1 = 0.05;
+  LmVolume v, w;
+  LmInt   *adj, nint = 0, nmatch = 0, nloose = 0;
+  double  *met, *mo;
+  LmAdapt  ad;
+  const int perm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+
+  PetscFunctionBegin;
+  PetscCall(LmVolumeCreate(&v));
+#define PID(i, j, k) (((k) * (n + 1) + (j)) * (n + 1) + (i))
+  for (LmInt k = 0; k <= nz; k++)
+    for (LmInt j = 0; j <= n; j++)
+      for (LmInt i = 0; i <= n; i++) {
+        double x[3] = {(double)i / n, (double)j / n, k == 0 ? 0.0 : z1 + (1 - z1) * (k - 1) / (nz - 1)};
+        PetscCall(LmVolumeAddPoint(v, x, NULL));
+      }
+  for (LmInt j = 0; j < n; j++)
+    for (LmInt i = 0; i < n; i++) {
+      LmInt p1[6] = {PID(i, j, 0), PID(i + 1, j, 0), PID(i + 1, j + 1, 0), PID(i, j, 1), PID(i + 1, j, 1), PID(i + 1, j + 1, 1)};
+      LmInt p2[6] = {PID(i, j, 0), PID(i + 1, j + 1, 0), PID(i, j + 1, 0), PID(i, j, 1), PID(i + 1, j + 1, 1), PID(i, j + 1, 1)};
+      LmInt b1[3] = {p1[0], p1[2], p1[1]}, b2[3] = {p2[0], p2[2], p2[1]};
+      PetscCall(LmVolumeAddPrism(v, p1, LM_REGION_FLUID_LAYER, NULL));
+      PetscCall(LmVolumeAddPrism(v, p2, LM_REGION_FLUID_LAYER, NULL));
+      PetscCall(LmVolumeAddBoundaryTri(v, b1, 15, NULL));
+      PetscCall(LmVolumeAddBoundaryTri(v, b2, 15, NULL));
+    }
+  for (LmInt k = 1; k < nz; k++)
+    for (LmInt j = 0; j < n; j++)
+      for (LmInt i = 0; i < n; i++)
+        for (int p = 0; p < 6; p++) {
+          LmInt o[3] = {i, j, k}, c[4];
+          c[0] = PID(o[0], o[1], o[2]);
+          for (int q = 0; q < 3; q++) {
+            o[perm[p][q]]++;
+            c[q + 1] = PID(o[0], o[1], o[2]);
+          }
+          if (LmOrient3d(&v->xyz[3 * c[0]], &v->xyz[3 * c[1]], &v->xyz[3 * c[2]], &v->xyz[3 * c[3]]) < 0) {
+            LmInt t = c[2];
+            c[2] = c[3], c[3] = t;
+          }
+          PetscCall(LmVolumeAddTet(v, c, LM_REGION_FLUID_CORE, NULL));
+        }
+#undef PID
+  PetscCall(LmAdaptTetAdjacency(v, &adj));
+  for (LmInt t = 0; t < v->ntet; t++)
+    for (int f = 0; f < 4; f++) {
+      LmInt c[3];
+      double zs = 0;
+      if (adj[4 * t + f] >= 0) continue;
+      for (int j = 0; j < 3; j++) c[j] = v->tet[4 * t + LmAFace[f][j]], zs += fabs(v->xyz[3 * c[j] + 2] - z1);
+      if (zs == 0) continue; /* the interface with the prisms */
+      {
+        double g[3] = {0, 0, 0};
+        for (int j = 0; j < 3; j++)
+          for (int k = 0; k < 3; k++) g[k] += v->xyz[3 * c[j] + k] / 3;
+        PetscCall(LmVolumeAddBoundaryTri(v, c, tm_cube_tag(g), NULL));
+      }
+    }
+  PetscCall(PetscFree(adj));
+  PetscCall(PetscMalloc1(6 * (size_t)v->np, &met));
+  for (LmInt i = 0; i < v->np; i++) LmMetricIsotropic(0.12, &met[6 * i]);
+  PetscCall(LmAdaptCreate(&ad));
+  PetscCall(LmAdaptApply(ad, v, met, &w, &mo));
+  LM_EXPECT(w->ntet > 2 * v->ntet, "prism case: the core is refined (%d -> %d tets)", (int)v->ntet, (int)w->ntet);
+  LM_EXPECT(w->nprism == v->nprism, "prisms kept: %d of %d", (int)w->nprism, (int)v->nprism);
+  {
+    double dmax = 0;
+    for (LmInt p = 0; p < w->nprism && p < v->nprism; p++)
+      for (int k = 0; k < 6; k++) dmax = PetscMax(dmax, LmDist3(&w->xyz[3 * w->prism[6 * p + k]], &v->xyz[3 * v->prism[6 * p + k]]));
+    LM_EXPECT(dmax == 0, "prism vertices unmoved (max %g)", dmax);
+  }
+  /* every tet face without a tet neighbour is a boundary triangle or exactly a prism top */
+  PetscCall(LmAdaptTetAdjacency(w, &adj));
+  for (LmInt t = 0; t < w->ntet; t++)
+    for (int f = 0; f < 4; f++) {
+      LmInt c[3], found = 0;
+      if (adj[4 * t + f] >= 0) continue;
+      for (int j = 0; j < 3; j++) c[j] = w->tet[4 * t + LmAFace[f][j]];
+      for (LmInt p = 0; p < w->nprism && !found; p++) {
+        const LmInt *q = &w->prism[6 * p + 3];
+        int m = 0;
+        for (int j = 0; j < 3; j++) m += (c[j] == q[0]) + (c[j] == q[1]) + (c[j] == q[2]);
+        if (m == 3) found = 1, nmatch++;
+      }
+      for (LmInt b = 0; b < w->nbtri && !found; b++) {
+        const LmInt *q = &w->btri[3 * b];
+        int m = 0;
+        for (int j = 0; j < 3; j++) m += (c[j] == q[0]) + (c[j] == q[1]) + (c[j] == q[2]);
+        if (m == 3) found = 1;
+      }
+      if (!found) nloose++;
+      if (fabs(w->xyz[3 * c[0] + 2] - z1) + fabs(w->xyz[3 * c[1] + 2] - z1) + fabs(w->xyz[3 * c[2] + 2] - z1) == 0) nint++;
+    }
+  LM_EXPECT(nloose == 0, "%d tet boundary faces are neither boundary triangles nor prism tops", (int)nloose);
+  LM_EXPECT(nmatch == w->nprism && nint == w->nprism, "the interface: %d tet faces on prism tops, %d on z = z1, %d prisms", (int)nmatch, (int)nint, (int)w->nprism);
+  {
+    LmMeshMetricStats st;
+    PetscCall(LmMeshComputeMetricStats(w, mo, &st));
+    LM_EXPECT(st.ninverted == 0, "prism case: %d inverted tets", (int)st.ninverted);
+  }
+  PetscCall(PetscFree(adj));
+  PetscCall(PetscFree(met));
+  PetscCall(PetscFree(mo));
+  PetscCall(LmAdaptDestroy(&ad));
+  PetscCall(LmVolumeDestroy(&v));
+  PetscCall(LmVolumeDestroy(&w));
+  PetscFunctionReturn(0);
+}
+
 int main(int argc, char **argv)
 {
   LM_TEST_BEGIN(argc, argv);
@@ -335,5 +448,6 @@ int main(int argc, char **argv)
   LM_TRY(test_swaps());
   LM_TRY(test_smooth());
   LM_TRY(test_cylinder());
+  LM_TRY(test_prisms());
   LM_TEST_END();
 }
