@@ -15,19 +15,64 @@ typedef enum { LM_FORMAT_UNKNOWN, LM_FORMAT_STL, LM_FORMAT_OBJ, LM_FORMAT_PLY, L
 LmFormat LmFormatFromPath(const char *path);
 
 /* Surfaces.  Input: path.  Output: a new surface (caller destroys), tags and tag names where the
-   format carries them (STL: one solid per tag, named; VTP/VTK: cell array "tag" + field "tag_names";
-   MSH: physical groups; medit: triangle references; OBJ: groups "g NAME"; PLY: face property "tag"). */
+   format carries them (STL: one solid per tag, named; VTP/VTK: cell array "tag" (or CellEntityIds,
+   gmsh:physical, medit:ref) + field "tag_names"; MSH: physical groups; medit: triangle references;
+   OBJ: groups "g NAME"; PLY: face property "tag").  Formats without names get the standard names
+   (wall, inlet, outlet_k, tag_N).  Points keep the file's order (STL: order of first appearance).
+   Polygons are split into fans; a volume file (MSH, medit, VTU, VTK) gives its boundary triangles
+   and quads (split in two), unused points dropped.  Writers: .stl .obj .ply .vtp .vtu .msh .mesh
+   (legacy .vtk is read only).  Not collective. */
 PETSC_EXTERN PetscErrorCode LmSurfaceRead(const char *path, LmSurface *s);
 PETSC_EXTERN PetscErrorCode LmSurfaceWrite(LmSurface s, const char *path);
 
-/* Volumes (MSH 4.1, VTU, medit .mesh).  Boundary faces and their tags, region tags and names. */
+/* Volumes: read MSH 4.1, VTU, legacy VTK unstructured grids, medit .mesh; write MSH 4.1, VTU, .mesh.
+   Tetrahedra, prisms, boundary triangles and quads with face tags, region tags, and their names
+   (MSH physical names, VTK field data; medit has none: standard names are given, regions 1 fluid,
+   2 fluid_layer, 3 wall_solid).  A file without tetrahedra or prisms is an error (see LmMeshRead).
+   Not collective. */
 PETSC_EXTERN PetscErrorCode LmVolumeRead(const char *path, LmVolume *v);
 PETSC_EXTERN PetscErrorCode LmVolumeWrite(LmVolume v, const char *path);
 
-/* Write options, read from the options database by the writers: -msh_binary (MSH 4.1 binary instead
-   of ASCII), -stl_ascii (ASCII STL instead of binary), -ply_ascii (ASCII PLY instead of
-   binary_little_endian), -io_fsync (fsync before the rename).  Read option: -stl_merge 0 (keep the
-   STL triangle soup unmerged). */
+/* LmMeshRead - read a mesh file of any format as a volume when it holds tetrahedra or prisms (MSH,
+   medit, VTU, legacy VTK), else as a surface.  Output: exactly one of *s, *v is non-NULL (caller
+   destroys it).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmMeshRead(const char *path, LmSurface *s, LmVolume *v);
+/* LmVolumeBoundaryTriangulated - the boundary of v as a surface: its boundary triangles, then each
+   boundary quad as two triangles (a,b,c),(a,c,d), with their tags and tag names; unused points are
+   dropped (the order of the others is kept).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmVolumeBoundaryTriangulated(LmVolume v, LmSurface *s);
+
+/* Options, read from the options database by the writers and readers:
+     -msh_binary      MSH 4.1 binary instead of ASCII
+     -stl_ascii       ASCII STL (one solid per tag) instead of binary
+     -ply_binary      binary_little_endian PLY instead of ASCII (meshio 5 cannot read binary PLY
+                      faces carrying a "tag", so ASCII is the default)
+     -vtu_boundary 0  leave the boundary faces out of VTU volumes
+     -io_fsync        fsync before the rename
+     -stl_merge 0     keep the STL triangle soup unmerged (3 points per triangle)
+   MSH layout: one entity and physical group per face tag (dimension 2) and per region (dimension
+   3), named; tag 0 is written as a physical group named "untagged" and read back as 0. */
+
+/* Named arrays for VTK output (the solver's velocity, pressure, WSS, ...): ncomp values per point
+   (cell = PETSC_FALSE; np tuples) or per cell (cell = PETSC_TRUE; one tuple per triangle for VTP,
+   per volume cell, tetrahedra then prisms, for VTU).  ncomp 1 = scalar, 3 = vector (ParaView shows
+   glyphs/streamlines), up to 9.  data is not copied beyond the call. */
+typedef struct {
+  const char   *name;
+  PetscInt      ncomp;
+  const double *data;
+  PetscBool     cell;
+} LmField;
+
+/* LmSurfaceWriteVTP - VTK XML PolyData: triangles, cell array "tag" (int), field data "tag_names"
+   ("ID:NAME" strings), plus nfields arrays.  Raw appended binary (doubles; bitwise exact).  Atomic.
+   LmSurfaceWrite(s, "x.vtp") calls this with no fields.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmSurfaceWriteVTP(LmSurface s, const char *path, PetscInt nfields, const LmField *fields);
+/* LmVolumeWriteVTU - VTK XML UnstructuredGrid: tetrahedra, prisms (VTK wedges) and, unless
+   -vtu_boundary 0, the boundary triangles and quads; cell arrays "region" (0 on faces) and "tag"
+   (0 on volume cells), field data "tag_names"/"region_names"; plus nfields arrays (cell arrays are
+   given per volume cell and written as 0 on faces).  Atomic.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmVolumeWriteVTU(LmVolume v, const char *path, PetscInt nfields, const LmField *fields);
 
 /* Per-vertex solutions, medit .sol (SolAtVertices, one field), as mmg reads and writes them.
    ncomp = 1 (scalar, .sol type 1: e.g. an isotropic size), 3 (vector, type 2) or 6 (symmetric 3x3

@@ -4,12 +4,13 @@
  *    LmSurface, stored in flat arrays (node boxes as floats rounded outwards, child and range
  *    indices).  Built in O(n log n) (Morton-code order, then top-down splits at the highest
  *    differing code bit).  Queries: closest point (optionally among triangles of one tag and within
- *    a maximum distance), first hit of a ray or segment, all triangles overlapping a box.
+ *    a maximum distance), first hit of a ray or segment, all triangles overlapping a box, and an
+ *    exact inside/outside test for closed surfaces.
  *  - LmTriTriIntersect*: exact triangle-triangle intersection tests built on LmOrient3d/LmOrient2d.
  *  - LmSurfaceFindSelfIntersections: pairs of intersecting, non-adjacent triangles of a surface.
  *
- * The tree reads the surface's xyz/tri/tag arrays at query time (it does not copy them): rebuild it
- * after moving points or changing triangles.  None of these functions is collective; queries on one
+ * The tree reads the surface's xyz/tri/tag arrays at query time (it does not copy them): refit it
+ * (LmAABBTreeRefit) after moving points or changing tags, rebuild it after changing triangles.  None of these functions is collective; queries on one
  * tree from several threads are safe (they do not modify it). */
 #ifndef LUMEN_AABB_H
 #define LUMEN_AABB_H
@@ -43,6 +44,10 @@ typedef struct {
 /* LmAABBTreeCreate - builds the tree over all triangles of s (O(n log n)).  Input: s (kept by
    reference; must outlive the tree and not change).  Output: tree.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmAABBTreeCreate(LmSurface s, LmAABBTree *tree);
+/* LmAABBTreeRefit - refits the boxes after points of the surface moved or tags changed (same
+   triangles; the hierarchy is kept, so queries stay exact but slow down if points moved far).
+   Not collective. */
+PETSC_EXTERN PetscErrorCode LmAABBTreeRefit(LmAABBTree tree);
 /* LmAABBTreeDestroy - frees the tree and sets it to NULL.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmAABBTreeDestroy(LmAABBTree *tree);
 
@@ -67,6 +72,13 @@ PETSC_EXTERN PetscErrorCode LmAABBTreeBoxQuery(LmAABBTree tree, const double box
 /* LmAABBTreeBoxList - the same as a list: *n triangle ids in *list (ascending; caller frees with
    PetscFree).  Not collective. */
 PETSC_EXTERN PetscErrorCode LmAABBTreeBoxList(LmAABBTree tree, const double box[6], PetscBool exact, LmInt *n, LmInt **list);
+
+/* LmAABBTreePointInside - is x inside the closed surface?  Parity of the crossings of a segment from x
+   to far outside, each decided exactly with LmOrient3d; a segment through an edge or vertex is
+   replaced by one in another (deterministic pseudo-random) direction.  Points on the surface count as
+   inside.  Meaningful for closed surfaces (for open or self-intersecting ones the answer is the
+   parity along one ray).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmAABBTreePointInside(LmAABBTree tree, const double x[3], PetscBool *inside);
 
 /* LmClosestPointTriangle - closest point of triangle (a,b,c) to x: point q, barycentrics bary
    (q = bary0 a + bary1 b + bary2 c); returns the squared distance.  Handles degenerate triangles. */

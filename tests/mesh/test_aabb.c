@@ -4,6 +4,7 @@
  * an N-triangle sphere (not part of the default run). */
 #include "aabb.h"
 #include "predicates.h"
+#include "lmio.h"
 #include "lmtest.h"
 
 #include <math.h>
@@ -112,6 +113,92 @@ static int RefTriTri(const double *const a[3], const double *const b[3])
   return -1;
 }
 
+/* brute-force self-intersecting pairs (bounding-box prefilter), compared with the tree's list */
+static PetscErrorCode BruteCompare(LmSurface s, LmInt *np_tree, LmInt *np_brute, PetscBool *same)
+{
+  LmInt  np, *pairs, nb = 0;
+  double *loc, *bb;
+
+  PetscFunctionBegin;
+  PetscCall(LmSurfaceFindSelfIntersections(s, 0, &np, NULL, NULL));
+  PetscCall(PetscMalloc1(2 * (size_t)np + 2, &pairs));
+  PetscCall(PetscMalloc1(3 * (size_t)np + 3, &loc));
+  PetscCall(LmSurfaceFindSelfIntersections(s, np, &np, pairs, loc));
+  PetscCall(PetscMalloc1(6 * (size_t)s->ntri, &bb));
+  for (LmInt i = 0; i < s->ntri; i++)
+    for (int d = 0; d < 3; d++) {
+      bb[6 * i + d]     = PetscMin(P(s, i, 0)[d], PetscMin(P(s, i, 1)[d], P(s, i, 2)[d]));
+      bb[6 * i + 3 + d] = PetscMax(P(s, i, 0)[d], PetscMax(P(s, i, 1)[d], P(s, i, 2)[d]));
+    }
+  *same = PETSC_TRUE;
+  for (LmInt i = 0; i < s->ntri; i++)
+    for (LmInt j = i + 1; j < s->ntri; j++) {
+      const double *X[3], *Y[3];
+      if (bb[6 * i] > bb[6 * j + 3] || bb[6 * j] > bb[6 * i + 3] || bb[6 * i + 1] > bb[6 * j + 4] || bb[6 * j + 1] > bb[6 * i + 4] || bb[6 * i + 2] > bb[6 * j + 5] || bb[6 * j + 2] > bb[6 * i + 5]) continue;
+      for (int k = 0; k < 3; k++) {
+        X[k] = P(s, i, k);
+        Y[k] = P(s, j, k);
+      }
+      if (LmTriTriIntersectAdjacent(X, &s->tri[3 * i], Y, &s->tri[3 * j])) {
+        if (nb >= np || pairs[2 * nb] != i || pairs[2 * nb + 1] != j) *same = PETSC_FALSE;
+        nb++;
+      }
+    }
+  *same     = (PetscBool)(*same && nb == np);
+  *np_tree  = np;
+  *np_brute = nb;
+  PetscCall(PetscFree(pairs));
+  PetscCall(PetscFree(loc));
+  PetscCall(PetscFree(bb));
+  PetscFunctionReturn(0);
+}
+
+/* the boundary of a voxelised ball (radius r voxels): coplanar staircase faces, shared grid vertices */
+static PetscErrorCode VoxelBall(LmSurface s, int r)
+{
+  int n = 2 * r + 3;
+#define IN(i, j, k) ((i) >= 1 && (j) >= 1 && (k) >= 1 && (i) < n - 1 && (j) < n - 1 && (k) < n - 1 && ((i) - r - 1) * ((i) - r - 1) + ((j) - r - 1) * ((j) - r - 1) + ((k) - r - 1) * ((k) - r - 1) <= r * r)
+#define G(i, j, k) ((LmInt)(((k) * (n + 1) + (j)) * (n + 1) + (i)))
+  PetscFunctionBegin;
+  for (int k = 0; k <= n; k++)
+    for (int j = 0; j <= n; j++)
+      for (int i = 0; i <= n; i++) {
+        double x[3] = {i, j, 2.5 * k}; /* anisotropic, like a CT stack */
+        PetscCall(LmSurfaceAddPoint(s, x, NULL));
+      }
+  for (int k = 0; k < n; k++)
+    for (int j = 0; j < n; j++)
+      for (int i = 0; i < n; i++) {
+        if (!IN(i, j, k)) continue;
+        for (int d = 0; d < 3; d++)
+          for (int sg = -1; sg <= 1; sg += 2) {
+            int   o[3] = {i, j, k}, c[4][3], e1 = (d + 1) % 3, e2 = (d + 2) % 3;
+            LmInt v[4];
+            o[d] += sg;
+            if (IN(o[0], o[1], o[2])) continue;
+            for (int q = 0; q < 4; q++) {
+              c[q][0] = i, c[q][1] = j, c[q][2] = k;
+              c[q][d] += sg > 0;
+            }
+            c[1][e1]++;
+            c[2][e1]++, c[2][e2]++;
+            c[3][e2]++;
+            for (int q = 0; q < 4; q++) v[q] = G(c[q][0], c[q][1], c[q][2]);
+            if (sg > 0) {
+              PetscCall(LmSurfaceAddTriangle(s, v[0], v[1], v[2], 1, NULL));
+              PetscCall(LmSurfaceAddTriangle(s, v[0], v[2], v[3], 1, NULL));
+            } else {
+              PetscCall(LmSurfaceAddTriangle(s, v[0], v[2], v[1], 1, NULL));
+              PetscCall(LmSurfaceAddTriangle(s, v[0], v[3], v[2], 1, NULL));
+            }
+          }
+      }
+#undef IN
+#undef G
+  PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL));
+  PetscFunctionReturn(0);
+}
+
 int main(int argc, char **argv)
 {
   uint64_t   seed = 12345;
@@ -122,24 +209,61 @@ int main(int argc, char **argv)
   LM_TEST_BEGIN(argc, argv);
   LM_TRY(PetscOptionsGetInt(NULL, NULL, "-aabb_bench", &bench, NULL));
   if (bench > 0) {
-    int    nlon = (int)sqrt(bench / 2.0), nlat = (int)(bench / (2.0 * nlon)) + 1;
-    double c[3] = {0, 0, 0}, t0, t1, t2, c0, c1, c2;
-    LmInt  np;
+    int       nlon = (int)sqrt(bench / 2.0), nlat = (int)(bench / (2.0 * nlon)) + 1;
+    double    c[3] = {0, 0, 0}, t0, t1, t2, t3, c0, c1, c2, c3, sum = 0;
+    LmInt     np, nq = 100000, hits = 0;
+    char      out[PETSC_MAX_PATH_LEN];
+    PetscBool wr = PETSC_FALSE;
+    LM_TRY(PetscOptionsGetString(NULL, NULL, "-aabb_bench_write", out, sizeof(out), &wr));
     LM_TRY(LmSurfaceCreate(&s));
     LM_TRY(Sphere(s, c, 1, nlon, nlat, 0.001, &seed, 1));
+    if (wr) LM_TRY(LmSurfaceWrite(s, out));
     t0 = Now();
     c0 = Cpu();
     LM_TRY(LmAABBTreeCreate(s, &tree));
     t1 = Now() - t0;
     c1 = Cpu() - c0;
+    LM_TRY(PetscPrintf(PETSC_COMM_SELF, "bench: %d triangles, tree build %.3f s (cpu %.3f s)\n", (int)s->ntri, t1, c1));
+    /* closest points: nq points in [-1.5,1.5]^3 and nq points near the surface (radius 0.9..1.1), the
+       same sequences as bench/geom_bench_vtk.py */
+    for (int pass = 0; pass < 2; pass++) {
+      sum = 0;
+      t0  = Now();
+      c0  = Cpu();
+      for (LmInt q = 0; q < nq; q++) {
+        double    u = (double)(((int64_t)q * 7919) % nq) / nq, v = (double)(((int64_t)q * 104729) % nq) / nq, w = (double)(((int64_t)q * 1299709) % nq) / nq, x[3];
+        LmAABBHit h;
+        if (pass == 0) x[0] = -1.5 + 3 * u, x[1] = -1.5 + 3 * v, x[2] = -1.5 + 3 * w;
+        else {
+          double th = PETSC_PI * u, ph = 2 * PETSC_PI * v, r = 0.9 + 0.2 * w;
+          x[0] = r * sin(th) * cos(ph), x[1] = r * sin(th) * sin(ph), x[2] = r * cos(th);
+        }
+        LM_TRY(LmAABBTreeClosestPoint(tree, x, LM_AABB_ANY_TAG, 0, &h));
+        sum += h.dist;
+      }
+      t3 = Now() - t0;
+      c3 = Cpu() - c0;
+      LM_TRY(PetscPrintf(PETSC_COMM_SELF, "bench: %d closest points %s: %.3f s (cpu %.3f s, %.2f us each, mean distance %.6f)\n", (int)nq, pass ? "near the surface" : "in the box", t3, c3, 1e6 * c3 / nq, sum / nq));
+    }
+    t0 = Now();
+    c0 = Cpu();
+    for (LmInt q = 0; q < nq; q++) {
+      double    o[3] = {0.5 * (((int64_t)q * 7919) % nq) / nq - 0.25, 0.5 * (((int64_t)q * 104729) % nq) / nq - 0.25, 0}, d[3] = {cos(q * 0.001), sin(q * 0.001), 0.3};
+      LmAABBHit h;
+      LM_TRY(LmAABBTreeRayHit(tree, o, d, 0, PETSC_MAX_REAL, &h));
+      hits += h.tri >= 0;
+    }
+    t3 = Now() - t0;
+    c3 = Cpu() - c0;
+    LM_TRY(PetscPrintf(PETSC_COMM_SELF, "bench: %d rays %.3f s (cpu %.3f s, %.2f us each), %d hits\n", (int)nq, t3, c3, 1e6 * c3 / nq, (int)hits));
     LM_TRY(LmAABBTreeDestroy(&tree));
     t0 = Now();
     c0 = Cpu();
     LM_TRY(LmSurfaceFindSelfIntersections(s, 0, &np, NULL, NULL));
     t2 = Now() - t0;
     c2 = Cpu() - c0;
-    LM_TRY(PetscPrintf(PETSC_COMM_SELF, "bench: %d triangles, tree build %.3f s (cpu %.3f s), self-intersection check incl. build %.3f s (cpu %.3f s, %.2f Mtri/s), %d pairs\n", (int)s->ntri, t1, c1, t2, c2, s->ntri / c2 / 1e6, (int)np));
-    LM_EXPECT(np == 0, "noisy sphere is not self-intersecting (%d pairs)", (int)np);
+    LM_TRY(PetscPrintf(PETSC_COMM_SELF, "bench: self-intersection check incl. tree build %.3f s (cpu %.3f s, %.2f Mtri/s), %d pairs\n", t2, c2, s->ntri / c2 / 1e6, (int)np));
+    LM_EXPECT(np == 0 && hits == nq, "noisy sphere is not self-intersecting (%d pairs), every ray from inside hits it", (int)np);
     LM_TRY(LmSurfaceDestroy(&s));
     goto lm_test_end;
   }
@@ -305,6 +429,28 @@ int main(int argc, char **argv)
   }
   LM_TRY(LmAABBTreeDestroy(&tree));
 
+  /* refit after moving the points (a stretch and a shear) and retagging */
+  {
+    int bad = 0;
+    LM_TRY(LmAABBTreeCreate(s, &tree));
+    for (LmInt i = 0; i < s->np; i++) {
+      s->xyz[3 * i] = 1.7 * s->xyz[3 * i] + 0.4 * s->xyz[3 * i + 2];
+      s->xyz[3 * i + 1] -= 0.3;
+    }
+    for (LmInt t = 0; t < s->ntri; t++) s->tag[t] = 5 + (t % 2);
+    LM_TRY(LmAABBTreeRefit(tree));
+    for (int q = 0; q < 100; q++) {
+      double    x[3] = {5 * Rand01(&seed) - 2.5, 4 * Rand01(&seed) - 2, 4 * Rand01(&seed) - 2}, best = PETSC_MAX_REAL, qq[3], bc[3];
+      LmAABBHit h;
+      for (LmInt t = 0; t < s->ntri; t++)
+        if (s->tag[t] == 6) best = PetscMin(best, sqrt(LmClosestPointTriangle(x, P(s, t, 0), P(s, t, 1), P(s, t, 2), qq, bc)));
+      LM_TRY(LmAABBTreeClosestPoint(tree, x, 6, 0, &h));
+      bad += h.tri < 0 || h.dist != best;
+    }
+    LM_EXPECT(bad == 0, "refitted tree: %d of 100 tagged closest points differ from brute force", bad);
+    LM_TRY(LmAABBTreeDestroy(&tree));
+  }
+
   /* known triangle-triangle configurations */
   {
     double A0[3] = {0, 0, 0}, A1[3] = {2, 0, 0}, A2[3] = {0, 2, 0};
@@ -358,6 +504,34 @@ int main(int argc, char **argv)
         LM_EXPECT(!LmTriTriIntersectAdjacent(A, ia, V2, iv), "shared vertex, above: no intersection");
       }
       LM_EXPECT(LmTriTriIntersectAdjacent(A, ia, A, ia), "duplicate triangle intersects");
+    }
+    /* coplanar triangles sharing one vertex (the wedge test) against the edge-versus-triangle rule,
+       on small integer grids in a tilted plane x + 2y + 3z = 0, so that collinear and touching cases abound */
+    {
+      int bad = 0, yes = 0, no = 0;
+      for (int q = 0; q < 20000; q++) {
+        double        P6[5][3];
+        LmInt         ia[3] = {0, 1, 2}, ib[3] = {0, 3, 4};
+        const double *X[3] = {P6[0], P6[1], P6[2]}, *Y[3] = {P6[0], P6[3], P6[4]};
+        PetscBool     r, ref;
+        for (int i = 0; i < 5; i++) {
+          double u = floor(7 * Rand01(&seed)) - 3, w = floor(7 * Rand01(&seed)) - 3;
+          P6[i][0] = 3 * u + 2 * w;
+          P6[i][1] = -3 * u - w;
+          P6[i][2] = u; /* x + 2y + 3z = 3u + 2w - 6u - 2w + 3u = 0 */
+          if (i == 0) P6[i][0] = P6[i][1] = P6[i][2] = 0;
+        }
+        if (q % 2) { /* sometimes the second triangle's vertex order is reversed */
+          Y[1] = P6[4];
+          Y[2] = P6[3];
+        }
+        r   = LmTriTriIntersectAdjacent(X, ia, Y, ib);
+        ref = (LmSegmentTriangleIntersect(X[1], X[2], Y[0], Y[1], Y[2]) || LmSegmentTriangleIntersect(Y[1], Y[2], X[0], X[1], X[2])) ? PETSC_TRUE : PETSC_FALSE;
+        bad += r != ref;
+        yes += ref;
+        no += !ref;
+      }
+      LM_EXPECT(bad == 0 && yes > 1000 && no > 1000, "coplanar shared-vertex pairs: %d of 20000 differ from the edge rule (%d meet, %d apart)", bad, yes, no);
     }
     /* random pairs vs a floating-point reference where it is unambiguous */
     {
@@ -439,6 +613,68 @@ int main(int argc, char **argv)
         LM_EXPECT(nearfar > 0, "a location at the far side where the spike exits");
       }
     }
+  }
+  /* staircase surface (coplanar neighbours everywhere): clean, then with a vertex pushed inwards
+     through the opposite wall; tree vs brute force */
+  LM_TRY(LmSurfaceDestroy(&s));
+  LM_TRY(LmSurfaceCreate(&s));
+  {
+    LmInt             nt, nb;
+    PetscBool         same;
+    LmSurfaceTopology top;
+    LM_TRY(VoxelBall(s, 6));
+    LM_TRY(LmSurfaceComputeTopology(s, &top));
+    LM_EXPECT(top.nboundary_edges == 0 && top.volume > 0, "voxel ball is closed (%d boundary edges), volume %g", (int)top.nboundary_edges, top.volume);
+    LM_TRY(BruteCompare(s, &nt, &nb, &same));
+    LM_EXPECT(nt == 0 && nb == 0, "voxel ball: %d / %d self-intersections", (int)nt, (int)nb);
+    {
+      /* inside test vs the voxel set; rays from points on the staircase planes hit edges often */
+      int bad = 0, nin = 0, onface = 1;
+      LM_TRY(LmAABBTreeCreate(s, &tree));
+      for (int q = 0; q < 2000; q++) {
+        const int r = 6, n = 2 * r + 3;
+        double    x[3] = {n * Rand01(&seed), n * Rand01(&seed), 2.5 * n * Rand01(&seed)};
+        int       i = (int)floor(x[0]), j = (int)floor(x[1]), k = (int)floor(x[2] / 2.5), in;
+        PetscBool got;
+        if (q % 4 == 0) x[1] = j; /* on a grid plane: exact degeneracies */
+        in = i >= 1 && j >= 1 && k >= 1 && i < n - 1 && j < n - 1 && k < n - 1 && (i - r - 1) * (i - r - 1) + (j - r - 1) * (j - r - 1) + (k - r - 1) * (k - r - 1) <= r * r;
+        if (q % 4 == 0) {
+          int in2 = j - 1 >= 1 && i >= 1 && k >= 1 && i < n - 1 && j - 1 < n - 1 && k < n - 1 && (i - r - 1) * (i - r - 1) + (j - 1 - r - 1) * (j - 1 - r - 1) + (k - r - 1) * (k - r - 1) <= r * r;
+          if (in != in2) in = 1; /* on the surface: counts as inside */
+        }
+        LM_TRY(LmAABBTreePointInside(tree, x, &got));
+        bad += (int)got != in;
+        nin += in;
+      }
+      {
+        double    x[3] = {s->xyz[0], s->xyz[1], s->xyz[2]};
+        PetscBool got;
+        LM_TRY(LmAABBTreePointInside(tree, x, &got));
+        onface = got;
+      }
+      LM_EXPECT(bad == 0 && nin > 200 && onface, "point-in-voxel-ball: %d of 2000 wrong (%d inside), vertex counted inside %d", bad, nin, onface);
+      LM_TRY(LmAABBTreeDestroy(&tree));
+    }
+    {
+      LmInt  v = 0;
+      double best = -PETSC_MAX_REAL;
+      for (LmInt i = 0; i < s->np; i++)
+        if (s->xyz[3 * i] > best) best = s->xyz[3 * i], v = i;
+      s->xyz[3 * v] -= 20; /* through the far wall */
+    }
+    LM_TRY(BruteCompare(s, &nt, &nb, &same));
+    LM_EXPECT(nt > 0 && same, "voxel ball with a spike: tree %d pairs, brute force %d, same list %d", (int)nt, (int)nb, (int)same);
+  }
+  /* real anatomy: tree vs brute force */
+  {
+    const char *f = LmTestSharedCase("carotid_bifurcation/bifurcation.stl");
+    LmInt       nt, nb;
+    PetscBool   same;
+    LM_TRY(LmSurfaceDestroy(&s));
+    LM_TRY(LmSurfaceRead(f, &s));
+    LM_TRY(BruteCompare(s, &nt, &nb, &same));
+    LM_EXPECT(same, "%s: tree %d pairs, brute force %d", f, (int)nt, (int)nb);
+    LM_TRY(PetscPrintf(PETSC_COMM_SELF, "%s: %d triangles, %d self-intersecting pairs (brute force agrees: %d)\n", f, (int)s->ntri, (int)nt, (int)same));
   }
   /* moderate size timing (the 2M-triangle figure comes from -aabb_bench 2000000) */
   LM_TRY(LmSurfaceDestroy(&s));
