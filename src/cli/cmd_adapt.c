@@ -4,6 +4,9 @@
 #include "lmio.h"
 #include "lmadapt.h"
 #include "aabb.h"
+#include "lmsolver.h"
+#include <stdlib.h>
+#include <string.h>
 
 const char LmCmdAdaptUsage[] = "usage: lumen adapt IN.mesh -adapt_metric M.sol -o OUT.mesh [-adapt_metric_out OUT.sol] [-adapt_* ...]\n"
                                "  Adapts the tetrahedra of IN (medit .mesh, .msh or .vtu) to the metric M (medit .sol with one\n"
@@ -12,7 +15,9 @@ const char LmCmdAdaptUsage[] = "usage: lumen adapt IN.mesh -adapt_metric M.sol -
                                "  same tag; planar tags stay planar), face and region tags are kept, prism layers are kept as\n"
                                "  they are.  Prints the metric edge-length histogram and the quality before and after.\n"
                                "  -adapt_surface S: project boundary points onto the surface S instead (e.g. the remeshed wall).\n"
-                               "  The solve -> metric -> adapt loop (-adapt_cycles) needs the flow solver stage.\n";
+                               "  Without -adapt_metric: the loop solve -> metric -> adapt -> transfer (-adapt_cycles K,\n"
+                               "  -adapt_complexity N, -adapt_bl ...) with the Navier-Stokes solver (-ns_* options); OUT is the\n"
+                               "  last mesh, OUT_cycleK.mesh each intermediate one.\n";
 
 typedef struct {
   LmSurface  s;
@@ -32,6 +37,71 @@ static PetscErrorCode project_closest(void *ctx, LmInt tag, const double x[3], d
     for (int k = 0; k < 3; k++) y[k] = hit.x[k];
   else if (y != x)
     for (int k = 0; k < 3; k++) y[k] = x[k];
+  PetscFunctionReturn(0);
+}
+
+typedef struct {
+  LmInt a, b, id;
+} EdgeKey;
+
+static int edge_cmp(const void *x, const void *y)
+{
+  const EdgeKey *p = (const EdgeKey *)x, *q = (const EdgeKey *)y;
+  return p->a != q->a ? (p->a > q->a) - (p->a < q->a) : (p->b > q->b) - (p->b < q->b);
+}
+
+typedef struct {
+  const char *out;
+} LoopCtx;
+
+/* one flow solve; the solver's P2 edge order is mapped onto lumen's (LmVolumeEdges).  The solver starts
+   from its Stokes solution (it takes no initial guess yet), so the transferred guess is not used. */
+static PetscErrorCode loop_solve(void *ctx, LmVolume mesh, LmInt ne, const LmInt *edges, PetscBool have_guess, double *u, double *p)
+{
+  LmNS          ns;
+  LmInt         nv, ne2;
+  const LmInt  *e2;
+  const double *u2, *p2;
+  EdgeKey      *k;
+
+  PetscFunctionBegin;
+  PetscCall(LmNSCreate(PETSC_COMM_WORLD, &ns));
+  PetscCall(LmNSSetMesh(ns, mesh));
+  PetscCall(LmNSSetFromOptions(ns));
+  PetscCall(LmNSSolve(ns));
+  PetscCall(LmNSGetSolution(ns, &nv, &ne2, &e2, &u2, &p2));
+  PetscCheck(nv == mesh->np && ne2 == ne, PETSC_COMM_SELF, PETSC_ERR_PLIB, "adapt: the solver has %d vertices and %d edges, the mesh %d and %d", (int)nv, (int)ne2, (int)mesh->np, (int)ne);
+  PetscCall(PetscMalloc1((size_t)ne2 + 1, &k));
+  for (LmInt e = 0; e < ne2; e++) k[e].a = PetscMin(e2[2 * e], e2[2 * e + 1]), k[e].b = PetscMax(e2[2 * e], e2[2 * e + 1]), k[e].id = e;
+  qsort(k, (size_t)ne2, sizeof(EdgeKey), edge_cmp);
+  PetscCall(PetscArraycpy(u, u2, 3 * (size_t)nv));
+  PetscCall(PetscArraycpy(p, p2, (size_t)nv));
+  for (LmInt e = 0; e < ne; e++) {
+    EdgeKey key = {edges[2 * e], edges[2 * e + 1], 0}, *f = (EdgeKey *)bsearch(&key, k, (size_t)ne2, sizeof(EdgeKey), edge_cmp);
+    PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_PLIB, "adapt: edge (%d,%d) is not among the solver's", (int)key.a, (int)key.b);
+    for (int c = 0; c < 3; c++) u[3 * (nv + e) + c] = u2[3 * (nv + f->id) + c];
+  }
+  PetscCall(PetscFree(k));
+  PetscCall(LmNSDestroy(&ns));
+  (void)have_guess;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode loop_summary(void *ctx, LmInt cycle, LmVolume mesh, LmInt ne, const LmInt *edges, const double *u, const double *p)
+{
+  LoopCtx *c = (LoopCtx *)ctx;
+  char     path[PETSC_MAX_PATH_LEN], base[PETSC_MAX_PATH_LEN];
+  double   umax = 0;
+  size_t   len;
+
+  PetscFunctionBegin;
+  for (LmInt i = 0; i < mesh->np; i++) umax = PetscMax(umax, LmNorm3(&u[3 * i]));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "adapt cycle %d: %d points, %d tets, max |u| %.4g m/s\n", (int)cycle, (int)mesh->np, (int)mesh->ntet, umax));
+  PetscCall(PetscStrncpy(base, c->out, sizeof(base)));
+  PetscCall(PetscStrlen(base, &len));
+  if (len > 5 && !strcmp(base + len - 5, ".mesh")) base[len - 5] = 0;
+  PetscCall(PetscSNPrintf(path, sizeof(path), "%s_cycle%d.mesh", base, (int)cycle));
+  PetscCall(LmVolumeWrite(mesh, path));
   PetscFunctionReturn(0);
 }
 
@@ -57,13 +127,32 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
   PetscCall(LmAdaptCreate(&ad));
   PetscCall(LmAdaptSetFromOptions(ad));
   if (LmCliWantsHelp()) {
+    LmAdaptLoopParams lp;
+    PetscCall(LmAdaptLoopParamsSetFromOptions(&lp));
     PetscCall(LmAdaptDestroy(&ad));
     PetscFunctionReturn(0);
   }
   PetscCall(LmCliRequireInput(argc, argv, "adapt", &in));
   PetscCall(LmCliRequireOutput("adapt", out, sizeof(out)));
-  PetscCheck(hasmet && metpath[0], PETSC_COMM_SELF, PETSC_ERR_SUP, "adapt: give the metric with -adapt_metric M.sol (the solve -> metric -> adapt loop needs the flow solver stage, not in this build)");
   PetscCall(LmVolumeRead(in, &v));
+  if (!(hasmet && metpath[0])) { /* the solve -> metric -> adapt loop */
+    LmAdaptLoopParams lp;
+    LmAdaptSolver     sv;
+    LoopCtx           lc = {out};
+    PetscBool         cyc = PETSC_FALSE;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-adapt_cycles", &cyc));
+    PetscCheck(cyc, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "adapt: give the metric with -adapt_metric M.sol, or -adapt_cycles K to run the solve -> adapt loop");
+    PetscCall(LmAdaptLoopParamsSetFromOptions(&lp));
+    sv.solve   = loop_solve;
+    sv.summary = loop_summary;
+    sv.ctx     = &lc;
+    PetscCall(LmAdaptLoop(ad, &lp, &sv, &v, NULL, NULL));
+    PetscCall(LmVolumeWrite(v, out));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: wrote %s (%d points, %d tets)\n", out, (int)v->np, (int)v->ntet));
+    PetscCall(LmVolumeDestroy(&v));
+    PetscCall(LmAdaptDestroy(&ad));
+    PetscFunctionReturn(0);
+  }
   PetscCheck(v->ntet > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: no tetrahedra to adapt", in);
   PetscCall(LmSolRead(metpath, &np, &ncomp, &raw));
   PetscCheck(np == v->np, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "%s: %d values, but %s has %d vertices", metpath, (int)np, in, (int)v->np);
