@@ -270,7 +270,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
     if (r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, q->uv));
     else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, q->uv));
     PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
-    if ((nf > 0 || (dist > r->maxdistortion && nl > 400)) && nl > 200) {
+    if ((nf > 0 || dist > r->maxdistortion) && nl > 200) {
       if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d (%d triangles) map folds %d triangles (distortion %.3g): split\n", (int)which, (int)nl, (int)nf, dist));
       PetscCall(LmPatchFree(&q->p));
       PetscCall(PetscFree(q->uv));
