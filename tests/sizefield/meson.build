@@ -1,2 +1,2 @@
-# tests of sizefield: e = executable('test_x', 'test_x.c', dependencies : lumen_dep, include_directories : test_inc)
-# test('sizefield_x', e, env : test_env, suite : ['sizefield', 'asan'])   (add 'asan' when it is quick enough to also run under ASan+UBSan)
+e = executable('test_sizefield', 'test_sizefield.c', dependencies : lumen_dep, include_directories : test_inc)
+test('sizefield', e, env : test_env, suite : ['sizefield', 'asan'], timeout : 300)
