@@ -51,15 +51,15 @@ PetscErrorCode LmRepairSetFromOptions(LmRepair r)
   PetscCall(PetscOptionsBool("-repair_cap", "cap the open ends (0 leaves them open)", "LmRepairCapOpenEnds", o->cap, &o->cap, NULL));
   PetscCall(PetscOptionsBool("-repair_cap_refine", "interior points in the caps, spaced like the rim edges", "LmRepairTriangulateLoop", o->cap_refine, &o->cap_refine, NULL));
   PetscCall(PetscOptionsRealArray("-repair_inlet_point", "x,y,z: the cap nearest this point is the inlet (default: the largest cap)", "LmRepairCapOpenEnds", o->inlet_point, &n, &set));
-  if (set) {
-    PetscCheck(n == 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "-repair_inlet_point needs three numbers x,y,z, got %d", (int)n);
-    o->inlet_point_set = PETSC_TRUE;
-  }
   PetscCall(PetscOptionsReal("-repair_max_handle", "remove handles whose shortest loop is shorter than this length (0: keep all)", "LmRepairRemoveHandles", o->max_handle, &o->max_handle, NULL));
   PetscCall(PetscOptionsBool("-repair_flat_caps", "on closed input, tag flat end faces bounded by sharp edges as caps", "LmRepairCapOpenEnds", o->flat_caps, &o->flat_caps, NULL));
   PetscCall(PetscOptionsReal("-repair_flat_angle", "sharp-edge angle (degrees) bounding flat end faces", "LmRepairCapOpenEnds", o->flat_angle, &o->flat_angle, NULL));
   PetscCall(PetscOptionsBool("-repair_selfintersections", "detect and report self-intersections", "LmRepairFindSelfIntersections", o->selfint, &o->selfint, NULL));
   PetscOptionsEnd();
+  if (set) {
+    PetscCheck(n == 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "-repair_inlet_point needs three numbers x,y,z, got %d", (int)n);
+    o->inlet_point_set = PETSC_TRUE;
+  }
   PetscCheck(isfinite(o->weld_tol) && o->weld_tol >= 0 && o->weld_tol < 0.1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-repair_weld_tol %g: must be in [0, 0.1) (a fraction of the bounding-box diagonal)", o->weld_tol);
   PetscCheck(isfinite(o->min_component) && o->min_component >= 0 && o->min_component < 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-repair_min_component %g: must be in [0, 1)", o->min_component);
   PetscCheck(isfinite(o->max_hole) && o->max_hole >= 0 && o->max_hole <= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-repair_max_hole %g: must be in [0, 1]", o->max_hole);
@@ -100,14 +100,19 @@ PetscErrorCode LmRepairApply(LmRepair r, LmSurface s)
   PetscCheck(s->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing is left after removing small components", nm(s));
   PetscCall(LmRepairOrient(s, &rep->nflipped, &rep->nflipped_components, &rep->nnonorientable));
   PetscCall(PetscInfo(NULL, "LmRepairOrient: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
+  if (rep->nnonorientable) { /* cut where the orientation conflicts, then orient again */
+    PetscCall(LmRepairSplitEdges(s, PETSC_TRUE, &n1, &n2));
+    rep->nsplit_vertices += n2;
+    PetscCall(LmRepairOrient(s, &n1, &n2, &n3));
+    PetscCall(PetscInfo(NULL, "non-orientable: %d conflicting edges cut, %d left\n", (int)rep->nnonorientable, (int)n3));
+  }
   PetscCall(LmRepairFillHoles(s, o->max_hole, PETSC_FALSE, &rep->nholes, &rep->nhole_triangles));
   PetscCall(PetscInfo(NULL, "LmRepairFillHoles: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   PetscCall(LmRepairCapOpenEnds(s, o, &rep->caps, &rep->ncaps));
   PetscCall(PetscInfo(NULL, "LmRepairCapOpenEnds: %d points, %d triangles, %.3f s\n", (int)s->np, (int)s->ntri, LmRepairWallTime() - t0));
   /* safety net: whatever is still open or non-manifold is split and filled (caps only) */
-  for (int it = 0; it < 3 && o->cap; it++) {
-    PetscCall(LmRepairTopology(s, &topo));
-    if (!topo.nboundary && !topo.nnonmanifold) break;
+  PetscCall(LmRepairTopology(s, &topo));
+  for (int it = 0; it < 3 && o->cap && (topo.nboundary || topo.nnonmanifold); it++) {
     PetscCall(PetscInfo(NULL, "repair pass %d: %d boundary, %d non-manifold edges left; splitting and filling\n", it, (int)topo.nboundary, (int)topo.nnonmanifold));
     PetscCall(LmRepairSplitNonManifold(s, &n1, &n2));
     rep->nnonmanifold_edges += n1;
@@ -116,12 +121,18 @@ PetscErrorCode LmRepairApply(LmRepair r, LmSurface s)
     PetscCall(LmRepairFillHoles(s, 1, PETSC_TRUE, &n1, &n2));
     rep->nholes += n1;
     rep->nhole_triangles += n2;
+    PetscCall(LmRepairTopology(s, &topo));
   }
-  PetscCall(LmRepairTopology(s, &topo));
   rep->genus_in = topo.genus;
-  if (o->max_handle > 0) PetscCall(LmRepairRemoveHandles(s, o->max_handle, &rep->handles, &rep->nhandles));
-  PetscCall(LmSurfaceRemoveUnusedPoints(s, NULL));
-  PetscCall(LmRepairTopology(s, &topo));
+  if (o->max_handle > 0) {
+    PetscCall(LmRepairRemoveHandles(s, o->max_handle, &rep->handles, &rep->nhandles));
+    if (rep->nhandles) PetscCall(LmRepairTopology(s, &topo));
+  }
+  {
+    LmInt nunused;
+    PetscCall(LmSurfaceRemoveUnusedPoints(s, &nunused));
+    if (nunused) PetscCall(LmRepairTopology(s, &topo));
+  }
   rep->genus_out       = topo.genus;
   rep->euler_out       = topo.euler;
   rep->ncomponents_out = topo.ncomponents;
@@ -147,7 +158,7 @@ PetscErrorCode LmRepairReportView(LmRepair r, FILE *fp)
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "repair: %d points, %d triangles in -> %d points, %d triangles out (%.3f s)\n", (int)p->np_in, (int)p->ntri_in, (int)p->np_out, (int)p->ntri_out, p->time));
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  welded points %d; dropped triangles: %d repeated-vertex, %d collinear (+%d fixed by flips), %d duplicate\n", (int)p->nwelded, (int)p->nrepeated, (int)p->ncollinear_dropped, (int)p->ncollinear_fixed, (int)p->nduplicate));
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  non-manifold edges cut %d, points split %d; small components removed %d (%d triangles)\n", (int)p->nnonmanifold_edges, (int)p->nsplit_vertices, (int)p->ncomponents_removed, (int)p->ntri_components_removed));
-  PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  flipped triangles %d (%d whole components turned outward)%s; holes filled %d (%d triangles)\n", (int)p->nflipped, (int)p->nflipped_components, p->nnonorientable ? " NON-ORIENTABLE pieces" : "", (int)p->nholes, (int)p->nhole_triangles));
+  PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  flipped triangles %d (%d whole components turned outward)%s; holes filled %d (%d triangles)\n", (int)p->nflipped, (int)p->nflipped_components, p->nnonorientable ? " (non-orientable input: conflicting edges cut)" : "", (int)p->nholes, (int)p->nhole_triangles));
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  caps %d\n", (int)p->ncaps));
   for (LmInt k = 0; k < p->ncaps; k++) {
     const LmRepairCap *c = &p->caps[k];
@@ -161,7 +172,7 @@ PetscErrorCode LmRepairReportView(LmRepair r, FILE *fp)
   if (p->nselfintersections < 0) PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  self-intersections: not checked\n"));
   else {
     PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  self-intersections %d\n", (int)p->nselfintersections));
-    for (LmInt k = 0; k < p->nintersections_listed; k++) PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "    triangles %d and %d near (%.4g, %.4g, %.4g)\n", (int)p->intersections[k].ta, (int)p->intersections[k].tb, 0.5 * (p->intersections[k].a[0] + p->intersections[k].b[0]), 0.5 * (p->intersections[k].a[1] + p->intersections[k].b[1]), 0.5 * (p->intersections[k].a[2] + p->intersections[k].b[2])));
+    for (LmInt k = 0; k < p->nintersections_listed; k++) PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "    triangles %d and %d at (%.4g, %.4g, %.4g)\n", (int)p->intersections[k].ta, (int)p->intersections[k].tb, p->intersections[k].x[0], p->intersections[k].x[1], p->intersections[k].x[2]));
   }
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "  output: genus %d, Euler characteristic %d, %d component(s), area %.6g, volume %.6g\n", (int)p->genus_out, (int)p->euler_out, (int)p->ncomponents_out, p->area_out, p->volume_out));
   PetscFunctionReturn(0);
