@@ -20,14 +20,11 @@ inp, out, ntri, angle = sys.argv[1], sys.argv[2], int(sys.argv[3]), float(sys.ar
 gmsh.initialize(); gmsh.option.setNumber("General.Terminal", 0)
 gmsh.merge(inp)
 # the same uniform size as lumen: area / (sqrt(3)/4 h^2) = ntri
-area = 0.0
-for dim, tag in gmsh.model.getEntities(2):
-    area += gmsh.model.occ.getMass(dim, tag) if False else 0.0
 import numpy as np
-_, coord, _ = gmsh.model.mesh.getNodes()
-p = np.array(coord).reshape(-1, 3)
+tags, coord, _ = gmsh.model.mesh.getNodes()
+p = np.zeros((int(max(tags)) + 1, 3)); p[np.array(tags, dtype=int)] = np.array(coord).reshape(-1, 3)
 _, _, tri = gmsh.model.mesh.getElements(2)
-t = np.array(tri[0]).reshape(-1, 3).astype(int) - 1
+t = np.array(tri[0]).reshape(-1, 3).astype(int)
 area = 0.5 * np.linalg.norm(np.cross(p[t[:, 1]] - p[t[:, 0]], p[t[:, 2]] - p[t[:, 0]]), axis=1).sum()
 h = math.sqrt(4 * area / (math.sqrt(3) * ntri))
 t0 = time.time()
