@@ -57,6 +57,11 @@ int main(int argc, char **argv)
   double      eu[3], eg[3], ep[3], h[3];
 
   LM_TEST_BEGIN(argc, argv);
+  {
+    PetscBool set; /* MUMPS unless told otherwise: keeps the suite quick */
+    LM_TRY(PetscOptionsHasName(NULL, NULL, "-ns_direct", &set));
+    if (!set) LM_TRY(PetscOptionsSetValue(NULL, "-ns_direct", "1"));
+  }
   /* quadrature exactness: int_T x^a y^b z^c = a! b! c! / (a+b+c+3)! on the reference tet */
   {
     double worst14 = 0, worst4 = 0, worst6 = 0;

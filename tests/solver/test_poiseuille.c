@@ -22,6 +22,11 @@ int main(int argc, char **argv)
   PetscMPIInt  rank;
 
   LM_TEST_BEGIN(argc, argv);
+  {
+    PetscBool set; /* MUMPS unless told otherwise: keeps the suite quick */
+    LM_TRY(PetscOptionsHasName(NULL, NULL, "-ns_direct", &set));
+    if (!set) LM_TRY(PetscOptionsSetValue(NULL, "-ns_direct", "1"));
+  }
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   LM_TRY(LmTestPipe(R, L, 5, 64, 3, &v));
   LM_TRY(LmNSCreate(PETSC_COMM_WORLD, &ns));

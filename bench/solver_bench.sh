@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Solver benchmark: a straight pipe (R = 1.5 mm, L = 15 mm, blood) at three refinements ~8x apart in cell count,
+# at Re = 450 with the default block preconditioner (FGMRES + field-split Schur, grad-div), printing Newton
+# iterations, Krylov iterations per Newton step, Jacobian assembly rate, time, peak memory, unknowns per second and
+# the WSS error against 4 mu Q / (pi R_h^3) (R_h from the discrete inlet area).  Then the same P2-P1 problem on the
+# medium mesh with FreeFEM++ (Newton, its default sparse direct solver), printing both times, both WSS errors and
+# the ratio.  Usage: bench/solver_bench.sh [BUILD_DIR]   (needs python3-meshio? no: meshes come from lumen's test
+# generator via build/tests/solver/solver_bench_mesh).
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$here/build}
+gen=$build/tests/solver/solver_bench_mesh
+lumen=$build/lumen
+work=$(mktemp -d /tmp/lumen_solver_bench.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+RE=${RE:-450}
+STEPS=${STEPS:-5}
+levels=("4 32 4" "8 64 8" "16 128 16")   # rings, points per ring, layers: ~8x cells per level
+names=(coarse medium fine)
+printf "%-7s %8s %9s %7s %14s %12s %8s %9s %10s %8s\n" level tets unknowns newton "krylov/newton" "jac tets/s" time_s mem_MB "unk/s" wss_err%
+for i in 0 1 2; do
+  set -- ${levels[$i]}
+  "$gen" "$work/${names[$i]}.msh" 1.5 15 "$1" "$2" "$3" > /dev/null
+  /usr/bin/time -f "%M" -o "$work/mem$i" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$i" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" > "$work/log$i" 2>&1 || { echo "${names[$i]}: lumen solve failed:"; tail -5 "$work/log$i"; exit 1; }
+  python3 - "$work/out$i/summary.json" "$work/out$i/wall.vtp" "${names[$i]}" "$(cat "$work/mem$i")" <<'PY'
+import json, sys, math, re
+s = json.load(open(sys.argv[1])); name = sys.argv[3]; mem = int(sys.argv[4]) / 1024
+q = -s["flow_rates"]["inlet"]; a = s["areas"]["inlet"]; mu = s["fluid"]["mu"]; Rh = math.sqrt(a / math.pi)
+tau = 4 * mu * q / (math.pi * Rh ** 3)
+txt = open(sys.argv[2]).read()
+def arr(n):
+    m = re.search(r'Name="%s"[^>]*>([^<]*)<' % n, txt); return [float(x) for x in m.group(1).split()]
+pts = arr("Points"); w = arr("WSS_magnitude")
+L = 15.0; errs = [abs(w[i] - tau) / tau for i in range(len(w)) if L / 3 <= pts[3 * i + 2] <= 2 * L / 3]
+sv = s["solver"]; newton = sv["newton_its"]; steps = [h for h in s["history"] if h["step"] == "newton"]
+kpn = sum(h["krylov_its"] for h in steps) / max(1, sum(h["newton_its"] for h in steps))
+print("%-7s %8d %9d %7d %14.1f %12.0f %8.1f %9.0f %10.0f %8.3f" % (name, s["mesh"]["tetrahedra"], s["mesh"]["unknowns"], newton, kpn, sv["jacobian_tets_per_s"], sv["time_s"], mem, s["mesh"]["unknowns"] / sv["time_s"], 100 * max(errs)))
+open(sys.argv[1] + ".tau", "w").write("%.12g %.12g" % (tau, max(errs)))
+PY
+done
+# FreeFEM++ on the medium mesh
+if ! command -v FreeFem++ > /dev/null; then
+  echo "FreeFem++ missing: installing freefem++ (apt-get)"
+  (apt-get install -y -q freefem++ libfreefem++-dev > /dev/null 2>&1) || { echo "FreeFem++ not available; skipping the comparison"; exit 0; }
+fi
+export FF_LOADPATH=${FF_LOADPATH:-/usr/lib/freefem++}
+"$gen" "$work/medium.mesh" 1.5 15 8 64 8 > /dev/null
+read -r tau lerr < "$work/out1/summary.json.tau"
+Q=$(python3 -c "import json; print(-json.load(open('$work/out1/summary.json'))['flow_rates']['inlet'])")
+A=$(python3 -c "import json; print(json.load(open('$work/out1/summary.json'))['areas']['inlet'])")
+cat > "$work/ns.edp" <<EOF2
+load "msh3"
+mesh3 Th = readmesh3("$work/medium.mesh");
+real mu = 3.5e-3, rho = 1060, Q = $Q, A = $A, Rh = sqrt(A/pi);
+real scale = 1e-3;
+Th = movemesh3(Th, transfo=[x*scale, y*scale, z*scale]);
+real R2 = Rh*scale*Rh*scale/(scale*scale) ; // placeholder
+func uin = 2*Q/(pi*(Rh*1e-3)^2) * max(0., 1 - (x^2+y^2)/((1.5e-3)^2));
+fespace Vh(Th, P2); fespace Qh(Th, P1);
+Vh u1, u2, u3, v1, v2, v3, du1, du2, du3; Qh p, q, dp;
+macro grad(f) [dx(f), dy(f), dz(f)] //
+macro div(a1,a2,a3) (dx(a1)+dy(a2)+dz(a3)) //
+macro ugrad(a1,a2,a3,f) (a1*dx(f)+a2*dy(f)+a3*dz(f)) //
+// Stokes start
+solve stokes([u1,u2,u3,p],[v1,v2,v3,q]) = int3d(Th)(mu*(grad(u1)'*grad(v1)+grad(u2)'*grad(v2)+grad(u3)'*grad(v3)) - p*div(v1,v2,v3) - q*div(u1,u2,u3) - 1e-10*p*q)
+  + on(1, u1=0, u2=0, u3=0) + on(2, u1=0, u2=0, u3=uin);
+real t0 = clock();
+for (int it = 0; it < 15; it++) {
+  solve newton([du1,du2,du3,dp],[v1,v2,v3,q]) = int3d(Th)(mu*(grad(du1)'*grad(v1)+grad(du2)'*grad(v2)+grad(du3)'*grad(v3))
+      + rho*(ugrad(u1,u2,u3,du1)*v1 + ugrad(u1,u2,u3,du2)*v2 + ugrad(u1,u2,u3,du3)*v3)
+      + rho*(ugrad(du1,du2,du3,u1)*v1 + ugrad(du1,du2,du3,u2)*v2 + ugrad(du1,du2,du3,u3)*v3)
+      - dp*div(v1,v2,v3) - q*div(du1,du2,du3) - 1e-10*dp*q)
+    - int3d(Th)(-(mu*(grad(u1)'*grad(v1)+grad(u2)'*grad(v2)+grad(u3)'*grad(v3))
+      + rho*(ugrad(u1,u2,u3,u1)*v1 + ugrad(u1,u2,u3,u2)*v2 + ugrad(u1,u2,u3,u3)*v3)
+      - p*div(v1,v2,v3) - q*div(u1,u2,u3)))
+    + on(1, 2, du1=0, du2=0, du3=0);
+  u1[] += du1[]; u2[] += du2[]; u3[] += du3[]; p[] += dp[];
+  real nr = sqrt(du1[]'*du1[] + du2[]'*du2[] + du3[]'*du3[]);
+  cout << "newton " << it << " |du| " << nr << endl;
+  if (nr < 1e-9) break;
+}
+// WSS on the wall (label 1) over the middle third: mu |du_z/dn| with n radial
+real L = 15e-3, err = 0;
+Vh wz = mu*abs(dx(u3)*x/sqrt(x^2+y^2+1e-30) + dy(u3)*y/sqrt(x^2+y^2+1e-30));
+int[int] lab = [1];
+real tau = $tau;
+for (int i = 0; i < Th.nv; i++) {
+  real xx = Th(i).x, yy = Th(i).y, zz = Th(i).z;
+  if (Th(i).label == 1 && zz >= L/3 && zz <= 2*L/3) err = max(err, abs(wz(xx, yy, zz) - tau)/tau);
+}
+cout << "FFWSSERR " << err << endl;
+EOF2
+/usr/bin/time -f "%e %M" -o "$work/fftime" FreeFem++ -nw "$work/ns.edp" > "$work/fflog" 2>&1 || { echo "FreeFem++ failed:"; tail -5 "$work/fflog"; exit 0; }
+read -r fft ffmem < "$work/fftime"
+fferr=$(grep FFWSSERR "$work/fflog" | awk '{print $2}')
+lt=$(python3 -c "import json; print(json.load(open('$work/out1/summary.json'))['solver']['time_s'])")
+python3 - "$lt" "$lerr" "$fft" "$fferr" "$ffmem" <<'PY'
+import sys
+lt, le, ft, fe, fm = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5]) / 1024
+print("medium mesh: lumen %.2f s (WSS error %.3f %%), FreeFEM++ %.2f s, %.0f MB (WSS error %.3f %%): lumen %.1fx faster" % (lt, 100 * le, ft, fm, 100 * fe, ft / lt))
+PY
