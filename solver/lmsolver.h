@@ -75,7 +75,8 @@ PETSC_EXTERN PetscErrorCode LmNSFaceIntegrals(LmNS ns, const char *tag, double *
 PETSC_EXTERN PetscErrorCode LmNSForce(LmNS ns, const char *tag, double F[3]);
 
 /* Wall shear stress on the wall faces (every face whose tag is neither inlet* nor outlet*): quadratic
-   triangles over the wall nodes.  WSS = t - (t.n) n,  t = mu (grad u + grad u^T) n, from the P2 gradient of
+   triangles over the wall nodes.  WSS = t - (t.n) n,  t = mu (grad u + grad u^T) n with n the unit normal into
+   the fluid (so the WSS vector is the fluid's shear on the wall, along the near-wall flow), from the P2 gradient of
    the face's tetrahedron, averaged to nodes weighted by face area. */
 typedef struct {
   LmInt   nnode, ntri;

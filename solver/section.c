@@ -159,6 +159,17 @@ PetscErrorCode LmWallSection(const LmWallField *w, const double x0[3], const dou
     }
     PetscCall(PetscFree(first));
   }
+  /* a plane through mesh vertices meets them on several edges: drop coincident points */
+  {
+    LmInt k = 0;
+    for (LmInt i = 0; i < cnt; i++) {
+      PetscBool dup = PETSC_FALSE;
+      for (LmInt j = k - 1; j >= 0 && j >= k - 4 && !dup; j--) dup = LmDist3(cr[aid[i].id].x, cr[aid[j].id].x) <= 1e-12 * (1 + LmNorm3(cr[aid[j].id].x));
+      if (!dup) aid[k++] = aid[i];
+    }
+    if (k > 1 && LmDist3(cr[aid[0].id].x, cr[aid[k - 1].id].x) <= 1e-12 * (1 + LmNorm3(cr[aid[0].id].x))) k--;
+    cnt = k;
+  }
   *npt = cnt;
   PetscCall(PetscMalloc1((size_t)cnt, angle));
   PetscCall(PetscMalloc1(3 * (size_t)cnt, xyz));

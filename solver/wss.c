@@ -1,5 +1,6 @@
 /* Wall shear stress from the P2 velocity gradient: on each wall face, at its 6 P2 nodes, the gradient of the
- * face's tetrahedron gives the traction t = mu (grad u + grad u^T) n (n outward), and WSS = t - (t.n) n; nodal
+ * face's tetrahedron gives the traction t = mu (grad u + grad u^T) n (n into the fluid, so WSS points along the
+ * near-wall flow), and WSS = t - (t.n) n; nodal
  * values are the face-area-weighted means over the faces sharing the node. */
 #include "nsimpl.h"
 #include "lmio.h"
@@ -86,7 +87,9 @@ PetscErrorCode LmNSComputeWSS(LmNS ns, LmWallField *w)
           for (int dd = 0; dd < 3; dd++) G[c][dd] += ns->u[3 * nodes[a] + c] * dphi[a][dd];
       for (int c = 0; c < 3; c++) tr[c] = ns->mu * ((G[c][0] + G[0][c]) * nr[0] + (G[c][1] + G[1][c]) * nr[1] + (G[c][2] + G[2][c]) * nr[2]);
       tn = LmDot3(tr, nr);
-      for (int c = 0; c < 3; c++) ws[c] += ar * (tr[c] - tn * nr[c]);
+      /* n_out gives the shear on the fluid; the WSS vector is the shear of the fluid on the wall (along the
+         near-wall flow), i.e. with the normal into the fluid: the opposite sign */
+      for (int c = 0; c < 3; c++) ws[c] -= ar * (tr[c] - tn * nr[c]);
       wt[loc[fn[k]]] += ar;
     }
   }

@@ -47,6 +47,7 @@ int main(int argc, char **argv)
     double z = w.xyz[3 * i + 2], e;
     if (z < L / 3 || z > 2 * L / 3) continue;
     e = fabs(LmNorm3(&w.wss[3 * i]) - tau) / tau;
+    if (w.wss[3 * i + 2] <= 0.99 * LmNorm3(&w.wss[3 * i])) errmax = 1; /* WSS must point along the flow (+z) */
     errmax = PetscMax(errmax, e);
     errmean += e;
     errc += fabs(LmNorm3(&w.wss[3 * i]) - 4 * mu * (-qin) / (PETSC_PI * pow(R * 1e-3, 3))) / (4 * mu * (-qin) / (PETSC_PI * pow(R * 1e-3, 3)));
