@@ -1,0 +1,149 @@
+/* Volume meshing: the TetGen fill on its own (conformity, exact boundary, quality), unsuitable input
+ * caught before TetGen, the full pipeline cross-checked by meshcheck.py through an MSH file, and the
+ * command line (real anatomy: test_volume_cases.c). */
+#include "lmvolume.h"
+#include "lmio.h"
+#include "lmtest.h"
+#include "../layers/synth.h"
+#include "../layers/vcheck.h"
+#include "meshcheck.h"
+
+int main(int argc, char **argv)
+{
+  LmSurface       s = NULL, bad = NULL;
+  LmVolume        v = NULL;
+  LmVolumeOptions vo;
+  VCheck          ck;
+  double          R = 1;
+  char            path[PETSC_MAX_PATH_LEN];
+
+  LM_TEST_BEGIN(argc, argv);
+  PetscCall(PetscMemzero(&vo, sizeof(vo)));
+  vo.ratio       = 1.3;
+  vo.mindihedral = 12;
+  vo.maxdihedral = 150;
+  /* 1. TetGen fill on its own: the boundary is exactly the input triangles */
+  LM_TRY(synth_tube(40, 30, 4.0, 0, 0, synth_circle, &R, &s));
+  LM_TRY(LmVolumeCreate(&v));
+  for (LmInt i = 0; i < s->np; i++) LM_TRY(LmVolumeAddPoint(v, &s->xyz[3 * i], NULL));
+  for (LmInt f = 0; f < s->ntri; f++) LM_TRY(LmVolumeAddBoundaryTri(v, &s->tri[3 * f], s->tag[f], NULL));
+  LM_TRY(LmCoreFill(s, &vo, LM_REGION_FLUID_CORE, v));
+  LM_TRY(vcheck(v, s, &ck));
+  VCHECK_EXPECT(v, ck, "TetGen fill");
+  LM_EXPECT(ck.cf.nfaces_boundary == s->ntri, "fill: %d boundary faces for %d input triangles", (int)ck.cf.nfaces_boundary, (int)s->ntri);
+  LM_EXPECT(ck.cf.min_dihedral >= 10, "fill: min dihedral %.2f", ck.cf.min_dihedral);
+  {
+    LmInt moved = 0;
+    for (LmInt i = 0; i < 3 * s->np; i++) moved += v->xyz[i] != s->xyz[i];
+    LM_EXPECT(moved == 0, "fill moved %d boundary coordinates", (int)moved);
+  }
+  PetscCall(PetscPrintf(PETSC_COMM_SELF, "fill: %d tets, dihedral %.2f..%.2f, volume %.6g (enclosed %.6g)\n", (int)v->ntet, ck.cf.min_dihedral, ck.cf.max_dihedral, ck.vol_cells, ck.vol_boundary));
+  LM_TRY(LmVolumeDestroy(&v));
+  /* with a core size bound: more, smaller tets */
+  {
+    LmInt n0;
+    LM_TRY(LmVolumeCreate(&v));
+    for (LmInt i = 0; i < s->np; i++) LM_TRY(LmVolumeAddPoint(v, &s->xyz[3 * i], NULL));
+    LM_TRY(LmCoreFill(s, &vo, LM_REGION_FLUID_CORE, v));
+    n0 = v->ntet;
+    LM_TRY(LmVolumeDestroy(&v));
+    vo.size = 0.08;
+    LM_TRY(LmVolumeCreate(&v));
+    for (LmInt i = 0; i < s->np; i++) LM_TRY(LmVolumeAddPoint(v, &s->xyz[3 * i], NULL));
+    LM_TRY(LmCoreFill(s, &vo, LM_REGION_FLUID_CORE, v));
+    LM_EXPECT(v->ntet > 2 * n0, "-volume_size 0.08: %d tets vs %d graded", (int)v->ntet, (int)n0);
+    vo.size = 0;
+    LM_TRY(LmVolumeDestroy(&v));
+  }
+  /* 2. unsuitable input is caught before TetGen: a wall point pushed through the opposite wall */
+  {
+    PetscErrorCode e;
+    LM_TRY(LmSurfaceDuplicate(s, &bad));
+    bad->xyz[3 * (15 * 40 + 3)] *= -1.6; /* ring 15, point 3: across the axis, beyond the wall */
+    bad->xyz[3 * (15 * 40 + 3) + 1] *= -1.6;
+    LM_TRY(LmVolumeCreate(&v));
+    for (LmInt i = 0; i < bad->np; i++) LM_TRY(LmVolumeAddPoint(v, &bad->xyz[3 * i], NULL));
+    LM_TRY(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    e = LmCoreFill(bad, &vo, LM_REGION_FLUID_CORE, v);
+    LM_TRY(PetscPopErrorHandler());
+    LM_EXPECT(e == PETSC_ERR_USER_INPUT, "self-intersecting boundary: error %d", (int)e);
+    LM_TRY(LmVolumeDestroy(&v));
+    bad->ntri -= 1; /* open */
+    LM_TRY(LmSurfaceInvalidate(bad));
+    LM_TRY(LmVolumeCreate(&v));
+    for (LmInt i = 0; i < bad->np; i++) LM_TRY(LmVolumeAddPoint(v, &bad->xyz[3 * i], NULL));
+    LM_TRY(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    e = LmCoreFill(bad, &vo, LM_REGION_FLUID_CORE, v);
+    LM_TRY(PetscPopErrorHandler());
+    LM_EXPECT(e == PETSC_ERR_USER_INPUT, "open boundary: error %d", (int)e);
+    LM_TRY(LmVolumeDestroy(&v));
+    LM_TRY(LmSurfaceDestroy(&bad));
+  }
+  /* 3. full pipeline (5 layers, D/sqrt(450)), written as MSH 4.1 and checked by meshcheck.py */
+  {
+    LmVolumeMesher   vm;
+    LmLayersOptions *lo;
+    LmVolumeReport   rep;
+    const char      *keys[] = {"tet_nonpositive_volume", "tri_faces_overshared", "boundary_faces_not_in_surface", "tetrahedra", "tri_faces_boundary"};
+    double           val[5];
+    LM_TRY(LmVolumeMesherCreate(&vm));
+    LM_TRY(LmVolumeMesherSetFromOptions(vm));
+    LM_TRY(LmVolumeMesherGetOptions(vm, NULL, &lo));
+    lo->thickness_re = 450;
+    LM_TRY(LmVolumeMesherApply(vm, s, &v));
+    LM_TRY(LmVolumeMesherGetReport(vm, &rep));
+    LM_TRY(PetscSNPrintf(path, sizeof(path), "test_volume_tube.msh"));
+    LM_TRY(LmVolumeWrite(v, path));
+    LM_TRY(meshcheck(path, 5, keys, val));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "meshcheck %s: %g tets, %g non-positive, %g over-shared faces, %g boundary faces (%d tagged), %g not in the surface\n", path, val[3], val[0], val[1], val[4], (int)v->nbtri, val[2]));
+    LM_EXPECT(val[0] == 0 && val[1] == 0 && val[2] == 0, "meshcheck: %g non-positive, %g over-shared, %g boundary faces not tagged", val[0], val[1], val[2]);
+    LM_EXPECT(val[3] == v->ntet && val[4] == v->nbtri, "meshcheck read %g tets and %g boundary faces, wrote %d and %d", val[3], val[4], (int)v->ntet, (int)v->nbtri);
+    LM_TRY(LmVolumeDestroy(&v));
+    /* prisms kept: meshcheck's prism Jacobians */
+    lo->keep_prisms = PETSC_TRUE;
+    LM_TRY(LmVolumeMesherApply(vm, s, &v));
+    LM_TRY(LmVolumeWrite(v, "test_volume_tube_prisms.msh"));
+    {
+      const char *k2[] = {"prism_invalid", "prisms", "quad_faces_overshared", "tri_faces_overshared"};
+      double      v2[4];
+      LM_TRY(meshcheck("test_volume_tube_prisms.msh", 4, k2, v2));
+      LM_EXPECT(v2[0] == 0 && v2[1] == v->nprism && v2[2] == 0 && v2[3] == 0, "meshcheck prisms: %g invalid of %g (wrote %d), %g/%g over-shared", v2[0], v2[1], (int)v->nprism, v2[2], v2[3]);
+    }
+    LM_TRY(LmVolumeDestroy(&v));
+    LM_TRY(LmVolumeMesherDestroy(&vm));
+  }
+  /* 4. the command line: lumen volume on the tube (MSH in, MSH out), user directions, and a bad option
+     that must fail without leaving an output */
+  if (getenv("LUMEN_EXE")) {
+    char  cmd[4 * PETSC_MAX_PATH_LEN];
+    FILE *fp;
+    int   rc;
+    LM_TRY(LmSurfaceWrite(s, "test_volume_tube_surface.msh"));
+    fp = fopen("test_volume_dirs.txt", "w");
+    for (LmInt i = 0; i < s->np; i++) {
+      double x = s->xyz[3 * i], y = s->xyz[3 * i + 1], r = sqrt(x * x + y * y);
+      if (r > 0.999 * R) fprintf(fp, "%.17g %.17g 0\n", -x / r, -y / r); /* exact inward normals on the wall */
+      else fprintf(fp, "0 0 1\n");
+    }
+    fclose(fp);
+    remove("test_volume_cli.msh");
+    PetscCall(PetscSNPrintf(cmd, sizeof(cmd), "%s volume test_volume_tube_surface.msh -o test_volume_cli.msh -bl_thickness_re 450 -bl_directions test_volume_dirs.txt > test_volume_cli.log 2>&1", getenv("LUMEN_EXE")));
+    rc = system(cmd);
+    LM_EXPECT(rc == 0 && (fp = fopen("test_volume_cli.msh", "r")) != NULL, "lumen volume with -bl_directions: exit %d", rc);
+    if (fp) fclose(fp);
+    {
+      const char *k3[] = {"tet_nonpositive_volume", "tri_faces_overshared", "boundary_faces_not_in_surface"};
+      double      v3[3];
+      LM_TRY(meshcheck("test_volume_cli.msh", 3, k3, v3));
+      LM_EXPECT(v3[0] == 0 && v3[1] == 0 && v3[2] == 0, "meshcheck cli: %g non-positive, %g over-shared, %g untagged", v3[0], v3[1], v3[2]);
+    }
+    remove("test_volume_bad.msh");
+    PetscCall(PetscSNPrintf(cmd, sizeof(cmd), "%s volume test_volume_tube_surface.msh -o test_volume_bad.msh -bl_layers 0 > test_volume_bad.log 2>&1", getenv("LUMEN_EXE")));
+    rc = system(cmd);
+    fp = fopen("test_volume_bad.msh", "r");
+    LM_EXPECT(rc != 0 && fp == NULL, "-bl_layers 0: exit %d, output %s", rc, fp ? "written" : "absent");
+    if (fp) fclose(fp);
+  }
+  LM_TRY(LmSurfaceDestroy(&s));
+  LM_TEST_END();
+}
