@@ -22,6 +22,11 @@ int main(int argc, char **argv)
   PetscMPIInt  rank;
 
   LM_TEST_BEGIN(argc, argv);
+  {
+    PetscBool set; /* MUMPS unless told otherwise: keeps the suite quick */
+    LM_TRY(PetscOptionsHasName(NULL, NULL, "-ns_direct", &set));
+    if (!set) LM_TRY(PetscOptionsSetValue(NULL, "-ns_direct", "1"));
+  }
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   LM_TRY(LmTestPipe(R, L, 5, 64, 3, &v));
   LM_TRY(LmNSCreate(PETSC_COMM_WORLD, &ns));
@@ -42,6 +47,7 @@ int main(int argc, char **argv)
     double z = w.xyz[3 * i + 2], e;
     if (z < L / 3 || z > 2 * L / 3) continue;
     e = fabs(LmNorm3(&w.wss[3 * i]) - tau) / tau;
+    if (w.wss[3 * i + 2] <= 0.99 * LmNorm3(&w.wss[3 * i])) errmax = 1; /* WSS must point along the flow (+z) */
     errmax = PetscMax(errmax, e);
     errmean += e;
     errc += fabs(LmNorm3(&w.wss[3 * i]) - 4 * mu * (-qin) / (PETSC_PI * pow(R * 1e-3, 3))) / (4 * mu * (-qin) / (PETSC_PI * pow(R * 1e-3, 3)));
