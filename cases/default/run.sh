@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The default case: the aortic-arch phantom (made by lumen itself) through every stage that exists:
 #   phantom -> repair (caps tagged inlet/outlet_k) -> remesh -> boundary layers + TetGen core -> quality
-#   [-> solve at Re = 450 and WSS, once `lumen solve` is built]
-# usage: cases/default/run.sh [LUMEN] [OUTDIR]; stage options come from cases/default/options.
+#   [-> with --solve: steady flow at Re = 450 and WSS (long on 2 cores: ~460k tetrahedra)]
+# usage: cases/default/run.sh [LUMEN] [OUTDIR] [--solve]; stage options come from cases/default/options.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 lumen=$(readlink -f "${1:-build/lumen}")
@@ -25,7 +25,7 @@ step remesh  "$lumen" remesh "$out/arch_repaired.vtp" -o "$out/arch_surface.vtp"
 step volume  "$lumen" volume "$out/arch_surface.vtp" -o "$out/arch_volume.msh" "${opts[@]}"
 "$lumen" convert "$out/arch_volume.msh" -o "$out/arch_volume.vtu" > /dev/null
 step quality "$lumen" quality "$out/arch_volume.msh"
-if "$lumen" -h | grep -q '^  solve '; then
+if [ "${3:-}" = "--solve" ]; then
   step solve "$lumen" solve "$out/arch_volume.msh" -o "$out/flow" "${opts[@]}"
 fi
 echo "default case done: outputs in $out (open *.vtp / *.vtu in ParaView); report: $report" | tee -a "$report"
