@@ -106,5 +106,10 @@ PETSC_EXTERN PetscBool LmTriTriIntersectAdjacent(const double *const a[3], const
    centroids for coplanar overlaps) for k < min(*npairs, maxpairs), sorted by pair.  pairs and
    locations may be NULL when maxpairs is 0.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmSurfaceFindSelfIntersections(LmSurface s, LmInt maxpairs, LmInt *npairs, LmInt *pairs, double *locations);
+/* LmSurfaceFindSelfIntersectionsSkip - the same, but pairs of triangles that both carry the same tag from
+   skip[0..nskip) are not tested: for regions the caller built as planar, non-overlapping triangulations
+   (lumen's caps), whose nearly coplanar pairs would otherwise all take the exact-arithmetic path.  Pairs
+   across different tags (a cap against the wall) are still tested.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmSurfaceFindSelfIntersectionsSkip(LmSurface s, LmInt nskip, const LmInt *skip, LmInt maxpairs, LmInt *npairs, LmInt *pairs, double *locations);
 
 #endif

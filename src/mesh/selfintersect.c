@@ -48,7 +48,7 @@ static inline int FBoxOverlap(const float *x, const float *y)
 }
 
 /* test tree positions k1, k2 (indices into perm) */
-static PetscErrorCode TestPair(LmAABBTree t, LmInt k1, LmInt k2, PairList *out)
+static PetscErrorCode TestPair(LmAABBTree t, LmInt k1, LmInt k2, LmInt nskip, const LmInt *skip, PairList *out)
 {
   LmSurface     s = t->s;
   LmInt         t1 = t->perm[k1], t2 = t->perm[k2];
@@ -57,6 +57,9 @@ static PetscErrorCode TestPair(LmAABBTree t, LmInt k1, LmInt k2, PairList *out)
 
   PetscFunctionBegin;
   if (!FBoxOverlap(&t->tribox[6 * (size_t)k1], &t->tribox[6 * (size_t)k2])) PetscFunctionReturn(0);
+  if (nskip && s->tag[t1] == s->tag[t2])
+    for (LmInt k = 0; k < nskip; k++)
+      if (s->tag[t1] == skip[k]) PetscFunctionReturn(0);
   for (int k = 0; k < 3; k++) {
     a[k] = &s->xyz[3 * (size_t)i1[k]];
     b[k] = &s->xyz[3 * (size_t)i2[k]];
@@ -99,6 +102,13 @@ static void PairLocation(LmSurface s, LmInt t1, LmInt t2, double x[3])
 
 PetscErrorCode LmSurfaceFindSelfIntersections(LmSurface s, LmInt maxpairs, LmInt *npairs, LmInt *pairs, double *locations)
 {
+  PetscFunctionBegin;
+  PetscCall(LmSurfaceFindSelfIntersectionsSkip(s, 0, NULL, maxpairs, npairs, pairs, locations));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmSurfaceFindSelfIntersectionsSkip(LmSurface s, LmInt nskip, const LmInt *skip, LmInt maxpairs, LmInt *npairs, LmInt *pairs, double *locations)
+{
   LmAABBTree t;
   PairList   out = {0, 0, NULL};
   LmInt     *stack, sp = 0, cap = 1024;
@@ -129,7 +139,7 @@ PetscErrorCode LmSurfaceFindSelfIntersections(LmSurface s, LmInt maxpairs, LmInt
       if (t->child[x] < 0) {
         LmInt f = t->first[x], e = f + t->count[x];
         for (LmInt i = f; i < e; i++)
-          for (LmInt j = i + 1; j < e; j++) PetscCall(TestPair(t, i, j, &out));
+          for (LmInt j = i + 1; j < e; j++) PetscCall(TestPair(t, i, j, nskip, skip, &out));
       } else {
         LmInt l = t->child[x], r = l + 1;
         stack[sp++] = l, stack[sp++] = r;
@@ -142,7 +152,7 @@ PetscErrorCode LmSurfaceFindSelfIntersections(LmSurface s, LmInt maxpairs, LmInt
     if (t->child[x] < 0 && t->child[y] < 0) {
       LmInt fx = t->first[x], ex = fx + t->count[x], fy = t->first[y], ey = fy + t->count[y];
       for (LmInt i = fx; i < ex; i++)
-        for (LmInt j = fy; j < ey; j++) PetscCall(TestPair(t, i, j, &out));
+        for (LmInt j = fy; j < ey; j++) PetscCall(TestPair(t, i, j, nskip, skip, &out));
     } else if (t->child[x] < 0 || (t->child[y] >= 0 && t->count[y] > t->count[x])) {
       LmInt c = t->child[y];
       stack[sp++] = x, stack[sp++] = c + 1;

@@ -146,6 +146,8 @@ PETSC_EXTERN PetscErrorCode LmRepairCapOpenEnds(LmSurface s, const LmRepairOptio
 PETSC_EXTERN PetscErrorCode LmRepairRemoveHandles(LmSurface s, double maxlen, LmRepairHandle **handles, LmInt *nhandles);
 /* LmRepairFindSelfIntersections - pairs of non-adjacent triangles that intersect.  Outputs: count, and up to
    maxlist entries in list (may be NULL). */
-PETSC_EXTERN PetscErrorCode LmRepairFindSelfIntersections(LmSurface s, LmInt maxlist, LmInt *count, LmRepairIntersection *list);
+/* nskip/skip: tags of planar caps made by repair itself; pairs inside one of them are not tested (they are
+   a planar triangulation built with exact predicates), pairs across tags are. */
+PETSC_EXTERN PetscErrorCode LmRepairFindSelfIntersections(LmSurface s, LmInt nskip, const LmInt *skip, LmInt maxlist, LmInt *count, LmRepairIntersection *list);
 
 #endif

@@ -141,8 +141,13 @@ PetscErrorCode LmRepairApply(LmRepair r, LmSurface s)
   rep->np_out          = s->np;
   rep->ntri_out        = s->ntri;
   if (o->selfint) {
+    LmInt *skip, nskip = 0;
+    PetscCall(PetscMalloc1(rep->ncaps + 1, &skip));
+    for (LmInt k = 0; k < rep->ncaps; k++)
+      if (!rep->caps[k].from_input) skip[nskip++] = rep->caps[k].tag;
     PetscCall(PetscMalloc1(20, &rep->intersections));
-    PetscCall(LmRepairFindSelfIntersections(s, 20, &rep->nselfintersections, rep->intersections));
+    PetscCall(LmRepairFindSelfIntersections(s, nskip, skip, 20, &rep->nselfintersections, rep->intersections));
+    PetscCall(PetscFree(skip));
     rep->nintersections_listed = PetscMax(0, PetscMin(20, rep->nselfintersections));
   }
   rep->time = LmRepairWallTime() - t0;
