@@ -134,8 +134,17 @@ static inline int edge_to(const Tri2 *T, LmInt u, LmInt t)
   return -1;
 }
 
+/* neighbour n (if any) pointed at triangle old across the shared edge: point it at new instead */
+static inline void relink(Tri2 *T, LmInt n, LmInt old, LmInt new_t)
+{
+  if (n < 0) return;
+  int k = edge_to(T, n, old);
+  if (k >= 0) T->nb[3 * n + k] = new_t;
+}
+
 /* Lawson flip of edge i of triangle t when its neighbour's apex is inside the circumcircle.  Returns
-   whether flipped.  (a,b,c)=t with edge i = (a,b); u=(b,a,d). -> t=(c,a,d)?? see below */
+   whether flipped.  With t = (a,b,c), edge i = (a,b) and u = (b,a,d), the flip gives t = (c,a,d) and
+   u = (d,b,c). */
 static PetscBool tri2_try_flip(Tri2 *T, LmInt t, int i, const EdgeOracle *o, LmInt *stack, LmInt *ns)
 {
   LmInt u = T->nb[3 * t + i];
@@ -164,14 +173,8 @@ static PetscBool tri2_try_flip(Tri2 *T, LmInt t, int i, const EdgeOracle *o, LmI
   T->nb[3 * u] = n_db;
   T->nb[3 * u + 1] = n_bc;
   T->nb[3 * u + 2] = t;
-  if (n_ad >= 0) {
-    int k = edge_to(T, n_ad, u);
-    if (k >= 0) T->nb[3 * n_ad + k] = t;
-  }
-  if (n_bc >= 0) {
-    int k = edge_to(T, n_bc, t);
-    if (k >= 0) T->nb[3 * n_bc + k] = u;
-  }
+  relink(T, n_ad, u, t);
+  relink(T, n_bc, t, u);
   /* the four outer edges must be rechecked */
   stack[(*ns)++] = t;
   stack[(*ns)++] = u;
@@ -380,14 +383,8 @@ static PetscErrorCode tri2_refine(Tri2 *T, LmInt n, double h, const EdgeOracle *
         T->nb[3 * t2] = nca;
         T->nb[3 * t2 + 1] = t;
         T->nb[3 * t2 + 2] = t1;
-        if (nbc >= 0) {
-          int k = edge_to(T, nbc, t);
-          if (k >= 0) T->nb[3 * nbc + k] = t1;
-        }
-        if (nca >= 0) {
-          int k = edge_to(T, nca, t);
-          if (k >= 0) T->nb[3 * nca + k] = t2;
-        }
+        relink(T, nbc, t, t1);
+        relink(T, nca, t, t2);
         stack[0] = t;
         stack[1] = t1;
         stack[2] = t2;
