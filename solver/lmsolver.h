@@ -55,6 +55,16 @@ PETSC_EXTERN PetscErrorCode LmNSSetOutletTraction(LmNS ns, LmNSPointFn h, void *
 /* LmNSSetFromOptions - options with prefix -ns_ (see -help): -ns_rho -ns_mu -ns_flow_rate -ns_re -ns_re_steps
    -ns_gamma -ns_direct -ns_rtol -ns_atol -ns_max_it, and -mesh_unit mm|cm|m.  Collective. */
 PETSC_EXTERN PetscErrorCode LmNSSetFromOptions(LmNS ns);
+/* LmNSGetNodes - the P2 node numbering, valid right after LmNSSetMesh (before the solve): nodes 0..nv-1 are the
+   mesh vertices, nodes nv..nv+ne-1 the edge midpoints, edge e joining vertices edges[2e], edges[2e+1].  Use it to
+   build an initial guess.  Arrays are owned by ns.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmNSGetNodes(LmNS ns, LmInt *nv, LmInt *ne, const LmInt **edges);
+/* LmNSSetInitialGuess - start Newton from this field instead of the Stokes solution (e.g. a solution interpolated
+   from a previous mesh): u is 3*(nv+ne) velocities (m/s) at the nodes of LmNSGetNodes, p is nv pressures (Pa),
+   p may be NULL (zero pressure).  Both are copied; the Dirichlet values (wall, inlet) are imposed on top of u.
+   With a guess, LmNSSolve does no Stokes solve and no Re continuation: Newton at the full Re directly.
+   u = NULL clears the guess.  Every rank passes the same arrays.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmNSSetInitialGuess(LmNS ns, const double *u, const double *p);
 /* LmNSSolve - Stokes solve, then Newton (with Re continuation when -ns_re_steps > 1).  A diverged Newton or
    Krylov solve is an error naming the step, the reason and the residual.  Collective. */
 PETSC_EXTERN PetscErrorCode LmNSSolve(LmNS ns);

@@ -41,6 +41,8 @@ PetscErrorCode LmNSDestroy(LmNS *ns)
   PetscCall(PetscFree(s->g));
   PetscCall(PetscFree(s->u));
   PetscCall(PetscFree(s->p));
+  PetscCall(PetscFree(s->guess_u));
+  PetscCall(PetscFree(s->guess_p));
   PetscCall(VecDestroy(&s->X));
   PetscCall(VecDestroy(&s->F));
   PetscCall(VecDestroy(&s->Xall));
@@ -58,6 +60,61 @@ PetscErrorCode LmNSSetMesh(LmNS ns, LmVolume v)
   PetscCheck(!ns->have_mesh, ns->comm, PETSC_ERR_ORDER, "LmNSSetMesh: the mesh is already set");
   PetscCall(LmP2MeshBuild(v, 1.0, &ns->m));
   ns->have_mesh = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSGetNodes(LmNS ns, LmInt *nv, LmInt *ne, const LmInt **edges)
+{
+  PetscFunctionBegin;
+  PetscCheck(ns->have_mesh, PETSC_COMM_SELF, PETSC_ERR_ORDER, "LmNSGetNodes: call LmNSSetMesh first");
+  if (nv) *nv = ns->m.nv;
+  if (ne) *ne = ns->m.ne;
+  if (edges) *edges = ns->m.ev;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSSetInitialGuess(LmNS ns, const double *u, const double *p)
+{
+  PetscInt nn;
+
+  PetscFunctionBegin;
+  PetscCheck(ns->have_mesh, PETSC_COMM_SELF, PETSC_ERR_ORDER, "LmNSSetInitialGuess: call LmNSSetMesh first");
+  PetscCall(PetscFree(ns->guess_u));
+  PetscCall(PetscFree(ns->guess_p));
+  if (!u) PetscFunctionReturn(0);
+  nn = ns->m.nv + ns->m.ne;
+  PetscCall(PetscMalloc1(3 * nn, &ns->guess_u));
+  PetscCall(PetscCalloc1(ns->m.nv, &ns->guess_p));
+  for (PetscInt i = 0; i < 3 * nn; i++) {
+    PetscCheck(PetscIsNormalReal(u[i]) || u[i] == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "LmNSSetInitialGuess: velocity entry %d (node %d) is not finite", (int)i, (int)(i / 3));
+    ns->guess_u[i] = u[i];
+  }
+  if (p)
+    for (PetscInt i = 0; i < ns->m.nv; i++) {
+      PetscCheck(PetscIsNormalReal(p[i]) || p[i] == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "LmNSSetInitialGuess: pressure at vertex %d is not finite", (int)i);
+      ns->guess_p[i] = p[i];
+    }
+  PetscFunctionReturn(0);
+}
+
+/* X = the initial guess (owned entries) */
+static PetscErrorCode load_guess(LmNS ns, Vec X)
+{
+  PetscScalar *x;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArray(X, &x));
+  for (PetscInt n = 0; n < ns->nnode; n++) {
+    const PetscInt u0 = ns->udof[n];
+    if (u0 < ns->rstart || u0 >= ns->rend) continue;
+    for (int c = 0; c < 3; c++) x[u0 + c - ns->rstart] = ns->guess_u[3 * n + c];
+  }
+  for (PetscInt v = 0; v < ns->m.nv; v++) {
+    const PetscInt p0 = ns->pdof[v];
+    if (p0 < ns->rstart || p0 >= ns->rend) continue;
+    x[p0 - ns->rstart] = ns->guess_p[v];
+  }
+  PetscCall(VecRestoreArray(X, &x));
   PetscFunctionReturn(0);
 }
 
@@ -251,11 +308,19 @@ PetscErrorCode LmNSSolve(LmNS ns)
   ns->njac           = 0;
   K                  = ns->rho > 0 ? ns->re_steps : 1;
   PetscCall(VecZeroEntries(ns->X));
-  /* Stokes initial guess at the first continuation level */
-  ns->conv_scale   = 0;
-  ns->inflow_scale = 1.0 / K;
-  PetscCall(solve_step(ns, "Stokes solve"));
-  if (ns->rho > 0) {
+  if (ns->guess_u) {
+    /* the user's guess: Newton at the full inflow */
+    PetscCall(load_guess(ns, ns->X));
+    ns->conv_scale   = ns->rho > 0 ? 1 : 0;
+    ns->inflow_scale = 1.0;
+    PetscCall(solve_step(ns, ns->rho > 0 ? "Newton from the initial guess" : "Stokes solve from the initial guess"));
+  } else {
+    /* Stokes initial guess at the first continuation level */
+    ns->conv_scale   = 0;
+    ns->inflow_scale = 1.0 / K;
+    PetscCall(solve_step(ns, "Stokes solve"));
+  }
+  if (ns->rho > 0 && !ns->guess_u) {
     ns->conv_scale = 1;
     for (PetscInt k = 1; k <= K; k++) {
       char what[64];

@@ -80,6 +80,8 @@ struct _p_LmNS {
   SNES        snes;
   VecScatter  toall;
   Vec         Xall;
+  /* initial guess (LmNSSetInitialGuess), node layout */
+  double     *guess_u, *guess_p;
   /* gathered solution */
   double     *u, *p;
   /* inlet information */

@@ -87,6 +87,38 @@ int main(int argc, char **argv)
       if (system(path)) printf("could not remove %s\n", dir);
     }
   }
+  /* restart from the converged field (LmNSSetInitialGuess): Newton converges at once to the same field */
+  {
+    LmNS          ns2 = NULL;
+    LmNSStats     st2;
+    const double *u1, *p1, *u2, *p2;
+    LmInt         nv, ne, nv2, ne2;
+    double        du = 0, un = 0, dpn = 0, pn = 0;
+    LM_TRY(LmNSGetSolution(ns, &nv, &ne, NULL, &u1, &p1));
+    LM_TRY(LmNSCreate(PETSC_COMM_WORLD, &ns2));
+    LM_TRY(LmNSSetMesh(ns2, v));
+    LM_TRY(LmNSGetNodes(ns2, &nv2, &ne2, NULL));
+    LM_EXPECT(nv2 == nv && ne2 == ne, "LmNSGetNodes: %d %d vs %d %d", (int)nv2, (int)ne2, (int)nv, (int)ne);
+    LM_TRY(LmNSSetMeshUnit(ns2, 1e-3));
+    LM_TRY(LmNSSetReynolds(ns2, 100));
+    LM_TRY(LmNSSetFromOptions(ns2));
+    LM_TRY(LmNSSetInitialGuess(ns2, u1, p1));
+    LM_TRY(LmNSSolve(ns2));
+    LM_TRY(LmNSGetStats(ns2, &st2));
+    LM_TRY(LmNSGetSolution(ns2, NULL, NULL, NULL, &u2, &p2));
+    for (LmInt i = 0; i < 3 * (nv + ne); i++) {
+      du += PetscSqr(u2[i] - u1[i]);
+      un += PetscSqr(u1[i]);
+    }
+    for (LmInt i = 0; i < nv; i++) {
+      dpn += PetscSqr(p2[i] - p1[i]);
+      pn += PetscSqr(p1[i]);
+    }
+    printf("restart from the solution: %d Newton iterations (first solve %d), relative change u %.1e p %.1e\n", (int)st2.newton_its, (int)st.newton_its, sqrt(du / un), sqrt(dpn / pn));
+    LM_EXPECT(st2.newton_its <= 1 && st2.nsteps == 1, "restart: %d Newton iterations in %d steps", (int)st2.newton_its, (int)st2.nsteps);
+    LM_EXPECT(sqrt(du / un) < 1e-8 && sqrt(dpn / pn) < 1e-8, "restart changed the field: u %.1e p %.1e", sqrt(du / un), sqrt(dpn / pn));
+    LM_TRY(LmNSDestroy(&ns2));
+  }
   LM_TRY(LmWallFieldDestroy(&w));
   LM_TRY(LmNSDestroy(&ns));
   LM_TRY(LmVolumeDestroy(&v));
