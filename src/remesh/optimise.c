@@ -274,13 +274,371 @@ static PetscErrorCode remove_valence3(LmSurface s, const unsigned char *fixed, L
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmInt *host, const unsigned char *fixed, LmInt niter, LmInt *nswaps)
+/* ---- isotropic edge operations (Botsch & Kobbelt, "A remeshing approach to multiresolution
+ * modeling", SGP 2004): split edges longer than 4/3 h, collapse edges shorter than 4/5 h, flip edges
+ * to bring the valences to 6 (4 on an open boundary), tangential smoothing; h = hscale * size field.
+ * Points are projected onto the input surface; tag and open boundary edges are never touched. */
+typedef struct {
+  LmSurface      s;
+  const LmProjector *pr;
+  LmSizeField    sf;
+  double         hscale;
+  LmInt          vcap;
+  LmInt         *host;
+  unsigned char *fixed, *open, *touched;
+  LmInt         *vs, *vt, *val;
+} Iso;
+
+static double iso_h(const Iso *Z, const double *a, const double *b)
 {
-  LmInt *vs, *vt, *fill;
+  double m[3];
+  for (int i = 0; i < 3; i++) m[i] = 0.5 * (a[i] + b[i]);
+  return Z->hscale * LmSizeFieldEvaluate(Z->sf, m);
+}
+
+static PetscErrorCode iso_grow(Iso *Z, LmInt np)
+{
+  PetscFunctionBegin;
+  if (np <= Z->vcap) PetscFunctionReturn(0);
+  LmInt          cap = PetscMax(2 * Z->vcap, np + 1024), *h;
+  unsigned char *f, *o, *t;
+  PetscCall(PetscMalloc1(cap, &h));
+  PetscCall(PetscCalloc1(cap, &f));
+  PetscCall(PetscCalloc1(cap, &o));
+  PetscCall(PetscCalloc1(cap, &t));
+  PetscCall(PetscArraycpy(h, Z->host, Z->vcap));
+  PetscCall(PetscArraycpy(f, Z->fixed, Z->vcap));
+  PetscCall(PetscArraycpy(o, Z->open, Z->vcap));
+  PetscCall(PetscFree(Z->host));
+  PetscCall(PetscFree(Z->fixed));
+  PetscCall(PetscFree(Z->open));
+  PetscCall(PetscFree(Z->touched));
+  Z->host = h, Z->fixed = f, Z->open = o, Z->touched = t, Z->vcap = cap;
+  PetscFunctionReturn(0);
+}
+
+/* vertex -> triangles (dead triangles, tri[0] < 0, skipped), valences, open-boundary flags */
+static PetscErrorCode iso_incidence(Iso *Z)
+{
+  LmSurface s = Z->s;
+  LmInt    *fill;
+
+  PetscFunctionBegin;
+  PetscCall(PetscFree(Z->vs));
+  PetscCall(PetscFree(Z->vt));
+  PetscCall(PetscFree(Z->val));
+  PetscCall(PetscCalloc1((size_t)s->np + 1, &Z->vs));
+  PetscCall(PetscMalloc1(3 * (size_t)s->ntri + 1, &Z->vt));
+  PetscCall(PetscCalloc1((size_t)s->np + 1, &Z->val));
+  for (LmInt k = 0; k < 3 * s->ntri; k++) Z->vs[s->tri[k] + 1]++;
+  for (LmInt v = 0; v < s->np; v++) Z->vs[v + 1] += Z->vs[v];
+  PetscCall(PetscMalloc1((size_t)s->np + 1, &fill));
+  PetscCall(PetscArraycpy(fill, Z->vs, s->np));
+  for (LmInt k = 0; k < 3 * s->ntri; k++) Z->vt[fill[s->tri[k]]++] = k / 3;
+  PetscCall(PetscFree(fill));
+  /* valence = incident triangles (+1 on an open boundary) */
+  for (LmInt v = 0; v < s->np; v++) Z->open[v] = 0;
+  for (LmInt t = 0; t < s->ntri; t++)
+    for (int e = 0; e < 3; e++)
+      if (s->nbr[3 * t + e] < 0) Z->open[s->tri[3 * t + e]] = Z->open[s->tri[3 * t + (e + 1) % 3]] = 1;
+  for (LmInt v = 0; v < s->np; v++) Z->val[v] = Z->vs[v + 1] - Z->vs[v] + Z->open[v];
+  PetscFunctionReturn(0);
+}
+
+static void tri_n(const double *a, const double *b, const double *c, double n[3])
+{
+  double e1[3], e2[3];
+  LmSub3(b, a, e1);
+  LmSub3(c, a, e2);
+  LmCross3(e1, e2, n);
+}
+
+/* would moving vertex `v` to x (and renaming vertex `rem` to v, dropping triangles t0,t1) keep the ring
+   valid?  Checks orientation against the old normals, kappa >= kfloor, edges from x shorter than lmax. */
+static int iso_ring_ok(const Iso *Z, LmInt v, LmInt rem, LmInt t0, LmInt t1, const double *x, double kfloor, double lmax)
+{
+  LmSurface s = Z->s;
+  for (int w = 0; w < 2; w++) {
+    LmInt z = w ? rem : v;
+    if (z < 0) continue;
+    for (LmInt j = Z->vs[z]; j < Z->vs[z + 1]; j++) {
+      LmInt t = Z->vt[j];
+      if (t == t0 || t == t1 || s->tri[3 * t] < 0) continue;
+      const double *P[3];
+      double        nold[3], nnew[3];
+      for (int k = 0; k < 3; k++) {
+        LmInt q = s->tri[3 * t + k];
+        P[k]    = s->xyz + 3 * q;
+      }
+      tri_n(P[0], P[1], P[2], nold);
+      for (int k = 0; k < 3; k++) {
+        LmInt q = s->tri[3 * t + k];
+        if (q == z) P[k] = x;
+        else if (lmax > 0 && LmDist3(x, s->xyz + 3 * q) > lmax) return 0;
+      }
+      tri_n(P[0], P[1], P[2], nnew);
+      double ln = LmNorm3(nnew), lo = LmNorm3(nold);
+      if (!(ln > 0) || LmDot3(nnew, nold) < 0.7 * ln * lo) return 0;
+      if (LmTriKappa(P[0], P[1], P[2]) < kfloor) return 0;
+    }
+  }
+  return 1;
+}
+
+/* the edge of t opposite... : t's edge e runs tri[e] -> tri[e+1] */
+static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
+{
+  LmSurface s = Z->s;
+  LmInt     ntri0 = s->ntri;
+
+  PetscFunctionBegin;
+  *nops = 0;
+  PetscCall(iso_incidence(Z));
+  PetscCall(PetscArrayzero(Z->touched, s->np));
+  for (LmInt t = 0; t < ntri0; t++) {
+    if (s->tri[3 * t] < 0) continue;
+    for (int e = 0; e < 3; e++) {
+      LmInt u = s->nbr[3 * t + e];
+      if (u < 0 || u >= ntri0 || s->tri[3 * u] < 0 || s->tag[u] != s->tag[t]) continue;
+      LmInt a = s->tri[3 * t + e], b = s->tri[3 * t + (e + 1) % 3], c = s->tri[3 * t + (e + 2) % 3];
+      if (split && u < t) continue;
+      int f = -1;
+      for (int i = 0; i < 3; i++)
+        if (s->tri[3 * u + i] == b && s->tri[3 * u + (i + 1) % 3] == a) f = i;
+      if (f < 0) continue;
+      LmInt d = s->tri[3 * u + (f + 2) % 3];
+      if (Z->touched[a] || Z->touched[b] || Z->touched[c] || Z->touched[d]) continue;
+      double len = LmDist3(s->xyz + 3 * a, s->xyz + 3 * b), h = iso_h(Z, s->xyz + 3 * a, s->xyz + 3 * b);
+      if (split) {
+        if (len <= 4.0 / 3.0 * h) continue;
+        double m[3], x[3];
+        for (int i = 0; i < 3; i++) m[i] = 0.5 * (s->xyz[3 * a + i] + s->xyz[3 * b + i]);
+        LmInt hh = Z->host[a], id, tn;
+        LmProjectorProject(Z->pr, m, &hh, x);
+        PetscCall(LmSurfaceAddPoint(s, x, &id));
+        PetscCall(iso_grow(Z, s->np));
+        Z->host[id] = hh, Z->fixed[id] = 0, Z->open[id] = 0, Z->touched[id] = 1;
+        /* t = (a,b,c) -> (a,m,c) + (m,b,c); u = (b,a,d) -> (b,m,d) + (m,a,d) */
+        s->tri[3 * t + (e + 1) % 3] = id;
+        PetscCall(LmSurfaceAddTriangle(s, id, b, c, s->tag[t], &tn));
+        s->tri[3 * u + (f + 1) % 3] = id;
+        PetscCall(LmSurfaceAddTriangle(s, id, a, d, s->tag[u], &tn));
+        Z->touched[a] = Z->touched[b] = Z->touched[c] = Z->touched[d] = 1;
+        (*nops)++;
+        break;
+      } else {
+        if (len >= 0.8 * h) continue;
+        if (Z->fixed[a] && Z->fixed[b]) continue;
+        if (Z->open[a] || Z->open[b]) continue;
+        LmInt keep = Z->fixed[b] ? b : a, rem = keep == a ? b : a;
+        /* link condition: the common neighbours of a and b are c and d only */
+        int bad = 0;
+        for (LmInt j = Z->vs[a]; j < Z->vs[a + 1] && !bad; j++) {
+          LmInt ta = Z->vt[j];
+          for (int k = 0; k < 3 && !bad; k++) {
+            LmInt q = s->tri[3 * ta + k];
+            if (q == a || q == b || q == c || q == d) continue;
+            for (LmInt jj = Z->vs[b]; jj < Z->vs[b + 1]; jj++) {
+              LmInt tb = Z->vt[jj];
+              if (s->tri[3 * tb] == q || s->tri[3 * tb + 1] == q || s->tri[3 * tb + 2] == q) {
+                bad = 1;
+                break;
+              }
+            }
+          }
+        }
+        if (bad || Z->val[c] <= 4 || Z->val[d] <= 4) continue;
+        if (Z->val[a] + Z->val[b] - 4 > 9) continue; /* would make a high valence */
+        double x[3];
+        LmInt  hh = Z->host[keep];
+        if (Z->fixed[keep]) {
+          for (int i = 0; i < 3; i++) x[i] = s->xyz[3 * keep + i];
+        } else {
+          double m[3];
+          for (int i = 0; i < 3; i++) m[i] = 0.5 * (s->xyz[3 * a + i] + s->xyz[3 * b + i]);
+          LmProjectorProject(Z->pr, m, &hh, x);
+        }
+        if (!iso_ring_ok(Z, keep, rem, t, u, x, 0.3, 4.0 / 3.0 * h)) continue;
+        /* do it */
+        for (LmInt j = Z->vs[rem]; j < Z->vs[rem + 1]; j++) {
+          LmInt tr = Z->vt[j];
+          for (int k = 0; k < 3; k++)
+            if (s->tri[3 * tr + k] == rem) s->tri[3 * tr + k] = keep;
+        }
+        for (int i = 0; i < 3; i++) s->xyz[3 * keep + i] = x[i];
+        Z->host[keep] = hh;
+        s->tri[3 * t] = s->tri[3 * t + 1] = s->tri[3 * t + 2] = -1;
+        s->tri[3 * u] = s->tri[3 * u + 1] = s->tri[3 * u + 2] = -1;
+        /* touch both rings */
+        for (int w = 0; w < 2; w++) {
+          LmInt z = w ? rem : keep;
+          for (LmInt j = Z->vs[z]; j < Z->vs[z + 1]; j++)
+            for (int k = 0; k < 3; k++) {
+              LmInt q = s->tri[3 * Z->vt[j] + k];
+              if (q >= 0) Z->touched[q] = 1;
+            }
+        }
+        Z->touched[rem] = 1;
+        (*nops)++;
+        break;
+      }
+    }
+  }
+  if (!split && *nops) { /* drop dead triangles */
+    LmInt nt = 0;
+    for (LmInt t = 0; t < s->ntri; t++) {
+      if (s->tri[3 * t] < 0) continue;
+      for (int k = 0; k < 3; k++) s->tri[3 * nt + k] = s->tri[3 * t + k];
+      s->tag[nt++] = s->tag[t];
+    }
+    s->ntri = nt;
+  }
+  if (*nops) {
+    PetscCall(LmSurfaceInvalidate(s));
+    PetscCall(LmSurfaceBuildAdjacency(s));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* flips that lower the valence excess sum (val - 6)^2 (4 on open boundaries), if the triangles stay
+   reasonable (kappa >= 0.2 and >= half the old minimum) and the surface does not crease */
+static PetscErrorCode iso_valence_flips(Iso *Z, LmInt *nflips)
+{
+  LmSurface s = Z->s;
+
+  PetscFunctionBegin;
+  *nflips = 0;
+  for (LmInt t = 0; t < s->ntri; t++)
+    for (int e = 0; e < 3; e++) {
+      LmInt u = s->nbr[3 * t + e];
+      if (u < 0 || u < t || s->tag[u] != s->tag[t]) continue;
+      LmInt a = s->tri[3 * t + e], b = s->tri[3 * t + (e + 1) % 3], c = s->tri[3 * t + (e + 2) % 3];
+      int   f = -1;
+      for (int i = 0; i < 3; i++)
+        if (s->tri[3 * u + i] == b && s->tri[3 * u + (i + 1) % 3] == a) f = i;
+      if (f < 0) continue;
+      LmInt d = s->tri[3 * u + (f + 2) % 3];
+      if (Z->val[a] <= 3 || Z->val[b] <= 3) continue;
+      LmInt ta = Z->open[a] ? 4 : 6, tb = Z->open[b] ? 4 : 6, tc = Z->open[c] ? 4 : 6, td = Z->open[d] ? 4 : 6;
+      LmInt da = Z->val[a] - ta, db = Z->val[b] - tb, dc = Z->val[c] - tc, dd = Z->val[d] - td;
+      LmInt before = da * da + db * db + dc * dc + dd * dd;
+      LmInt after  = (da - 1) * (da - 1) + (db - 1) * (db - 1) + (dc + 1) * (dc + 1) + (dd + 1) * (dd + 1);
+      if (after >= before) continue;
+      const double *A = s->xyz + 3 * a, *B = s->xyz + 3 * b, *C = s->xyz + 3 * c, *D = s->xyz + 3 * d;
+      double        k0 = PetscMin(LmTriKappa(A, B, C), LmTriKappa(B, A, D));
+      double        k1 = PetscMin(LmTriKappa(A, D, C), LmTriKappa(D, B, C));
+      if (k1 < 0.2 || k1 < 0.5 * k0) continue;
+      double n0[3], n1[3], m0[3], m1[3];
+      tri_normal(A, B, C, n0);
+      tri_normal(B, A, D, n1);
+      tri_normal(A, D, C, m0);
+      tri_normal(D, B, C, m1);
+      double dold = LmDot3(n0, n1), dnew = LmDot3(m0, m1);
+      if (dnew < 0.5 || dnew < dold - 0.03) continue;
+      if (LmDot3(m0, n0) < 0.5 || LmDot3(m1, n1) < 0.5) continue;
+      if (has_edge(s, t, c, d)) continue;
+      LmInt Nbc = s->nbr[3 * t + (e + 1) % 3], Nca = s->nbr[3 * t + (e + 2) % 3];
+      LmInt Nad = s->nbr[3 * u + (f + 1) % 3], Ndb = s->nbr[3 * u + (f + 2) % 3];
+      s->tri[3 * t] = a, s->tri[3 * t + 1] = d, s->tri[3 * t + 2] = c;
+      s->nbr[3 * t] = Nad, s->nbr[3 * t + 1] = u, s->nbr[3 * t + 2] = Nca;
+      s->tri[3 * u] = d, s->tri[3 * u + 1] = b, s->tri[3 * u + 2] = c;
+      s->nbr[3 * u] = Ndb, s->nbr[3 * u + 1] = Nbc, s->nbr[3 * u + 2] = t;
+      set_back(s, Nad, u, t);
+      set_back(s, Nbc, t, u);
+      Z->val[a]--, Z->val[b]--, Z->val[c]++, Z->val[d]++;
+      (*nflips)++;
+      break;
+    }
+  PetscFunctionReturn(0);
+}
+
+/* tangential smoothing: each free vertex towards the area-weighted centroid of its ring's triangle
+   centroids, in its tangent plane, then projected onto the input (refused if the ring folds) */
+static PetscErrorCode iso_smooth(Iso *Z, double lambda)
+{
+  LmSurface s = Z->s;
+
+  PetscFunctionBegin;
+  PetscCall(iso_incidence(Z));
+  for (LmInt v = 0; v < s->np; v++) {
+    if (Z->fixed[v] || Z->open[v] || Z->vs[v + 1] == Z->vs[v]) continue;
+    double cen[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, wsum = 0;
+    for (LmInt j = Z->vs[v]; j < Z->vs[v + 1]; j++) {
+      const LmInt *tv = s->tri + 3 * Z->vt[j];
+      double       n[3];
+      tri_n(s->xyz + 3 * tv[0], s->xyz + 3 * tv[1], s->xyz + 3 * tv[2], n);
+      double w = LmNorm3(n);
+      for (int i = 0; i < 3; i++) {
+        nrm[i] += n[i];
+        cen[i] += w * (s->xyz[3 * tv[0] + i] + s->xyz[3 * tv[1] + i] + s->xyz[3 * tv[2] + i]) / 3;
+      }
+      wsum += w;
+    }
+    double nl = LmNorm3(nrm);
+    if (!(nl > 0) || !(wsum > 0)) continue;
+    double dl[3], q[3], x[3];
+    for (int i = 0; i < 3; i++) {
+      nrm[i] /= nl;
+      dl[i] = cen[i] / wsum - s->xyz[3 * v + i];
+    }
+    double dn = LmDot3(dl, nrm);
+    for (int i = 0; i < 3; i++) q[i] = s->xyz[3 * v + i] + lambda * (dl[i] - dn * nrm[i]);
+    LmInt hh = Z->host[v];
+    LmProjectorProject(Z->pr, q, &hh, x);
+    if (!iso_ring_ok(Z, v, -1, -1, -1, x, 0.05, 0)) continue;
+    for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x[i];
+    Z->host[v] = hh;
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode iso_improve(Iso *Z, LmInt rounds)
+{
+  PetscFunctionBegin;
+  for (LmInt r = 0; r < rounds; r++) {
+    LmInt ns, nc, nf, nft = 0;
+    PetscCall(iso_split_collapse(Z, PETSC_TRUE, &ns));
+    PetscCall(iso_split_collapse(Z, PETSC_FALSE, &nc));
+    PetscCall(iso_incidence(Z));
+    for (int k = 0; k < 4; k++) {
+      PetscCall(iso_valence_flips(Z, &nf));
+      nft += nf;
+      if (!nf) break;
+    }
+    PetscCall(iso_smooth(Z, 0.5));
+    PetscCall(iso_smooth(Z, 0.5));
+    if (getenv("LUMEN_DEBUG_OPTIMISE")) {
+      double kmin, kmean;
+      PetscCall(LmSurfaceKappa(Z->s, &kmin, &kmean));
+      fprintf(stderr, "iso round %d: %d splits, %d collapses, %d flips; %d triangles, kappa min %.3f mean %.4f\n", (int)r, (int)ns, (int)nc, (int)nft, (int)Z->s->ntri, kmin, kmean);
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmSizeField sf, double hscale, LmInt **host_io, unsigned char **fixed_io, LmInt niter, LmInt *nswaps)
+{
+  LmInt *vs, *vt, *fill, *host;
+  unsigned char *fixed;
 
   PetscFunctionBegin;
   *nswaps = 0;
   PetscCall(LmSurfaceBuildAdjacency(s));
+  if (sf && niter > 0) {
+    Iso Z = {0};
+    Z.s = s, Z.pr = pr, Z.sf = sf, Z.hscale = hscale, Z.vcap = s->np;
+    Z.host = *host_io, Z.fixed = *fixed_io;
+    PetscCall(PetscCalloc1(Z.vcap + 1, &Z.open));
+    PetscCall(PetscCalloc1(Z.vcap + 1, &Z.touched));
+    PetscCall(iso_improve(&Z, niter));
+    *host_io = Z.host, *fixed_io = Z.fixed;
+    PetscCall(PetscFree(Z.open));
+    PetscCall(PetscFree(Z.touched));
+    PetscCall(PetscFree(Z.vs));
+    PetscCall(PetscFree(Z.vt));
+    PetscCall(PetscFree(Z.val));
+  }
+  host = *host_io, fixed = *fixed_io;
   PetscCall(PetscMalloc3((size_t)s->np + 1, &vs, 3 * (size_t)s->ntri + 1, &vt, (size_t)s->np + 1, &fill));
   for (LmInt it = 0; it < niter; it++) {
     LmInt nsw, nmoved = 0, nrem;

@@ -745,17 +745,25 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
       r->rep.t_mesh += t2 - t1;
       t1 = t2;
     }
-    PetscCall(LmOptimise(res, &pr, o.host, o.fixed, r->optimise, &r->rep.nswaps));
+    LmInt         *vhost;
+    unsigned char *vfixed;
+    PetscCall(PetscMalloc1(o.np + 1, &vhost));
+    PetscCall(PetscMalloc1(o.np + 1, &vfixed));
+    PetscCall(PetscArraycpy(vhost, o.host, o.np));
+    PetscCall(PetscArraycpy(vfixed, o.fixed, o.np));
+    PetscCall(LmOptimise(res, &pr, r->sf, hscale, &vhost, &vfixed, r->optimise, &r->rep.nswaps));
     /* chord distance estimate: triangle centroids to the input */
     r->rep.dist_max = 0;
     for (LmInt t = 0; t < res->ntri; t++) {
       double c[3], x[3];
-      LmInt  h = o.host[res->tri[3 * t]];
+      LmInt  h = vhost[res->tri[3 * t]];
       for (int i = 0; i < 3; i++) c[i] = (res->xyz[3 * res->tri[3 * t] + i] + res->xyz[3 * res->tri[3 * t + 1] + i] + res->xyz[3 * res->tri[3 * t + 2] + i]) / 3;
       LmProjectorProject(&pr, c, &h, x);
       r->rep.dist_max = PetscMax(r->rep.dist_max, LmDist3(c, x));
     }
     PetscCall(PetscFree3(o.xyz, o.host, o.fixed));
+    PetscCall(PetscFree(vhost));
+    PetscCall(PetscFree(vfixed));
     PetscCall(LmSurfaceRemoveUnusedPoints(res, NULL)); /* vertices removed by the optimisation */
     PetscCall(PetscFree2(ot.tri, ot.tag));
     {

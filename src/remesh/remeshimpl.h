@@ -132,8 +132,11 @@ PetscErrorCode LmProjectorFree(LmProjector *pr);
 void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, double out[3]);
 
 /* Edge swaps and tangential smoothing of `out` (vertices projected onto pr->in); fixed[v] vertices
-   stay, constrained edges (tag or open boundaries) are never swapped.  host: np. */
-PetscErrorCode LmOptimise(LmSurface out, const LmProjector *pr, LmInt *host, const unsigned char *fixed, LmInt niter, LmInt *nswaps);
+   stay, constrained edges (tag or open boundaries) are never swapped.  With a size field sf, first
+   `niter` rounds of isotropic edge splits/collapses/valence flips/tangential smoothing to the size
+   hscale * sf (Botsch & Kobbelt 2004).  *host, *fixed: PetscMalloc'd arrays of out->np entries, replaced
+   by larger ones when vertices are added. */
+PetscErrorCode LmOptimise(LmSurface out, const LmProjector *pr, LmSizeField sf, double hscale, LmInt **host, unsigned char **fixed, LmInt niter, LmInt *nswaps);
 
 /* Taubin lambda/mu smoothing (volume-preserving to first order); boundary and tag-boundary vertices
    stay.  Output: the largest distance a vertex moved. */
