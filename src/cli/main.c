@@ -2,6 +2,7 @@
  *   lumen <command> IN -o OUT [-stage_option value ...]
  * Options go through PETSc's options database (-options_file F works, PETSc's own options pass through). */
 #include "cli.h"
+#include <stdlib.h>
 #include <string.h>
 
 static const char banner[] = "lumen: meshes and flow for segmented vessels\n";
@@ -45,6 +46,14 @@ int main(int argc, char **argv)
       printf("%s", cmd->usage);
       return 0;
     }
+  /* Not started by a launcher (mpiexec/srun): a one-rank run needs no network transport.  Open MPI's
+     singleton start-up otherwise spawns a daemon and probes UCX (~0.4-0.8 s wall of a 1 s remesh);
+     the user's own OMPI_MCA_* settings win (overwrite 0). */
+  if (!getenv("OMPI_COMM_WORLD_SIZE") && !getenv("PMIX_RANK") && !getenv("PMI_RANK") && !getenv("PMI_SIZE")) {
+    setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+    setenv("OMPI_MCA_pml", "ob1", 0);
+    setenv("OMPI_MCA_btl", "self", 0);
+  }
   ierr = PetscInitialize(&argc, &argv, NULL, NULL);
   if (ierr) return (int)ierr;
   ierr = PetscPushErrorHandler(lumen_error_handler, NULL);
