@@ -28,6 +28,8 @@ typedef struct {
   LmInt  npatches;          /* patches meshed */
   LmInt  npatches_genus0;   /* patches verified genus 0 with one boundary loop */
   double aspect_max;        /* largest patch aspect ratio pi D^2/(4A) */
+  LmInt  naspect_over;      /* patches above the bound -remesh_aspect ... */
+  LmInt  naspect_small;     /* ... of which too small to split (under 8 h^2 or 16 input triangles) */
   LmInt  nfold_splits;      /* patches split again because their map folded */
   LmInt  nfallback;         /* patches that fell back to the Tutte (uniform-weight) harmonic map */
   LmInt  nfolded_final;     /* folded parameter-plane triangles left (0 = all maps one-to-one) */
@@ -38,7 +40,8 @@ typedef struct {
   double smooth_move;       /* largest distance -remesh_smooth moved the input */
   double dist_max;          /* two-sided distance estimate between output vertices/input and back */
   LmInt  nswaps;
-  double t_partition, t_map, t_mesh, t_optimise, t_total; /* seconds */
+  double t_partition, t_map, t_mesh, t_optimise, t_total; /* seconds (wall) */
+  double c_partition, c_map, c_mesh, c_optimise, c_total; /* seconds (CPU time of the process) */
 } LmRemeshReport;
 
 typedef struct _p_LmRemesh *LmRemesh;

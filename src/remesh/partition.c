@@ -1,88 +1,212 @@
 /* Patch partition for the parametrization (paper, "Results": max-cut partitioner on a multiscale
  * Laplacian map, after Marchandise et al.): the surface is first cut along tag boundaries (caps and
  * tagged regions are patch boundaries) and into edge-connected components; a patch that is not a disc
- * (genus 0 from its Euler characteristic, one boundary loop) or whose geometric aspect ratio
- * pi D^2/(4A) (D its geodesic diameter) exceeds the bound is bisected recursively.  A bisection solves
- * the Laplace equation with u = 0 and u = 1 at the two (geodesically) farthest vertices -- the
- * Laplacian map, whose level sets are smooth cross-sections -- and cuts at the area median; the cut
- * curve is then smoothed by relabelling triangles that have two or more neighbours across it.
+ * (genus 0 from its Euler characteristic chi = V - E + F, one boundary loop) or whose geometric aspect
+ * ratio pi D^2/(4A) (D its geodesic diameter, A its area) exceeds the bound is bisected recursively.
+ *
+ * A bisection solves the Laplace equation (clamped cotangent weights, so the discrete maximum principle
+ * holds) with u = 0 and u = 1 at the two geodesically farthest vertices A and B -- the Laplacian map,
+ * whose level sets are smooth cross-sections of a vessel -- and cuts at the area median.  Multiscale:
+ * the large scales come from the geodesic field dA/(dA+dB) (two Dijkstra sweeps), which starts a short
+ * Jacobi-preconditioned conjugate gradient run that only has to remove the small-scale error; the cut
+ * is then smoothed by relabelling triangles that have two neighbours across it.  Everything works on
+ * the surface's adjacency (s->nbr) with scratch arrays of the surface size, so a bisection costs
+ * O(n log n) in the part's size and the whole partition O(n log n log P).
  * Pieces that are disconnected become separate patches. */
 #include "remeshimpl.h"
 #include <math.h>
 
-/* vertex adjacency (CSR) of a patch */
-static PetscErrorCode patch_graph(const LmPatch *p, LmInt **start, LmInt **adj)
+/* A part of the surface in local numbering: vertex graph (CSR, symmetric) with edge lengths and
+   clamped cotangent weights, plus the counts for its Euler characteristic. */
+typedef struct {
+  LmInt   nt, nv, ne, nb;  /* triangles, vertices, edges, boundary edges */
+  LmInt   nloops;          /* boundary loops; -1 when a vertex is pinched (two boundary fans) */
+  LmInt  *gv;              /* nv: surface vertex */
+  LmInt  *lt;              /* 3*nt local vertices */
+  LmInt  *rs, *ra;         /* CSR rows (nv+1) and neighbours */
+  double *len, *w;         /* per CSR entry: edge length, weight */
+  double *xyz;             /* 3*nv */
+  double  area;
+} Part;
+
+static void part_free(Part *P)
 {
-  LmInt *s, *a, *fill;
+  (void)PetscFree(P->gv);
+  (void)PetscFree(P->lt);
+  (void)PetscFree(P->rs);
+  (void)PetscFree(P->ra);
+  (void)PetscFree(P->len);
+  (void)PetscFree(P->w);
+  (void)PetscFree(P->xyz);
+}
+
+static inline double dist3(const double *a, const double *b)
+{
+  double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return sqrt(x * x + y * y + z * z);
+}
+
+static LmInt csr_find(const Part *P, LmInt a, LmInt b)
+{
+  for (LmInt j = P->rs[a]; j < P->rs[a + 1]; j++)
+    if (P->ra[j] == b) return j;
+  return -1;
+}
+
+/* Build the part of the triangles gtri (all with part[] == part[gtri[0]]).  g2l: s->np scratch, all -1
+   on entry and on return.  weights: also compute the cotangent weights. */
+static PetscErrorCode part_build(LmSurface s, const LmInt *part, LmInt nt, const LmInt *gtri, LmInt *g2l, PetscBool weights, Part *P)
+{
+  LmInt which = part[gtri[0]], *next, *fill;
 
   PetscFunctionBegin;
-  PetscCall(PetscCalloc1((size_t)p->nv + 1, &s));
-  for (LmInt t = 0; t < p->ntri; t++)
-    for (int k = 0; k < 3; k++) s[p->tri[3 * t + k] + 1] += 2;
-  for (LmInt v = 0; v < p->nv; v++) s[v + 1] += s[v];
-  PetscCall(PetscMalloc1((size_t)s[p->nv] + 1, &a));
-  PetscCall(PetscMalloc1((size_t)p->nv + 1, &fill));
-  PetscCall(PetscArraycpy(fill, s, p->nv));
-  for (LmInt t = 0; t < p->ntri; t++)
+  PetscCall(PetscMemzero(P, sizeof(*P)));
+  P->nt = nt;
+  PetscCall(PetscMalloc1(3 * (size_t)nt + 1, &P->lt));
+  PetscCall(PetscMalloc1(3 * (size_t)nt + 1, &P->gv));
+  for (LmInt i = 0; i < nt; i++)
     for (int k = 0; k < 3; k++) {
-      LmInt v = p->tri[3 * t + k];
-      a[fill[v]++] = p->tri[3 * t + (k + 1) % 3];
-      a[fill[v]++] = p->tri[3 * t + (k + 2) % 3];
+      LmInt g = s->tri[3 * gtri[i] + k];
+      if (g2l[g] < 0) {
+        g2l[g]         = P->nv;
+        P->gv[P->nv++] = g;
+      }
+      P->lt[3 * i + k] = g2l[g];
     }
+  PetscCall(PetscMalloc1(3 * (size_t)P->nv + 1, &P->xyz));
+  for (LmInt v = 0; v < P->nv; v++)
+    for (int i = 0; i < 3; i++) P->xyz[3 * v + i] = s->xyz[3 * P->gv[v] + i];
+  /* undirected edges once: interior edges from the triangle with the smaller index, boundary edges
+     (no neighbour in the part) from their only triangle */
+  PetscCall(PetscCalloc1((size_t)P->nv + 1, &P->rs));
+  PetscCall(PetscMalloc1((size_t)P->nv + 1, &next));
+  for (LmInt v = 0; v < P->nv; v++) next[v] = -1;
+  PetscBool pinched = PETSC_FALSE;
+  for (LmInt i = 0; i < nt; i++) {
+    LmInt g = gtri[i];
+    for (int e = 0; e < 3; e++) {
+      LmInt u = s->nbr[3 * g + e], a = P->lt[3 * i + e], b = P->lt[3 * i + (e + 1) % 3];
+      if (u >= 0 && part[u] == which) {
+        if (g > u) continue;
+      } else {
+        if (next[a] >= 0) pinched = PETSC_TRUE;
+        next[a] = b;
+        P->nb++;
+      }
+      P->ne++;
+      P->rs[a + 1]++;
+      P->rs[b + 1]++;
+    }
+  }
+  for (LmInt v = 0; v < P->nv; v++) P->rs[v + 1] += P->rs[v];
+  PetscCall(PetscMalloc1((size_t)P->rs[P->nv] + 1, &P->ra));
+  PetscCall(PetscMalloc1((size_t)P->rs[P->nv] + 1, &P->len));
+  PetscCall(PetscMalloc1((size_t)P->nv + 1, &fill));
+  PetscCall(PetscArraycpy(fill, P->rs, P->nv));
+  for (LmInt i = 0; i < nt; i++) {
+    LmInt g = gtri[i];
+    for (int e = 0; e < 3; e++) {
+      LmInt u = s->nbr[3 * g + e], a = P->lt[3 * i + e], b = P->lt[3 * i + (e + 1) % 3];
+      if (u >= 0 && part[u] == which && g > u) continue;
+      double l           = dist3(P->xyz + 3 * a, P->xyz + 3 * b);
+      P->len[fill[a]]    = l;
+      P->ra[fill[a]++]   = b;
+      P->len[fill[b]]    = l;
+      P->ra[fill[b]++]   = a;
+    }
+  }
   PetscCall(PetscFree(fill));
-  *start = s;
-  *adj   = a;
+  /* boundary loops (a pinched vertex has two outgoing boundary edges: not a disc) */
+  if (pinched) P->nloops = -1;
+  else {
+    LmInt traced = 0;
+    for (LmInt v = 0; v < P->nv; v++) {
+      if (next[v] < 0) continue;
+      LmInt w = v, cnt = 0;
+      while (w >= 0 && next[w] >= 0 && cnt <= P->nb) {
+        LmInt n2 = next[w];
+        next[w]  = -2 - n2; /* visited, keeps the successor */
+        w        = n2;
+        cnt++;
+      }
+      if (w != v) pinched = PETSC_TRUE; /* did not close */
+      traced += cnt;
+      P->nloops++;
+    }
+    if (pinched || traced != P->nb) P->nloops = -1;
+  }
+  PetscCall(PetscFree(next));
+  /* area and weights: w_ab = (cot alpha + cot beta)/2, clamped at 0.01 (maximum principle) */
+  if (weights) PetscCall(PetscCalloc1((size_t)P->rs[P->nv] + 1, &P->w));
+  for (LmInt i = 0; i < nt; i++) {
+    const LmInt *v = P->lt + 3 * i;
+    double       e[3][3], c[3], a2;
+    for (int k = 0; k < 3; k++) LmSub3(P->xyz + 3 * v[(k + 2) % 3], P->xyz + 3 * v[(k + 1) % 3], e[k]); /* opposite k */
+    LmCross3(e[1], e[2], c);
+    a2 = sqrt(LmDot3(c, c));
+    P->area += 0.5 * a2;
+    if (!weights || !(a2 > 0)) continue;
+    for (int k = 0; k < 3; k++) {
+      /* angle at k between edges k->k+1 = -e[k+2] and k->k+2 = e[k+1] */
+      double cot = -LmDot3(e[(k + 2) % 3], e[(k + 1) % 3]) / a2;
+      LmInt  j   = csr_find(P, v[(k + 1) % 3], v[(k + 2) % 3]), jj = csr_find(P, v[(k + 2) % 3], v[(k + 1) % 3]);
+      if (j >= 0) P->w[j] += 0.5 * cot;
+      if (jj >= 0) P->w[jj] += 0.5 * cot;
+    }
+  }
+  if (weights)
+    for (LmInt j = 0; j < P->rs[P->nv]; j++) P->w[j] = PetscMax(P->w[j], 0.01);
+  for (LmInt v = 0; v < P->nv; v++) g2l[P->gv[v]] = -1;
   PetscFunctionReturn(0);
 }
 
-/* Dijkstra over edge lengths from src; d: nv output; returns the farthest vertex */
-static PetscErrorCode dijkstra(const LmPatch *p, const LmInt *gs, const LmInt *ga, LmInt src, double *d, LmInt *far)
+static PetscBool part_is_disc(const Part *P)
 {
-  LmInt *heap, *pos, n = 0;
+  LmInt chi = P->nv - P->ne + P->nt;
+  return P->nloops == 1 && chi == 1 ? PETSC_TRUE : PETSC_FALSE; /* genus (2 - chi - loops)/2 = 0 */
+}
 
-  PetscFunctionBegin;
-  PetscCall(PetscMalloc2(p->nv, &heap, p->nv, &pos));
-  for (LmInt v = 0; v < p->nv; v++) {
+/* Dijkstra over edge lengths from src; d: nv output; heap, pos: nv scratch; returns the farthest vertex */
+static LmInt dijkstra(const Part *P, LmInt src, double *d, LmInt *heap, LmInt *pos)
+{
+  LmInt n = 1, far = src;
+
+  for (LmInt v = 0; v < P->nv; v++) {
     d[v]   = PETSC_MAX_REAL;
     pos[v] = -1;
   }
-  d[src]  = 0;
-  heap[0] = src;
+  d[src]   = 0;
+  heap[0]  = src;
   pos[src] = 0;
-  n        = 1;
-  *far     = src;
   while (n > 0) {
     LmInt u = heap[0];
-    heap[0]  = heap[--n];
+    heap[0] = heap[--n];
     pos[heap[0]] = 0;
-    pos[u]   = -2; /* done */
-    { /* sift down */
+    pos[u]       = -2; /* done */
+    {                  /* sift down */
       LmInt i = 0;
       for (;;) {
         LmInt l = 2 * i + 1, r = l + 1, m = i;
         if (l < n && d[heap[l]] < d[heap[m]]) m = l;
         if (r < n && d[heap[r]] < d[heap[m]]) m = r;
         if (m == i) break;
-        LmInt tmp = heap[i];
-        heap[i]   = heap[m];
-        heap[m]   = tmp;
+        LmInt tmp    = heap[i];
+        heap[i]      = heap[m];
+        heap[m]      = tmp;
         pos[heap[i]] = i;
         pos[heap[m]] = m;
-        i = m;
+        i            = m;
       }
     }
-    if (d[u] > d[*far]) *far = u;
-    for (LmInt j = gs[u]; j < gs[u + 1]; j++) {
-      LmInt  w  = ga[j];
+    if (d[u] > d[far]) far = u;
+    for (LmInt j = P->rs[u]; j < P->rs[u + 1]; j++) {
+      LmInt w = P->ra[j];
       if (pos[w] == -2) continue;
-      double nd = d[u] + LmDist3(p->xyz + 3 * u, p->xyz + 3 * w);
+      double nd = d[u] + P->len[j];
       if (nd >= d[w]) continue;
-      d[w] = nd;
+      d[w]    = nd;
       LmInt i = pos[w];
-      if (i < 0) {
-        i = n++;
-        heap[i] = w;
-      }
+      if (i < 0) i = n++;
       while (i > 0 && d[heap[(i - 1) / 2]] > nd) { /* sift up */
         heap[i]      = heap[(i - 1) / 2];
         pos[heap[i]] = i;
@@ -92,74 +216,64 @@ static PetscErrorCode dijkstra(const LmPatch *p, const LmInt *gs, const LmInt *g
       pos[w]  = i;
     }
   }
+  return far;
+}
+
+/* farthest pair (two sweeps from the first vertex): A, B, D = d(A,B); dA: distances from A */
+static PetscErrorCode far_pair(const Part *P, LmInt *A, LmInt *B, double *D, double *dA)
+{
+  LmInt *heap, *pos;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc2(P->nv, &heap, P->nv, &pos));
+  *A = dijkstra(P, 0, dA, heap, pos);
+  *B = dijkstra(P, *A, dA, heap, pos);
+  *D = dA[*B];
   PetscCall(PetscFree2(heap, pos));
   PetscFunctionReturn(0);
 }
 
-static double patch_area(const LmPatch *p)
-{
-  double a = 0;
-  for (LmInt t = 0; t < p->ntri; t++) {
-    double e1[3], e2[3], c[3];
-    LmSub3(p->xyz + 3 * p->tri[3 * t + 1], p->xyz + 3 * p->tri[3 * t], e1);
-    LmSub3(p->xyz + 3 * p->tri[3 * t + 2], p->xyz + 3 * p->tri[3 * t], e2);
-    LmCross3(e1, e2, c);
-    a += 0.5 * LmNorm3(c);
-  }
-  return a;
-}
-
-/* farthest pair (two Dijkstra sweeps) and the aspect ratio */
-static PetscErrorCode far_pair(const LmPatch *p, const LmInt *gs, const LmInt *ga, LmInt *A, LmInt *B, double *D, double *dA)
-{
-  LmInt f1, f2;
-
-  PetscFunctionBegin;
-  PetscCall(dijkstra(p, gs, ga, p->tri[0], dA, &f1));
-  PetscCall(dijkstra(p, gs, ga, f1, dA, &f2));
-  *A = f1;
-  *B = f2;
-  *D = dA[f2];
-  PetscFunctionReturn(0);
-}
+static double aspect_of(const Part *P, double D) { return PETSC_PI * D * D / (4 * PetscMax(P->area, PETSC_SMALL * D * D)); }
 
 PetscErrorCode LmPartitionAspect(LmSurface s, LmInt ntri, const LmInt *gtri, double *aspect)
 {
-  LmPatch p;
-  LmInt  *gs, *ga, A, B;
+  Part    P;
+  LmInt  *g2l, *part, A, B;
   double *d, D;
 
   PetscFunctionBegin;
-  PetscCall(LmPatchBuild(s, ntri, gtri, &p));
-  PetscCall(patch_graph(&p, &gs, &ga));
-  PetscCall(PetscMalloc1((size_t)p.nv + 1, &d));
-  PetscCall(far_pair(&p, gs, ga, &A, &B, &D, d));
-  *aspect = PETSC_PI * D * D / (4 * PetscMax(patch_area(&p), PETSC_SMALL * D * D));
+  *aspect = 1;
+  if (ntri < 1) PetscFunctionReturn(0);
+  PetscCall(LmSurfaceBuildAdjacency(s));
+  /* a private part[] marking exactly these triangles */
+  PetscCall(PetscMalloc2(s->np, &g2l, s->ntri, &part));
+  for (LmInt v = 0; v < s->np; v++) g2l[v] = -1;
+  for (LmInt t = 0; t < s->ntri; t++) part[t] = 0;
+  for (LmInt i = 0; i < ntri; i++) part[gtri[i]] = 1;
+  PetscCall(part_build(s, part, ntri, gtri, g2l, PETSC_FALSE, &P));
+  PetscCall(PetscMalloc1((size_t)P.nv + 1, &d));
+  PetscCall(far_pair(&P, &A, &B, &D, d));
+  *aspect = aspect_of(&P, D);
   PetscCall(PetscFree(d));
-  PetscCall(PetscFree(gs));
-  PetscCall(PetscFree(ga));
-  PetscCall(LmPatchFree(&p));
+  part_free(&P);
+  PetscCall(PetscFree2(g2l, part));
   PetscFunctionReturn(0);
 }
 
-/* triangle components of `part` restricted to triangles with part == which, via s->nbr; labels the
-   second and later components with new part ids */
-static PetscErrorCode split_components(LmSurface s, LmInt *part, LmInt ntri, const LmInt *gtri, LmInt *npart, LmInt *nnew)
+/* triangle components of the triangles gtri (by part equality across s->nbr); the second and later
+   components get new part ids.  seen: s->ntri scratch, zero on entry and on return. */
+static PetscErrorCode split_components(LmSurface s, LmInt *part, LmInt ntri, const LmInt *gtri, LmInt *npart, unsigned char *seen)
 {
-  LmInt         *stack;
-  unsigned char *seen;
-  PetscBool      first = PETSC_TRUE;
+  LmInt    *stack;
+  PetscBool first = PETSC_TRUE;
 
   PetscFunctionBegin;
-  *nnew = 0;
   PetscCall(PetscMalloc1((size_t)ntri + 1, &stack));
-  PetscCall(PetscCalloc1((size_t)s->ntri, &seen));
   for (LmInt i = 0; i < ntri; i++) {
     LmInt t0 = gtri[i];
     if (seen[t0]) continue;
     LmInt old = part[t0], id = first ? old : (*npart)++, n = 0;
-    if (!first) (*nnew)++;
-    first = PETSC_FALSE;
+    first      = PETSC_FALSE;
     stack[n++] = t0;
     seen[t0]   = 1;
     while (n) {
@@ -173,164 +287,195 @@ static PetscErrorCode split_components(LmSurface s, LmInt *part, LmInt ntri, con
       }
     }
   }
-  PetscCall(PetscFree(seen));
+  for (LmInt i = 0; i < ntri; i++) seen[gtri[i]] = 0;
   PetscCall(PetscFree(stack));
   PetscFunctionReturn(0);
 }
 
-/* bisect the triangles gtri (all of part `which`) */
-static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *gtri, LmInt *npart)
+/* Jacobi-preconditioned CG on the Laplacian of P with x fixed where fixed[v]; x: initial guess in,
+   approximate solution out; at most maxit iterations or relative residual rtol. */
+static PetscErrorCode laplace_cg(const Part *P, const unsigned char *fixed, double *x, LmInt maxit, double rtol)
 {
-  LmPatch  p;
-  LmInt   *gs, *ga, A, B, *dof, ndof = 0, newid, which = part[gtri[0]], *lt;
-  double  *d, D, *fix, *f, *key, cut_value = 0.5, *dB;
-  Mat      M;
-  Vec      b, x;
+  double *r, *z, *p, *q, *dg, rz, r0 = 0;
 
   PetscFunctionBegin;
-  PetscCall(LmPatchBuild(s, ntri, gtri, &p));
-  PetscCall(patch_graph(&p, &gs, &ga));
-  PetscCall(PetscMalloc1((size_t)p.nv + 1, &d));
-  PetscCall(far_pair(&p, gs, ga, &A, &B, &D, d));
-  PetscCall(PetscMalloc3(p.nv, &dof, p.nv, &fix, p.nv, &f));
-  for (LmInt v = 0; v < p.nv; v++) {
-    dof[v] = (v == A || v == B) ? -1 : ndof++;
-    fix[v] = v == B ? 1.0 : 0.0;
+  PetscCall(PetscMalloc5(P->nv, &r, P->nv, &z, P->nv, &p, P->nv, &q, P->nv, &dg));
+  rz = 0;
+  for (LmInt v = 0; v < P->nv; v++) {
+    double s = 0, dd = 0;
+    for (LmInt j = P->rs[v]; j < P->rs[v + 1]; j++) {
+      s += P->w[j] * (x[P->ra[j]] - x[v]);
+      dd += P->w[j];
+    }
+    dg[v] = dd > 0 ? dd : 1;
+    r[v]  = fixed[v] ? 0 : s; /* r = b - K x on the free unknowns */
+    z[v]  = r[v] / dg[v];
+    p[v]  = z[v];
+    rz += r[v] * z[v];
+    r0 += r[v] * r[v];
   }
-  PetscCall(PetscMalloc1((size_t)p.nv + 1, &dB));
-  {
-    LmInt fB;
-    PetscCall(dijkstra(&p, gs, ga, B, dB, &fB));
+  r0 = sqrt(r0);
+  for (LmInt it = 0; it < maxit && rz > 0; it++) {
+    double pq = 0, rr = 0, rzn = 0;
+    for (LmInt v = 0; v < P->nv; v++) {
+      if (fixed[v]) {
+        q[v] = 0;
+        continue;
+      }
+      double s = dg[v] * p[v];
+      for (LmInt j = P->rs[v]; j < P->rs[v + 1]; j++)
+        if (!fixed[P->ra[j]]) s -= P->w[j] * p[P->ra[j]];
+      q[v] = s;
+      pq += p[v] * s;
+    }
+    if (!(pq > 0)) break;
+    double alpha = rz / pq;
+    for (LmInt v = 0; v < P->nv; v++) {
+      x[v] += alpha * p[v];
+      r[v] -= alpha * q[v];
+      z[v] = r[v] / dg[v];
+      rzn += r[v] * z[v];
+      rr += r[v] * r[v];
+    }
+    if (sqrt(rr) <= rtol * r0) break;
+    double beta = rzn / rz;
+    rz          = rzn;
+    for (LmInt v = 0; v < P->nv; v++) p[v] = z[v] + beta * p[v];
   }
-  if (ndof > 0) {
-    const PetscScalar *xa;
-    PetscScalar       *xw;
-    KSP                ksp;
-    PC                 pc;
-    /* the Laplacian map: non-negative weights keep the maximum principle (no spurious extrema);
-       only its median level set is needed, so a few preconditioned CG iterations from the
-       geodesic guess dA/(dA+dB) suffice (multiscale: the guess carries the large scales) */
-    PetscCall(LmCotmatrixAssemble(&p, dof, ndof, PETSC_FALSE, PETSC_TRUE, PETSC_FALSE, fix, &M, &b));
-    PetscCall(VecDuplicate(b, &x));
-    PetscCall(VecGetArray(x, &xw));
-    for (LmInt v = 0; v < p.nv; v++)
-      if (dof[v] >= 0) xw[dof[v]] = d[v] / PetscMax(d[v] + dB[v], PETSC_SMALL);
-    PetscCall(VecRestoreArray(x, &xw));
-    PetscCall(KSPCreate(PETSC_COMM_SELF, &ksp));
-    PetscCall(KSPSetOptionsPrefix(ksp, "remesh_partition_"));
-    PetscCall(KSPSetOperators(ksp, M, M));
-    PetscCall(KSPSetType(ksp, KSPCG));
-    PetscCall(KSPGetPC(ksp, &pc));
-    PetscCall(PCSetType(pc, PCICC));
-    PetscCall(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE));
-    PetscCall(KSPSetTolerances(ksp, 1e-4, 1e-12, PETSC_DEFAULT, 300));
-    PetscCall(KSPSetFromOptions(ksp));
-    PetscCall(KSPSolve(ksp, b, x)); /* not converging within 300 iterations is fine: a smooth field */
-    PetscCall(KSPDestroy(&ksp));
-    PetscCall(VecGetArrayRead(x, &xa));
-    for (LmInt v = 0; v < p.nv; v++) f[v] = dof[v] >= 0 ? xa[dof[v]] : fix[v];
-    PetscCall(VecRestoreArrayRead(x, &xa));
-    PetscCall(VecDestroy(&x));
-    PetscCall(VecDestroy(&b));
-    PetscCall(MatDestroy(&M));
-  } else
-    for (LmInt v = 0; v < p.nv; v++) f[v] = fix[v];
+  PetscCall(PetscFree5(r, z, p, q, dg));
+  PetscFunctionReturn(0);
+}
+
+/* Bisect the triangles gtri (all of part `which`, built as P, with the far pair A, B and the distances
+   dA from A when known).  New part ids from *npart upwards. */
+static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *gtri, Part *P, LmInt A, LmInt B, double *dA, LmInt its, LmInt *npart, unsigned char *seen)
+{
+  LmInt          which = part[gtri[0]], newid, *heap, *pos, *idx;
+  double        *dB, *f, *key, cut = 0.5;
+  unsigned char *fixed, *lt;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc3(P->nv, &dB, P->nv, &f, P->nv, &fixed));
+  PetscCall(PetscMalloc2(P->nv, &heap, P->nv, &pos));
+  (void)dijkstra(P, B, dB, heap, pos);
+  PetscCall(PetscFree2(heap, pos));
+  for (LmInt v = 0; v < P->nv; v++) {
+    f[v]     = dA[v] / PetscMax(dA[v] + dB[v], PETSC_SMALL);
+    fixed[v] = v == A || v == B;
+  }
+  f[A] = 0;
+  f[B] = 1;
+  /* the Laplacian map from the geodesic guess: 60 CG steps smooth the small scales of the cut */
+  if (its > 0) PetscCall(laplace_cg(P, fixed, f, its, 1e-4));
   /* area median of the triangle values */
-  PetscCall(PetscMalloc2(ntri, &key, ntri, &lt));
+  PetscCall(PetscMalloc3(ntri, &key, ntri, &idx, ntri, &lt));
   {
-    double *area, tot = 0, acc = 0, cut = 0.5;
-    cut_value = 0.5;
-    PetscCall(PetscMalloc1(ntri, &area));
+    double  tot = 0, acc = 0, *area, *kr;
+    PetscCall(PetscMalloc2(ntri, &area, ntri, &kr));
     for (LmInt t = 0; t < ntri; t++) {
-      const LmInt *v = p.tri + 3 * t;
+      const LmInt *v = P->lt + 3 * t;
       double       e1[3], e2[3], c[3];
       key[t] = (f[v[0]] + f[v[1]] + f[v[2]]) / 3;
-      LmSub3(p.xyz + 3 * v[1], p.xyz + 3 * v[0], e1);
-      LmSub3(p.xyz + 3 * v[2], p.xyz + 3 * v[0], e2);
+      LmSub3(P->xyz + 3 * v[1], P->xyz + 3 * v[0], e1);
+      LmSub3(P->xyz + 3 * v[2], P->xyz + 3 * v[0], e2);
       LmCross3(e1, e2, c);
-      area[t] = 0.5 * LmNorm3(c);
+      area[t] = 0.5 * sqrt(LmDot3(c, c));
       tot += area[t];
-      lt[t] = t;
+      kr[t]  = key[t];
+      idx[t] = t;
     }
-    /* sort triangle indices by key */
-    {
-      PetscReal *kr;
-      PetscInt  *idx;
-      PetscCall(PetscMalloc2(ntri, &kr, ntri, &idx));
-      for (LmInt t = 0; t < ntri; t++) {
-        kr[t]  = key[t];
-        idx[t] = t;
+    PetscCall(PetscSortRealWithPermutation(ntri, kr, idx));
+    for (LmInt i = 0; i < ntri; i++) {
+      acc += area[idx[i]];
+      if (acc >= 0.5 * tot) {
+        cut = key[idx[i]];
+        break;
       }
-      PetscCall(PetscSortRealWithPermutation(ntri, kr, idx));
-      for (LmInt i = 0; i < ntri; i++) {
-        acc += area[idx[i]];
-        if (acc >= 0.5 * tot) {
-          cut       = key[idx[i]];
-          cut_value = cut;
-          break;
+    }
+    PetscCall(PetscFree2(area, kr));
+  }
+  newid      = (*npart)++;
+  LmInt nhi  = 0;
+  for (LmInt t = 0; t < ntri; t++) nhi += (lt[t] = key[t] > cut);
+  if (nhi == 0 || nhi == ntri) /* degenerate field: split by the field order */
+    for (LmInt i = 0; i < ntri; i++) lt[idx[i]] = i >= ntri / 2;
+  /* smooth the cut: a triangle with >= 2 neighbours on the other side changes side; a vertex whose
+     triangle fan changes side more than twice (once on the part's boundary) would pinch a side, so
+     its fan takes the majority side */
+  {
+    LmInt *vs, *vt, *fill;
+    PetscCall(PetscCalloc1((size_t)P->nv + 1, &vs));
+    PetscCall(PetscMalloc2(3 * (size_t)ntri, &vt, (size_t)P->nv + 1, &fill));
+    for (LmInt t = 0; t < 3 * ntri; t++) vs[P->lt[t] + 1]++;
+    for (LmInt v = 0; v < P->nv; v++) vs[v + 1] += vs[v];
+    PetscCall(PetscArraycpy(fill, vs, P->nv));
+    for (LmInt t = 0; t < 3 * ntri; t++) vt[fill[P->lt[t]]++] = t / 3;
+    for (int pass = 0; pass < 8; pass++) {
+      LmInt changed = 0;
+      for (LmInt t = 0; t < ntri; t++) part[gtri[t]] = lt[t] ? newid : which;
+      for (LmInt t = 0; t < ntri; t++) {
+        LmInt g = gtri[t], other = 0, same = 0;
+        for (int e = 0; e < 3; e++) {
+          LmInt u = s->nbr[3 * g + e];
+          if (u < 0 || (part[u] != which && part[u] != newid)) continue;
+          if (part[u] == part[g]) same++;
+          else other++;
+        }
+        if (other >= 2 && same <= 1) {
+          lt[t] = !lt[t];
+          part[g] = lt[t] ? newid : which;
+          changed++;
         }
       }
-      PetscCall(PetscFree2(kr, idx));
-    }
-    PetscCall(PetscFree(area));
-    newid = (*npart)++;
-    LmInt nhi = 0;
-    for (LmInt t = 0; t < ntri; t++) {
-      lt[t] = key[t] > cut ? 1 : 0;
-      nhi += lt[t];
-    }
-    if (nhi == 0 || nhi == ntri) /* degenerate field: split by index halves */
-      for (LmInt t = 0; t < ntri; t++) lt[t] = t >= ntri / 2;
-  }
-  /* smooth the cut: a triangle with >= 2 neighbours on the other side changes side */
-  for (int pass = 0; pass < 4; pass++) {
-    LmInt changed = 0;
-    for (LmInt t = 0; t < ntri; t++) part[gtri[t]] = lt[t] ? newid : which;
-    for (LmInt t = 0; t < ntri; t++) {
-      LmInt g = gtri[t], other = 0, same = 0;
-      for (int e = 0; e < 3; e++) {
-        LmInt u = s->nbr[3 * g + e];
-        if (u < 0 || (part[u] != which && part[u] != newid)) continue;
-        if (part[u] == part[g]) same++;
-        else other++;
+      for (LmInt v = 0; v < P->nv; v++) {
+        LmInt n1 = 0, nch = 0, nbd = 0, deg = vs[v + 1] - vs[v];
+        for (LmInt j = vs[v]; j < vs[v + 1]; j++) {
+          LmInt t = vt[j], g = gtri[t];
+          n1 += lt[t];
+          for (int e = 0; e < 3; e++) { /* the two edges of t at v */
+            if (P->lt[3 * t + e] != v && P->lt[3 * t + (e + 1) % 3] != v) continue;
+            LmInt u = s->nbr[3 * g + e];
+            if (u < 0 || (part[u] != which && part[u] != newid)) nbd++;
+            else if (part[u] != part[g]) nch++;
+          }
+        }
+        nch /= 2; /* each change seen from both triangles */
+        if (nch > (nbd ? 1 : 2)) {
+          unsigned char side = 2 * n1 >= deg;
+          for (LmInt j = vs[v]; j < vs[v + 1]; j++) {
+            LmInt t = vt[j];
+            if (lt[t] != side) {
+              lt[t]         = side;
+              part[gtri[t]] = side ? newid : which;
+              changed++;
+            }
+          }
+        }
       }
-      if (other >= 2 && same <= 1) {
-        lt[t] = !lt[t];
-        changed++;
-      }
+      if (!changed) break;
     }
-    if (!changed) break;
+    PetscCall(PetscFree2(vt, fill));
+    PetscCall(PetscFree(vs));
   }
-  {
-    LmInt nhi = 0;
-    for (LmInt t = 0; t < ntri; t++) nhi += lt[t];
-    if (nhi == 0 || nhi == ntri) /* the smoothing emptied a side: split by halves of the field order */
-      for (LmInt t = 0; t < ntri; t++) lt[t] = key[t] > cut_value ? 1 : 0;
-    nhi = 0;
-    for (LmInt t = 0; t < ntri; t++) nhi += lt[t];
-    if (nhi == 0 || nhi == ntri)
-      for (LmInt t = 0; t < ntri; t++) lt[t] = t >= ntri / 2;
-  }
+  nhi = 0;
+  for (LmInt t = 0; t < ntri; t++) nhi += lt[t];
+  if (nhi == 0 || nhi == ntri) /* the smoothing emptied a side */
+    for (LmInt i = 0; i < ntri; i++) lt[idx[i]] = i >= ntri / 2;
   for (LmInt t = 0; t < ntri; t++) part[gtri[t]] = lt[t] ? newid : which;
   /* each side may fall apart into several components */
   {
-    LmInt *l0, *l1, n0 = 0, n1 = 0, nn;
+    LmInt *l0, *l1, n0 = 0, n1 = 0;
     PetscCall(PetscMalloc2(ntri, &l0, ntri, &l1));
     for (LmInt t = 0; t < ntri; t++) {
       if (lt[t]) l1[n1++] = gtri[t];
       else l0[n0++] = gtri[t];
     }
-    if (n0) PetscCall(split_components(s, part, n0, l0, npart, &nn));
-    if (n1) PetscCall(split_components(s, part, n1, l1, npart, &nn));
+    if (n0) PetscCall(split_components(s, part, n0, l0, npart, seen));
+    if (n1) PetscCall(split_components(s, part, n1, l1, npart, seen));
     PetscCall(PetscFree2(l0, l1));
   }
-  PetscCall(PetscFree2(key, lt));
-  PetscCall(PetscFree3(dof, fix, f));
-  PetscCall(PetscFree(d));
-  PetscCall(PetscFree(dB));
-  PetscCall(PetscFree(gs));
-  PetscCall(PetscFree(ga));
-  PetscCall(LmPatchFree(&p));
+  PetscCall(PetscFree3(key, idx, lt));
+  PetscCall(PetscFree3(dB, f, fixed));
   PetscFunctionReturn(0);
 }
 
@@ -370,42 +515,125 @@ static PetscErrorCode lists_update(LmPartLists *L, const LmInt *part, LmInt whic
 {
   PetscFunctionBegin;
   PetscCall(lists_grow(L, np1));
-  for (LmInt i = 0; i < nl; i++) {
-    LmInt q = part[list[i]];
-    if (q == which || q >= np0) L->cnt[q]++;
-  }
-  LmInt *keep = L->tri[which];
-  L->tri[which] = NULL;
-  for (LmInt q = np0; q < np1; q++) PetscCall(PetscMalloc1(L->cnt[q] + 1, &L->tri[q]));
-  PetscCall(PetscMalloc1(L->cnt[which] - nl + 1 > 0 ? L->cnt[which] - nl + 1 : 1, &L->tri[which]));
-  for (LmInt q = np0; q < np1; q++) L->cnt[q] = 0;
   L->cnt[which] = 0;
+  for (LmInt q = np0; q < np1; q++) L->cnt[q] = 0;
+  for (LmInt i = 0; i < nl; i++) L->cnt[part[list[i]]]++;
+  PetscCall(PetscFree(L->tri[which]));
+  PetscCall(PetscMalloc1(L->cnt[which] + 1, &L->tri[which]));
+  for (LmInt q = np0; q < np1; q++) PetscCall(PetscMalloc1(L->cnt[q] + 1, &L->tri[q]));
+  L->cnt[which] = 0;
+  for (LmInt q = np0; q < np1; q++) L->cnt[q] = 0;
   for (LmInt i = 0; i < nl; i++) {
     LmInt q = part[list[i]];
     L->tri[q][L->cnt[q]++] = list[i];
   }
-  PetscCall(PetscFree(keep));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *npart, LmPartLists *L)
+/* split part `which` (built as P, far pair known when A >= 0) and update the lists */
+static PetscErrorCode split_part(LmSurface s, LmInt *part, LmInt which, LmInt *npart, LmPartLists *L, Part *P, LmInt A, LmInt B, double *dA, LmInt its, LmInt *g2l, unsigned char *seen)
 {
-  LmInt n = L->cnt[which], *list, np0 = *npart;
+  LmInt  n = L->cnt[which], *list, np0 = *npart;
+  double D;
 
   PetscFunctionBegin;
-  PetscCall(LmSurfaceBuildAdjacency(s));
-  if (n <= 1) PetscFunctionReturn(0);
   PetscCall(PetscMalloc1(n, &list));
   PetscCall(PetscArraycpy(list, L->tri[which], n));
-  L->cnt[which] += n; /* lists_update subtracts the old count */
-  PetscCall(bisect(s, part, n, list, npart));
-  L->cnt[which] -= n;
+  if (!P->w && its > 0) { /* rebuild with weights */
+    part_free(P);
+    PetscCall(part_build(s, part, n, list, g2l, PETSC_TRUE, P));
+  }
+  if (A < 0) PetscCall(far_pair(P, &A, &B, &D, dA));
+  PetscCall(bisect(s, part, n, list, P, A, B, dA, its, npart, seen));
   PetscCall(lists_update(L, part, which, np0, *npart, n, list));
   PetscCall(PetscFree(list));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt *part, LmInt *npart, LmPartLists *L)
+PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *npart, LmPartLists *L, LmInt its)
+{
+  LmInt         *g2l;
+  unsigned char *seen;
+  double        *dA;
+  Part           P;
+
+  PetscFunctionBegin;
+  PetscCall(LmSurfaceBuildAdjacency(s));
+  if (L->cnt[which] <= 1) PetscFunctionReturn(0);
+  PetscCall(PetscMalloc1(s->np, &g2l));
+  PetscCall(PetscCalloc1(s->ntri, &seen));
+  for (LmInt v = 0; v < s->np; v++) g2l[v] = -1;
+  PetscCall(part_build(s, part, L->cnt[which], L->tri[which], g2l, its > 0 ? PETSC_TRUE : PETSC_FALSE, &P));
+  PetscCall(PetscMalloc1((size_t)P.nv + 1, &dA));
+  PetscCall(split_part(s, part, which, npart, L, &P, -1, -1, dA, its, g2l, seen));
+  PetscCall(PetscFree(dA));
+  part_free(&P);
+  PetscCall(PetscFree(seen));
+  PetscCall(PetscFree(g2l));
+  PetscFunctionReturn(0);
+}
+
+/* Check parts `first` and [from, *npart) (and the parts their splits create): split every part that
+   is not a disc, or has an aspect ratio above maxaspect while its area exceeds minarea and it has at
+   least mintri triangles. */
+static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea, LmInt mintri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt first, LmInt from)
+{
+  LmInt         *g2l, *todo, ntodo = 0, cap;
+  unsigned char *seen;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc1(s->np, &g2l));
+  PetscCall(PetscCalloc1(s->ntri, &seen));
+  for (LmInt v = 0; v < s->np; v++) g2l[v] = -1;
+  cap = PetscMax(64, 2 * (*npart - from + 1));
+  PetscCall(PetscMalloc1(cap, &todo));
+  if (first >= 0) todo[ntodo++] = first;
+  for (LmInt q = from; q < *npart; q++) todo[ntodo++] = q;
+  while (ntodo) {
+    LmInt which = todo[--ntodo], nl = L->cnt[which], np0 = *npart, A = -1, B = -1;
+    Part  P;
+    if (nl <= 1) continue;
+    PetscCall(part_build(s, part, nl, L->tri[which], g2l, PETSC_FALSE, &P));
+    PetscBool split = !part_is_disc(&P);
+    double   *dA;
+    PetscCall(PetscMalloc1((size_t)P.nv + 1, &dA));
+    if (!split && nl >= mintri && P.area > minarea) {
+      double D;
+      PetscCall(far_pair(&P, &A, &B, &D, dA));
+      split = aspect_of(&P, D) > maxaspect;
+      if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, aspect %g: split\n", (int)which, (int)nl, aspect_of(&P, D));
+    } else if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, chi %d, loops %d: split\n", (int)which, (int)nl, (int)(P.nv - P.ne + P.nt), (int)P.nloops);
+    if (split) {
+      PetscCall(split_part(s, part, which, npart, L, &P, A, B, dA, its, g2l, seen));
+      if (ntodo + 1 + (*npart - np0) > cap) {
+        LmInt *n;
+        cap = 2 * (ntodo + 1 + (*npart - np0)) + 64;
+        PetscCall(PetscMalloc1(cap, &n));
+        PetscCall(PetscArraycpy(n, todo, ntodo));
+        PetscCall(PetscFree(todo));
+        todo = n;
+      }
+      todo[ntodo++] = which;
+      for (LmInt q = np0; q < *npart; q++) todo[ntodo++] = q;
+    }
+    PetscCall(PetscFree(dA));
+    part_free(&P);
+  }
+  PetscCall(PetscFree(todo));
+  PetscCall(PetscFree(seen));
+  PetscCall(PetscFree(g2l));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from)
+{
+  PetscFunctionBegin;
+  PetscCall(LmSurfaceBuildAdjacency(s));
+  PetscCall(check_parts(s, maxaspect, minarea, 16, its, part, npart, L, which, from));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L)
 {
   LmInt *stack, n;
 
@@ -419,7 +647,7 @@ PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea,
   for (LmInt t0 = 0; t0 < s->ntri; t0++) {
     if (part[t0] >= 0) continue;
     LmInt id = (*npart)++;
-    n        = 0;
+    n          = 0;
     stack[n++] = t0;
     part[t0]   = id;
     while (n) {
@@ -440,37 +668,7 @@ PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea,
     L->cnt[q] = 0;
   }
   for (LmInt t = 0; t < s->ntri; t++) L->tri[part[t]][L->cnt[part[t]]++] = t;
-  /* recursive bisection: a bisected part keeps its id for one side and is looked at again */
-  for (LmInt which = 0; which < *npart; which++) {
-    LmInt   nl = L->cnt[which], chi, genus;
-    LmPatch p;
-    double  aspect = 0;
-    if (nl <= 1) continue;
-    PetscCall(LmPatchBuild(s, nl, L->tri[which], &p));
-    LmPatchGenus(&p, &chi, &genus);
-    PetscBool disc = genus == 0 && p.nloops == 1;
-    LmInt     nloops = p.nloops;
-    PetscCall(LmPatchFree(&p));
-    p.nloops = nloops;
-    /* a patch smaller than minarea (a few output triangles) needs no well-shaped map: it is never
-       split for its aspect ratio (raw staircase pieces are needle-like at every scale) */
-    if (disc && nl >= 64) {
-      double area = 0;
-      for (LmInt i = 0; i < nl; i++) {
-        const LmInt *v = s->tri + 3 * L->tri[which][i];
-        double       e1[3], e2[3], c[3];
-        LmSub3(s->xyz + 3 * v[1], s->xyz + 3 * v[0], e1);
-        LmSub3(s->xyz + 3 * v[2], s->xyz + 3 * v[0], e2);
-        LmCross3(e1, e2, c);
-        area += 0.5 * LmNorm3(c);
-      }
-      if (area > minarea) PetscCall(LmPartitionAspect(s, nl, L->tri[which], &aspect));
-    }
-    if (getenv("LUMEN_DEBUG_PARTITION") && (!disc || aspect > maxaspect)) fprintf(stderr, "partition: part %d, %d triangles, genus %d, loops %d, aspect %g: split\n", (int)which, (int)nl, (int)genus, (int)p.nloops, aspect);
-    if (!disc || aspect > maxaspect) {
-      PetscCall(LmPartitionSplit(s, part, which, npart, L));
-      which--;
-    }
-  }
+  /* recursive bisection */
+  PetscCall(check_parts(s, maxaspect, minarea, 16, its, part, npart, L, -1, 0));
   PetscFunctionReturn(0);
 }

@@ -7,6 +7,15 @@
  *   the triangle count misses the -remesh_triangles target by more than 4 %. */
 #include "remeshimpl.h"
 #include <math.h>
+#include <time.h>
+
+/* CPU time of the process (seconds), next to PetscTime's wall clock: the machine may be shared */
+static double cpu_now(void)
+{
+  struct timespec ts;
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts)) return 0;
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 struct _p_LmRemesh {
   LmRemeshMap    map;
@@ -17,6 +26,8 @@ struct _p_LmRemesh {
   double         maxdistortion; /* split patches whose map distorts areas more (max/min ratio) */
   LmInt          smooth;     /* Taubin iterations */
   LmInt          optimise;   /* optimisation rounds */
+  LmInt          laplace_its; /* CG steps of the partition's Laplacian map (0: the geodesic field) */
+  double         minarea;    /* patches smaller than this are not split for their aspect ratio */
   LmSizeField    sf;
   LmRemeshReport rep;
   PetscBool      verbose;
@@ -32,6 +43,7 @@ PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
   (*r)->maxaspect = 4;
   (*r)->maxdistortion = 30;
   (*r)->optimise  = 8;
+  (*r)->laplace_its = 40;
   PetscCall(LmSizeFieldCreate(&(*r)->sf));
   PetscFunctionReturn(0);
 }
@@ -92,6 +104,8 @@ PetscErrorCode LmRemeshSetFromOptions(LmRemesh r)
   PetscCall(PetscOptionsInt("-smooth", "Taubin denoising iterations before mapping (0 = off)", "", sm, &sm, NULL));
   PetscCheck(sm >= 0 && sm <= 10000, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_smooth %d: must be in [0, 10000]", (int)sm);
   PetscCall(PetscOptionsInt("-optimise", "rounds of edge swaps + smoothing", "", op, &op, NULL));
+  PetscCall(PetscOptionsInt("-partition_laplace_its", "CG steps of the Laplacian map on the geodesic field of each partition cut", "", r->laplace_its, &r->laplace_its, NULL));
+  PetscCheck(r->laplace_its >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_partition_laplace_its %d: must be >= 0", (int)r->laplace_its);
   PetscCheck(op >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_optimise %d: must be >= 0", (int)op);
   PetscCall(PetscOptionsBool("-verbose", "print per-patch details", "", r->verbose, &r->verbose, NULL));
   PetscOptionsEnd();
@@ -123,12 +137,15 @@ PetscErrorCode LmRemeshView(LmRemesh r, PetscViewer v)
 
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(v, "remesh: map %s, mesher %s, target edge length %g\n", r->map == LM_REMESH_MAP_HARMONIC ? "harmonic" : "conformal", r->mesher == LM_REMESH_MESHER_DELAUNAY ? "delaunay" : "frontal", p->h));
-  PetscCall(PetscViewerASCIIPrintf(v, "  patches %d (genus 0 with one boundary loop: %d), largest aspect ratio %.2f\n", (int)p->npatches, (int)p->npatches_genus0, p->aspect_max));
+  PetscCall(PetscViewerASCIIPrintf(v, "  patches %d (genus 0 with one boundary loop: %d), largest aspect ratio %.2f", (int)p->npatches, (int)p->npatches_genus0, p->aspect_max));
+  if (p->naspect_over) PetscCall(PetscViewerASCIIPrintf(v, " (%d above the bound %g, %d of them too small to split: under %g h^2 or 16 input triangles)", (int)p->naspect_over, r->maxaspect, (int)p->naspect_small, 8.0));
+  PetscCall(PetscViewerASCIIPrintf(v, "\n"));
   PetscCall(PetscViewerASCIIPrintf(v, "  maps: %s, split again after a fold %d, Tutte fall-backs %d, worst area distortion %.3g\n", p->nfolded_final ? "FOLDED" : "all one-to-one", (int)p->nfold_splits, (int)p->nfallback, p->distortion_max));
   if (r->smooth) PetscCall(PetscViewerASCIIPrintf(v, "  Taubin denoising moved the surface by at most %g\n", p->smooth_move));
   PetscCall(PetscViewerASCIIPrintf(v, "  triangles %d -> %d (%d points), swaps %d\n", (int)p->ntri_in, (int)p->ntri_out, (int)p->np_out, (int)p->nswaps));
   PetscCall(PetscViewerASCIIPrintf(v, "  kappa min %.3f mean %.3f; chord distance to the input <= %.3g\n", p->kappa_min, p->kappa_mean, p->dist_max));
   PetscCall(PetscViewerASCIIPrintf(v, "  time: partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->t_partition, p->t_map, p->t_mesh, p->t_optimise, p->t_total));
+  PetscCall(PetscViewerASCIIPrintf(v, "  CPU time: partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->c_partition, p->c_map, p->c_mesh, p->c_optimise, p->c_total));
   PetscFunctionReturn(0);
 }
 
@@ -261,8 +278,10 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
     double dist = 0;
     LmPatchGenus(&q->p, &chi, &genus);
     if (!(genus == 0 && q->p.nloops == 1) && nl > 1) {
+      LmInt np0 = *npart;
       PetscCall(LmPatchFree(&q->p));
-      PetscCall(LmPartitionSplit(s, part, which, npart, L));
+      PetscCall(LmPartitionSplit(s, part, which, npart, L, r->laplace_its));
+      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->laplace_its, part, npart, L, which, np0));
       which--;
       continue;
     }
@@ -272,9 +291,11 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
     PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
     if ((nf > 0 || dist > r->maxdistortion) && nl > 200) {
       if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d (%d triangles) map folds %d triangles (distortion %.3g): split\n", (int)which, (int)nl, (int)nf, dist));
+      LmInt np0 = *npart;
       PetscCall(LmPatchFree(&q->p));
       PetscCall(PetscFree(q->uv));
-      PetscCall(LmPartitionSplit(s, part, which, npart, L));
+      PetscCall(LmPartitionSplit(s, part, which, npart, L, r->laplace_its));
+      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->laplace_its, part, npart, L, which, np0));
       r->rep.nfold_splits++;
       which--;
       continue;
@@ -641,6 +662,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
 
   PetscFunctionBegin;
   PetscCall(PetscTime(&t0));
+  double c0 = cpu_now(), c1;
   PetscCall(PetscMemzero(&r->rep, sizeof(r->rep)));
   PetscCheck(in->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing to remesh (no triangles)", in->name);
   PetscCall(LmSurfaceCheck(in));
@@ -668,15 +690,20 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   /* partition and maps */
   PetscCall(PetscMalloc1((size_t)s->ntri + 1, &part));
   LmPartLists L;
-  PetscCall(LmPartitionSurface(s, r->maxaspect, 30 * r->rep.h * r->rep.h * hscale * hscale, part, &npart, &L));
+  r->minarea = 8 * r->rep.h * r->rep.h * hscale * hscale; /* about 18 output triangles */
+  PetscCall(LmPartitionSurface(s, r->maxaspect, r->minarea, r->laplace_its, part, &npart, &L));
   PetscCall(PetscTime(&t1));
   r->rep.t_partition = t1 - t0;
+  c1                 = cpu_now();
+  r->rep.c_partition = c1 - c0;
   PetscCall(map_patches(r, s, part, &npart, &L, &pm, &pmcap));
   PetscCall(LmPartListsFree(&L));
   {
     PetscLogDouble t2;
     PetscCall(PetscTime(&t2));
     r->rep.t_map = t2 - t1;
+    r->rep.c_map = cpu_now() - c1;
+    c1           = cpu_now();
     t1           = t2;
   }
   for (LmInt p = 0; p < npart; p++)
@@ -688,6 +715,20 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
       if (genus == 0 && pm[p].p.nloops == 1) r->rep.npatches_genus0++;
       PetscCall(LmPartitionAspect(s, pm[p].p.ntri, pm[p].p.gtri, &asp));
       r->rep.aspect_max = PetscMax(r->rep.aspect_max, asp);
+      if (asp > r->maxaspect) { /* kept whole only when too small to split (see LmPartitionSurface) */
+        double area = 0;
+        for (LmInt t = 0; t < pm[p].p.ntri; t++) {
+          const LmInt *v = pm[p].p.tri + 3 * t;
+          double       e1[3], e2[3], c[3];
+          LmSub3(pm[p].p.xyz + 3 * v[1], pm[p].p.xyz + 3 * v[0], e1);
+          LmSub3(pm[p].p.xyz + 3 * v[2], pm[p].p.xyz + 3 * v[0], e2);
+          LmCross3(e1, e2, c);
+          area += 0.5 * LmNorm3(c);
+        }
+        r->rep.naspect_over++;
+        if (area <= r->minarea || pm[p].p.ntri < 16) r->rep.naspect_small++;
+        if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d: aspect ratio %.2f above %g, %d input triangles, area %.3g h^2\n", (int)p, asp, r->maxaspect, (int)pm[p].p.ntri, area / (r->rep.h * r->rep.h * hscale * hscale)));
+      }
     }
   /* curves, meshing, optimisation; again with a corrected size if the count misses the target */
   PetscCall(LmProjectorCreate(s, &pr));
@@ -743,6 +784,8 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
       PetscLogDouble t2;
       PetscCall(PetscTime(&t2));
       r->rep.t_mesh += t2 - t1;
+      r->rep.c_mesh += cpu_now() - c1;
+      c1 = cpu_now();
       t1 = t2;
     }
     PetscCall(LmOptimise(res, &pr, o.host, o.fixed, r->optimise, &r->rep.nswaps));
@@ -762,6 +805,8 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
       PetscLogDouble t2;
       PetscCall(PetscTime(&t2));
       r->rep.t_optimise += t2 - t1;
+      r->rep.c_optimise += cpu_now() - c1;
+      c1 = cpu_now();
       t1 = t2;
     }
     if (r->h > 0) break;
@@ -790,6 +835,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   PetscCall(LmSurfaceDestroy(&s));
   PetscCall(PetscTime(&t1));
   r->rep.t_total = t1 - t0;
+  r->rep.c_total = cpu_now() - c0;
   *out           = res;
   PetscFunctionReturn(0);
 }
