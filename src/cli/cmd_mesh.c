@@ -10,7 +10,8 @@ const char LmCmdMeshUsage[] =
   "  From a raw segmented surface to a simulation-ready volume mesh: `lumen repair` (weld, clean, orient,\n"
   "  close, cap and tag inlet/outlet_k), `lumen remesh` (harmonic/conformal maps; sizes 0.4 x the local\n"
   "  radius scaled to -remesh_triangles unless a -remesh_size* option is given), then\n"
-  "  `lumen volume` (5 boundary layers of total thickness 0.1 R by default, TetGen core).  Options of all\n"
+  "  `lumen volume` (5 boundary layers of total thickness 0.1 R by default, TetGen core graded from the last\n"
+  "  layer's face size to the surface's radius-relative size field: -volume_size_radius f -volume_size_match).  Options of all\n"
   "  stages apply (see `lumen repair -h`, `lumen remesh -h`, `lumen volume -h`).\n"
   "  -mesh_surface FILE        also write the surface given to the volume mesher\n"
   "  -mesh_no_remesh           skip the remeshing (the repaired surface is meshed as it is)\n";
@@ -36,6 +37,22 @@ PetscErrorCode LmCmdMesh(int argc, char **argv)
     PetscCall(PetscOptionsHasName(NULL, NULL, "-remesh_size_radius", &b));
     PetscCall(PetscOptionsHasName(NULL, NULL, "-remesh_size_curvature", &c));
     if (!a && !b && !c) PetscCall(PetscOptionsSetValue(NULL, "-remesh_size_radius", "0.4"));
+    /* the core takes its sizes from the same field as the surface (radius-relative, scaled like the
+       surface's; or the same uniform size), unless a -volume_size* option is given */
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-volume_size", &a));
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-volume_size_radius", &c));
+    if (!a && !c) {
+      char      f[64];
+      PetscBool rset, hset;
+      PetscCall(PetscOptionsGetString(NULL, NULL, "-remesh_size_radius", f, sizeof(f), &rset));
+      if (rset) {
+        PetscCall(PetscOptionsSetValue(NULL, "-volume_size_radius", f));
+        PetscCall(PetscOptionsSetValue(NULL, "-volume_size_match", "1"));
+      } else {
+        PetscCall(PetscOptionsGetString(NULL, NULL, "-remesh_size", f, sizeof(f), &hset));
+        if (hset) PetscCall(PetscOptionsSetValue(NULL, "-volume_size", f));
+      }
+    }
   }
   PetscCall(LmRemeshCreate(PETSC_COMM_SELF, &rm));
   PetscCall(LmRemeshSetFromOptions(rm));

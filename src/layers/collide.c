@@ -9,6 +9,10 @@
  *  - intersection: pairs of triangles that cross.  For non-coplanar triangles the intersection segment
  *    ends where an edge of one crosses the other, so six segment-triangle tests decide it, each from
  *    exact orientation signs (predicates.h; touching or coplanar counts as "no crossing").
+ *  - ball: the radius of the largest ball tangent to the wall at a vertex on the fluid side that holds
+ *    no wall vertex (the shrinking-ball estimate of the medial ball, Ma, Bae, Choi and Yoon, "3D medial
+ *    axis point approximation using nearest neighbors and the normal field", Vis. Comput. 28, 2012:
+ *    a vertex q shrinks the ball tangent at p along d to |q-p|^2 / (2 (q-p).d)).
  * Where the fronts would collide the stack scale is reduced, and the reduction is spread smoothly by a
  * gradient limit on the scale along wall edges (a Lipschitz bound, like the gradation control of size
  * fields: Borouchaki, Hecht and Frey, "Mesh gradation control", IJNME 43, 1998).
@@ -195,6 +199,65 @@ PetscErrorCode LmBLRayReach(const LmBLTopo *t, LmBLStack *st)
       }
     }
     st->reach[v] = best;
+  }
+  PetscCall(PetscFree(stack));
+  PetscCall(aabb_free(&T));
+  PetscFunctionReturn(0);
+}
+
+/* squared distance from point c to box b */
+static double box_dist2(const double *c, const double *b)
+{
+  double d2 = 0;
+  for (int i = 0; i < 3; i++) {
+    double e = c[i] < b[i] ? b[i] - c[i] : c[i] > b[i + 3] ? c[i] - b[i + 3] : 0;
+    d2 += e * e;
+  }
+  return d2;
+}
+
+PetscErrorCode LmBLBallRadius(const LmBLTopo *t, const LmBLStack *st, const double *rmax, double *rad)
+{
+  const LmSurface s = t->s;
+  LmAABB          T;
+  LmInt          *stack;
+
+  PetscFunctionBegin;
+  PetscCall(aabb_build(s->ntri, s->tri, s->xyz, 0, &T));
+  PetscCall(PetscMalloc1(2 * (size_t)T.nnode + 64, &stack));
+  for (LmInt v = 0; v < t->np; v++) {
+    const double *p = &s->xyz[3 * v], *d = &st->dir[3 * v];
+    double        R = rmax[v], c[3];
+    LmInt         top = 0;
+    if (t->widx[v] < 0) {
+      rad[v] = R;
+      continue;
+    }
+    if (T.nnode) stack[top++] = 0;
+    while (top) {
+      LmInt nd = stack[--top];
+      /* the balls of smaller radii tangent at p along d are nested in the current one: prune with it */
+      for (int i = 0; i < 3; i++) c[i] = p[i] + R * d[i];
+      if (box_dist2(c, &T.box[6 * nd]) >= R * R) continue;
+      if (T.child[2 * nd] >= 0) {
+        stack[top++] = T.child[2 * nd];
+        stack[top++] = T.child[2 * nd + 1];
+        continue;
+      }
+      for (LmInt k = -1 - T.child[2 * nd], e = k + T.child[2 * nd + 1]; k < e; k++) {
+        LmInt f = T.perm[k];
+        if (s->tag[f] != LM_TAG_WALL) continue;
+        for (int i = 0; i < 3; i++) {
+          LmInt  q = s->tri[3 * f + i];
+          double x[3], a;
+          if (q == v) continue;
+          LmSub3(&s->xyz[3 * q], p, x);
+          a = LmDot3(x, d);
+          if (a > 0) R = PetscMin(R, LmDot3(x, x) / (2 * a));
+        }
+      }
+    }
+    rad[v] = R;
   }
   PetscCall(PetscFree(stack));
   PetscCall(aabb_free(&T));

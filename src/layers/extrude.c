@@ -4,7 +4,9 @@
  * Heights: layer k of N at vertex v is at offset H_k = s_v T_v (g^k - 1)/(g^N - 1) along the direction
  * d_v (H_k = s_v T_v k/N when g = 1), with T_v the requested total thickness (-bl_thickness, or from
  * -bl_first h0: T = h0 (g^N - 1)/(g - 1), or f R_v, or D_v/sqrt(Re) with D_v the local diameter measured
- * by a ray cast along -n_v and smoothed), and s_v in (0,1] the stack fraction left by the collision
+ * by a ray cast along -n_v, bounded by twice the radius of the largest ball tangent at v that holds no
+ * wall vertex (collide.c: a ray running along a vessel or out of a bend overestimates D, the ball does
+ * not), and smoothed), and s_v in (0,1] the stack fraction left by the collision
  * handling: s_v starts at min(1, 0.45 reach_v / T_v) and is multiplied by 0.6 at vertices of layer cells
  * that are too flat or inverted (6V/(2 A h) < -bl_min_ratio for a tet of the split or a prism corner),
  * of front triangles that cross another one, or of inner cap triangles that fold; a gradient limit keeps
@@ -52,6 +54,10 @@ PetscErrorCode LmBLComputeThickness(const LmBLTopo *t, const LmLayersOptions *o,
     if (t->widx[v] < 0) continue;
     for (LmInt k = t->vv_off[v]; k < t->vv_off[v + 1]; k++) D[v] = PetscMin(D[v], st->reach[t->vv[k]]);
   }
+  for (LmInt v = 0; v < t->np; v++) tmp[v] = 0.5 * D[v];
+  PetscCall(LmBLBallRadius(t, st, tmp, tmp));
+  for (LmInt v = 0; v < t->np; v++)
+    if (t->widx[v] >= 0) D[v] = PetscMin(D[v], 2 * tmp[v]);
   for (int pass = 0; pass < 5; pass++) {
     PetscCall(PetscArraycpy(tmp, D, t->np));
     for (LmInt v = 0; v < t->np; v++) {
@@ -92,6 +98,7 @@ static PetscErrorCode stack_init(const LmBLTopo *t, const LmLayersOptions *o, in
     if (t->widx[v] < 0) continue;
     PetscCheck(st->T[v] > 0 && isfinite(st->T[v]), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s: layer thickness %g at point %d is not positive", t->s->name, st->T[v], (int)v);
     st->scale[v] = PetscMin(1.0, BL_REACH_FRACTION * st->reach[v] / st->T[v]);
+    st->nreach += st->scale[v] < BL_FULL;
   }
   PetscFunctionReturn(0);
 }
@@ -266,7 +273,10 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
           double rr = prism_ratio(P, q, t.fa[f], h);
           minr      = PetscMin(minr, rr);
           if (rr < o->min_ratio)
-            for (int i = 0; i < 3; i++) bad[w * t.np + v[i]] = 1;
+            for (int i = 0; i < 3; i++) {
+              if (!w && !bad[v[i]]) r->nshrink_flat++;
+              bad[w * t.np + v[i]] = 1;
+            }
         }
     }
     /* inner caps */
@@ -282,7 +292,7 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
       if (0.5 * LmDot3(n, &t.fn[3 * f]) < 0.1 * t.fa[f]) {
         LmInt nr = 0;
         for (int i = 0; i < 3; i++)
-          if (t.kind[v[i]] == LM_BL_RIM) bad[v[i]] = 1, nr++;
+          if (t.kind[v[i]] == LM_BL_RIM) r->nshrink_cap += !bad[v[i]], bad[v[i]] = 1, nr++;
         if (!nr) /* shrink the whole rim of this cap */
           for (LmInt x = 0; x < t.np; x++)
             if (t.kind[x] == LM_BL_RIM && t.vcap[x] == t.vcap[v[0]]) bad[x] = 1;
@@ -298,7 +308,10 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
         if (mark[f] && owner[f] >= 0)
           for (int i = 0; i < 3; i++) {
             LmInt b = base[chk->tri[3 * f + i]];
-            if (t.widx[b] >= 0) bad[owner[f] * t.np + b] = 1;
+            if (t.widx[b] >= 0) {
+              if (!owner[f] && !bad[b]) r->nshrink_cross++;
+              bad[owner[f] * t.np + b] = 1;
+            }
           }
       PetscCall(PetscFree(mark));
     }
@@ -314,6 +327,7 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
         }
   }
   r->iterations = iter + 1;
+  r->nreach     = st[0].nreach;
   /* ---- the volume: points, cells, boundary faces ---- */
   PetscCall(LmVolumeCreate(&vol));
   PetscCall(PetscSNPrintf(vol->name, sizeof(vol->name), "%s", s->name));

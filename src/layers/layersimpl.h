@@ -44,6 +44,7 @@ typedef struct {
   double *T;       /* np requested total thickness */
   double *scale;   /* np stack fraction in (0,1] */
   double *reach;   /* np: distance along dir to the surface (ray cast), +inf if none */
+  LmInt   nreach;  /* wall vertices whose stack starts reduced by the reach bound */
 } LmBLStack;
 
 PETSC_INTERN PetscErrorCode LmBLTopoBuild(LmSurface s, LmBLTopo *t);
@@ -58,6 +59,9 @@ PETSC_INTERN PetscErrorCode LmBLComputeThickness(const LmBLTopo *t, const LmLaye
 PETSC_INTERN PetscErrorCode LmBLRayReach(const LmBLTopo *t, LmBLStack *st);
 /* all crossing pairs: mark[t] = 1 for each triangle of one (mark may be NULL: stop at the first) */
 PETSC_INTERN PetscErrorCode LmBLMarkIntersections(LmSurface s, const LmInt *base, char *mark, LmInt *npairs, LmInt *t1, LmInt *t2, double where[3]);
+/* rad[v] = radius of the largest ball tangent at wall vertex v along st->dir holding no wall vertex, at
+   most rmax[v] (other points: rmax) */
+PETSC_INTERN PetscErrorCode LmBLBallRadius(const LmBLTopo *t, const LmBLStack *st, const double *rmax, double *rad);
 PETSC_INTERN PetscErrorCode LmBLLimitGradient(const LmBLTopo *t, LmBLStack *st, double slope);
 
 /* Orientation of (a,b,c,d): six times the signed volume with an exact sign (lmmesh.h convention). */

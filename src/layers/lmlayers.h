@@ -50,6 +50,10 @@ typedef struct {
   double min_cell_ratio;               /* worst 6V/(2 A h) over layer tets (1 for a right prism) */
   LmInt  ncells;           /* layer cells (tets or prisms) */
   LmInt  iterations;       /* collision passes */
+  LmInt  nreach;           /* wall vertices whose stack started reduced: the ray along the direction meets the
+                              surface within 1/0.45 of the thickness (narrow gap, crotch) */
+  LmInt  nshrink_flat, nshrink_cross, nshrink_cap; /* shrink events (vertex x pass) by cause: a flat or
+                              inverted layer cell, a front crossing, a folded inner cap */
   LmInt  wall_nfull;       /* with -bl_wall: wall vertices with the full outward stack */
   double wall_min_scale;   /* with -bl_wall: smallest outward stack fraction */
 } LmLayersReport;

@@ -13,9 +13,13 @@
 
 #include "lmmesh.h"
 #include "lmlayers.h"
+#include "lmsizefield.h"
 
 typedef struct {
-  double    size;        /* -volume_size: core target edge length (0: graded from the boundary edges) */
+  double      size;       /* uniform core target edge length (0: none; set by -volume_size through the size field) */
+  LmSizeField size_field; /* core target sizes h(x) (NULL: none); -volume_size, -volume_size_radius f, ... */
+  double      grading;    /* -volume_grading g: core sizes grow at most by (g - 1) per unit distance from the
+                             core boundary's edge length to the target (default 1.3) */
   double    ratio;       /* -volume_quality: TetGen radius-edge bound (default 1.3) */
   double    mindihedral; /* -volume_min_dihedral: TetGen dihedral bound in degrees (default 12) */
   double    maxdihedral; /* -volume_max_dihedral: TetGen's optimisation target, largest dihedral (default 150) */
@@ -66,8 +70,11 @@ PETSC_EXTERN PetscErrorCode LmVolumeMesherReportView(LmVolumeMesher vm);
 /* LmCoreFill - fills the closed outward surface b (points may be unused; its xyz are b's points) with
    tetrahedra by TetGen, the boundary triangles preserved exactly (-Y), and appends them to v: b's
    points are v's points 0..b->np-1 (v->np >= b->np, same coordinates), TetGen's new points are
-   appended.  Sizes: the mean edge length at each boundary point, graded inside by TetGen (-m), capped
-   by o->size when > 0.  Before TetGen the boundary is checked (closed, manifold, oriented, no
+   appended.  Sizes: the mean edge length h_b at each boundary point; without a target (o->size_field
+   NULL and o->size 0) TetGen interpolates them inside (-m).  With a target h_t(x) (the size field, or
+   the uniform o->size) the core is graded: a first TetGen pass gives a background mesh whose points
+   get h(x) = min(h_t(b), h_b + (g - 1) d(x)), b the boundary point nearest to x along the background
+   edges (Dijkstra), d that distance, g = o->grading; the final TetGen pass interpolates h in it.  Before TetGen the boundary is checked (closed, manifold, oriented, no
    degenerate triangle, no crossing pair: the error names the triangles and a point).  Region: region. */
 PETSC_EXTERN PetscErrorCode LmCoreFill(LmSurface b, const LmVolumeOptions *o, LmInt region, LmVolume v);
 
@@ -77,6 +84,11 @@ PETSC_EXTERN PetscErrorCode LmCoreFill(LmSurface b, const LmVolumeOptions *o, Lm
    (the first np are the input points, unchanged), *ntet tets tet[4*ntet] positively oriented.
    TetGen failures become errors naming the cause (self-intersection, small feature, ...). */
 PETSC_EXTERN PetscErrorCode LmTetGenFill(LmInt np, const double *xyz, const double *size, LmInt ntri, const LmInt *tri, double ratio, double mindihedral, double maxdihedral, double maxvol, const char *extra, PetscBool verbose, LmInt *npout, double **xyzout, LmInt *ntet, LmInt **tet);
+/* LmTetGenFillBackground - LmTetGenFill with a background mesh (TetGen's -m with a bgmesh): nbg points
+   bgxyz[3*nbg] carrying target sizes bgsize[nbg], nbgtet tets bgtet[4*nbgtet] (0-based) covering the
+   domain; TetGen interpolates the sizes linearly in them for every point it places (nbg = 0: as
+   LmTetGenFill).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmTetGenFillBackground(LmInt np, const double *xyz, const double *size, LmInt ntri, const LmInt *tri, LmInt nbg, const double *bgxyz, const double *bgsize, LmInt nbgtet, const LmInt *bgtet, double ratio, double mindihedral, double maxdihedral, double maxvol, const char *extra, PetscBool verbose, LmInt *npout, double **xyzout, LmInt *ntet, LmInt **tet);
 
 /* LmVolumeImproveSlivers - sliver removal by vertex relocation (sliver.c): points with index >= nfixed
    move to raise the smallest dihedral angle of the tets of `region` towards target degrees; every tet

@@ -22,7 +22,14 @@ static const char *tetgen_reason(int code)
 
 PetscErrorCode LmTetGenFill(LmInt np, const double *xyz, const double *size, LmInt ntri, const LmInt *tri, double ratio, double mindihedral, double maxdihedral, double maxvol, const char *extra, PetscBool verbose, LmInt *npout, double **xyzout, LmInt *ntet, LmInt **tet)
 {
-  tetgenio in, out;
+  PetscFunctionBegin;
+  PetscCall(LmTetGenFillBackground(np, xyz, size, ntri, tri, 0, NULL, NULL, 0, NULL, ratio, mindihedral, maxdihedral, maxvol, extra, verbose, npout, xyzout, ntet, tet));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmTetGenFillBackground(LmInt np, const double *xyz, const double *size, LmInt ntri, const LmInt *tri, LmInt nbg, const double *bgxyz, const double *bgsize, LmInt nbgtet, const LmInt *bgtet, double ratio, double mindihedral, double maxdihedral, double maxvol, const char *extra, PetscBool verbose, LmInt *npout, double **xyzout, LmInt *ntet, LmInt **tet)
+{
+  tetgenio in, out, bg;
   char     sw[256];
   int      code = 0;
 
@@ -49,14 +56,28 @@ PetscErrorCode LmTetGenFill(LmInt np, const double *xyz, const double *size, LmI
     fc.polygonlist[0].vertexlist       = new int[3];
     for (int i = 0; i < 3; i++) fc.polygonlist[0].vertexlist[i] = (int)tri[3 * f + i];
   }
+  if (nbg > 0) {
+    /* the background mesh: its points carry the sizes, TetGen interpolates them (linear in its tets) */
+    bg.firstnumber       = 0;
+    bg.numberofpoints    = (int)nbg;
+    bg.pointlist         = new REAL[3 * (size_t)nbg];
+    bg.numberofpointmtrs = 1;
+    bg.pointmtrlist      = new REAL[(size_t)nbg];
+    std::memcpy(bg.pointlist, bgxyz, 3 * (size_t)nbg * sizeof(double));
+    for (LmInt i = 0; i < nbg; i++) bg.pointmtrlist[i] = bgsize[i];
+    bg.numberoftetrahedra = (int)nbgtet;
+    bg.numberofcorners    = 4;
+    bg.tetrahedronlist    = new int[4 * (size_t)nbgtet];
+    for (LmInt i = 0; i < 4 * nbgtet; i++) bg.tetrahedronlist[i] = (int)bgtet[i];
+  }
   int n = std::snprintf(sw, sizeof(sw), "pYz%sq%g/%g", verbose ? "V" : "Q", ratio, mindihedral);
-  if (size) n += std::snprintf(sw + n, sizeof(sw) - n, "m");
+  if (size || nbg > 0) n += std::snprintf(sw + n, sizeof(sw) - n, "m");
   if (maxdihedral > 0) n += std::snprintf(sw + n, sizeof(sw) - n, "o/%g", maxdihedral);
   if (maxvol > 0) n += std::snprintf(sw + n, sizeof(sw) - n, "a%.17g", maxvol);
   if (extra && extra[0]) n += std::snprintf(sw + n, sizeof(sw) - n, "%s", extra);
   PetscCheck(n < (int)sizeof(sw), PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "TetGen switches too long: %s", sw);
   try {
-    tetrahedralize(sw, &in, &out);
+    tetrahedralize(sw, &in, &out, nullptr, nbg > 0 ? &bg : nullptr);
   } catch (int x) {
     code = x ? x : 2;
   } catch (...) {

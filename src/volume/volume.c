@@ -10,6 +10,9 @@ struct _p_LmVolumeMesher {
   LmVolumeOptions opt;
   LmLayers        bl;
   LmVolumeReport  rep;
+  LmSizeField     sf;     /* the core's target size field (-volume_size*), used when use_sf */
+  PetscBool       use_sf, match;
+  double          sf_scale; /* scale applied by -volume_size_match (undone before the next apply) */
 };
 
 PetscErrorCode LmVolumeMesherCreate(LmVolumeMesher *vm)
@@ -19,6 +22,9 @@ PetscErrorCode LmVolumeMesherCreate(LmVolumeMesher *vm)
   (*vm)->opt.ratio       = 1.3;
   (*vm)->opt.mindihedral = 12;
   (*vm)->opt.maxdihedral = 150;
+  (*vm)->opt.grading     = 1.3;
+  (*vm)->sf_scale        = 1;
+  PetscCall(LmSizeFieldCreate(&(*vm)->sf));
   PetscCall(LmLayersCreate(&(*vm)->bl));
   PetscFunctionReturn(0);
 }
@@ -28,6 +34,7 @@ PetscErrorCode LmVolumeMesherDestroy(LmVolumeMesher *vm)
   PetscFunctionBegin;
   if (!*vm) PetscFunctionReturn(0);
   PetscCall(LmLayersDestroy(&(*vm)->bl));
+  PetscCall(LmSizeFieldDestroy(&(*vm)->sf));
   PetscCall(PetscFree(*vm));
   PetscFunctionReturn(0);
 }
@@ -45,8 +52,19 @@ PetscErrorCode LmVolumeMesherSetFromOptions(LmVolumeMesher vm)
   LmVolumeOptions *o = &vm->opt;
 
   PetscFunctionBegin;
+  {
+    PetscBool a, b, c;
+    /* the core's target sizes: the size field of src/sizefield with the prefix volume_ (-volume_size h,
+       -volume_size_radius f, -volume_size_curvature n, -volume_size_min/max, -volume_gradation) */
+    PetscCall(LmSizeFieldSetFromOptions(vm->sf, "volume_"));
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-volume_size", &a));
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-volume_size_radius", &b));
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-volume_size_curvature", &c));
+    vm->use_sf = a || b || c ? PETSC_TRUE : PETSC_FALSE;
+  }
   PetscOptionsBegin(PETSC_COMM_SELF, NULL, "Volume meshing", "volume");
-  PetscCall(PetscOptionsReal("-volume_size", "core target edge length (0: graded from the boundary)", "LmVolumeMesherSetFromOptions", o->size, &o->size, NULL));
+  PetscCall(PetscOptionsReal("-volume_grading", "core sizes grow by at most (g-1) per unit distance from the core boundary's edge length to the -volume_size* target", "LmVolumeMesherSetFromOptions", o->grading, &o->grading, NULL));
+  PetscCall(PetscOptionsBool("-volume_size_match", "scale the -volume_size* field so that it matches the surface's edge lengths at the wall (the remesher's scaling)", "LmVolumeMesherSetFromOptions", vm->match, &vm->match, NULL));
   PetscCall(PetscOptionsReal("-volume_quality", "TetGen radius-edge ratio bound", "LmVolumeMesherSetFromOptions", o->ratio, &o->ratio, NULL));
   PetscCall(PetscOptionsReal("-volume_min_dihedral", "TetGen dihedral angle bound (degrees)", "LmVolumeMesherSetFromOptions", o->mindihedral, &o->mindihedral, NULL));
   PetscCall(PetscOptionsReal("-volume_max_dihedral", "TetGen optimisation: largest dihedral angle to remove (degrees)", "LmVolumeMesherSetFromOptions", o->maxdihedral, &o->maxdihedral, NULL));
@@ -54,7 +72,7 @@ PetscErrorCode LmVolumeMesherSetFromOptions(LmVolumeMesher vm)
   PetscCall(PetscOptionsString("-volume_tetgen", "extra TetGen switches appended to the defaults", "LmVolumeMesherSetFromOptions", o->tetgen, o->tetgen, sizeof(o->tetgen), NULL));
   PetscCall(PetscOptionsBool("-volume_verbose", "print TetGen's statistics", "LmVolumeMesherSetFromOptions", o->verbose, &o->verbose, NULL));
   PetscOptionsEnd();
-  PetscCheck(o->size >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_size %g: must not be negative", o->size);
+  PetscCheck(o->grading >= 1 && o->grading <= 10, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_grading %g: must be in [1,10]", o->grading);
   PetscCheck(o->ratio >= 1.0 && o->ratio <= 10, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_quality %g: must be in [1,10] (TetGen cannot reach below about 1.1)", o->ratio);
   PetscCheck(o->maxdihedral == 0 || (o->maxdihedral >= 120 && o->maxdihedral < 180), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_max_dihedral %g: must be 0 (default) or in [120,180)", o->maxdihedral);
   PetscCheck(o->mindihedral >= 0 && o->mindihedral <= 18, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_min_dihedral %g: must be in [0,18] degrees", o->mindihedral);
@@ -118,6 +136,40 @@ static PetscErrorCode flatten_caps(LmSurface s, double *maxmove)
   PetscFunctionReturn(0);
 }
 
+/* -volume_size_match: scale the field by the median over wall points of (mean incident edge length / h) */
+static PetscErrorCode match_field(LmVolumeMesher vm, LmSurface s)
+{
+  double *len, *cnt, *r;
+  LmInt   n = 0;
+
+  PetscFunctionBegin;
+  PetscCall(LmSizeFieldScale(vm->sf, 1 / vm->sf_scale));
+  vm->sf_scale = 1;
+  PetscCall(PetscCalloc1(s->np, &len));
+  PetscCall(PetscCalloc1(s->np, &cnt));
+  PetscCall(PetscMalloc1(s->np, &r));
+  for (LmInt f = 0; f < s->ntri; f++) {
+    if (s->tag[f] != LM_TAG_WALL) continue;
+    for (int i = 0; i < 3; i++) {
+      LmInt a = s->tri[3 * f + i], b = s->tri[3 * f + (i + 1) % 3];
+      double l = LmDist3(&s->xyz[3 * a], &s->xyz[3 * b]);
+      len[a] += l, cnt[a] += 1, len[b] += l, cnt[b] += 1;
+    }
+  }
+  for (LmInt v = 0; v < s->np; v++)
+    if (cnt[v] > 0) r[n++] = len[v] / cnt[v] / LmSizeFieldEvaluate(vm->sf, &s->xyz[3 * v]);
+  if (n) {
+    PetscCall(PetscSortReal(n, r));
+    vm->sf_scale = r[n / 2];
+    PetscCheck(vm->sf_scale > 0 && isfinite(vm->sf_scale), PETSC_COMM_SELF, PETSC_ERR_PLIB, "%s: -volume_size_match: bad scale %g", s->name, vm->sf_scale);
+    PetscCall(LmSizeFieldScale(vm->sf, vm->sf_scale));
+  }
+  PetscCall(PetscFree(len));
+  PetscCall(PetscFree(cnt));
+  PetscCall(PetscFree(r));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s_in, LmVolume *vout)
 {
   LmVolume           v;
@@ -145,7 +197,15 @@ PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s_in, LmVolume *
   vm->rep.time_layers = now() - t0;
   t0                  = now();
   PetscCall(LmTagTableSet(&v->region_tags, LM_REGION_FLUID_CORE, "fluid_core"));
-  PetscCall(LmCoreFill(core, &vm->opt, LM_REGION_FLUID_CORE, v));
+  {
+    LmVolumeOptions o = vm->opt;
+    if (vm->use_sf) {
+      PetscCall(LmSizeFieldBuild(vm->sf, s));
+      if (vm->match) PetscCall(match_field(vm, s));
+      o.size_field = vm->sf;
+    }
+    PetscCall(LmCoreFill(core, &o, LM_REGION_FLUID_CORE, v));
+  }
   vm->rep.time_core = now() - t0;
   PetscCall(LmSurfaceDestroy(&core));
   for (LmInt i = 0; i < v->ntet; i++) {
