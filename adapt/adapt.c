@@ -125,18 +125,29 @@ static PetscErrorCode sweep_split(LmAMesh *M, LmInt *count)
   PetscFunctionBegin;
   M->curstamp++;
   for (LmInt t = 0; t < nt; t++) {
-    LmInt    *c = &M->tet[4 * t];
+    LmInt    *c = &M->tet[4 * t], a, b;
     double    lbest = M->lmax;
     int       ebest = -1;
     PetscBool done;
     if (c[0] < 0 || M->stamp[t] == M->curstamp || M->fail[0][t] > M->stamp[t]) continue;
     for (int e = 0; e < 6; e++) {
-      double l = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]);
+      double lx, ly, l;
+      LmAMeshEdgeEnds(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]], &lx, &ly);
+      if (0.5 * (lx + ly) <= lbest) continue; /* the log mean is below the arithmetic one */
+      l = LmALogMean(lx, ly);
       if (l > lbest) lbest = l, ebest = e;
     }
     if (ebest < 0) continue;
-    PetscCall(LmAdaptSplitEdge(M, t, c[LmAEdge[ebest][0]], c[LmAEdge[ebest][1]], &done));
-    if (!done && M->tet[4 * t] >= 0) M->fail[0][t] = M->curstamp;
+    a = c[LmAEdge[ebest][0]], b = c[LmAEdge[ebest][1]];
+    if (LmAMeshEdgeFailed(M, a, b)) { /* refused from another tet of its shell in this sweep */
+      M->fail[0][t] = M->curstamp;
+      continue;
+    }
+    PetscCall(LmAdaptSplitEdge(M, t, a, b, &done));
+    if (!done && M->tet[4 * t] >= 0) {
+      M->fail[0][t] = M->curstamp;
+      PetscCall(LmAMeshEdgeSetFailed(M, a, b));
+    }
   }
   *count = M->rep->nsplit - c0;
   PetscFunctionReturn(0);
@@ -155,14 +166,24 @@ static PetscErrorCode sweep_collapse(LmAMesh *M, LmInt *count)
     PetscBool done = PETSC_FALSE;
     if (c[0] < 0 || M->stamp[t] == M->curstamp || M->fail[1][t] > M->stamp[t]) continue;
     for (int e = 0; e < 6; e++) {
-      double l = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]);
+      double lx, ly, l;
+      LmAMeshEdgeEnds(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]], &lx, &ly);
+      if (lx * ly >= lbest * lbest) continue; /* the log mean is above the geometric one */
+      l = LmALogMean(lx, ly);
       if (l < lbest) lbest = l, ebest = e;
     }
     if (ebest < 0) continue;
     a = c[LmAEdge[ebest][0]], b = c[LmAEdge[ebest][1]];
+    if (LmAMeshEdgeFailed(M, a, b)) {
+      M->fail[1][t] = M->curstamp;
+      continue;
+    }
     PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
     if (!done && M->tet[4 * t] >= 0) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
-    if (!done && M->tet[4 * t] >= 0) M->fail[1][t] = M->curstamp;
+    if (!done && M->tet[4 * t] >= 0) {
+      M->fail[1][t] = M->curstamp;
+      PetscCall(LmAMeshEdgeSetFailed(M, a, b));
+    }
   }
   *count = M->rep->ncollapse - c0;
   PetscFunctionReturn(0);

@@ -9,6 +9,8 @@
 
 #include "lmadapt.h"
 #include "predicates.h"
+#include <math.h>
+#include <stdint.h>
 
 #define LM_AFACE_FROZEN (INT32_MAX - 1)
 
@@ -57,6 +59,11 @@ typedef struct {
   LmInt   ncap, *nslot; /* slots for new tets */
   LmInt  *nlink;        /* 4 per new tet: link (encoded) */
   LmInt  *nltag;
+  /* edges whose split or collapse was refused in the current sweep (open addressing, key a*2^32+b
+     with a < b, valid when egen equals the sweep's curstamp): the other tets of the shell skip them */
+  LmInt     efcap, efcount;
+  uint64_t *efkey;
+  LmInt    *efgen;
   /* settings */
   LmMetricInterp   interp;
   LmAdaptProjectFn proj;
@@ -90,7 +97,9 @@ PetscErrorCode LmAMeshShell(LmAMesh *M, LmInt t, LmInt a, LmInt b, LmInt *n, LmI
 PetscErrorCode LmAMeshReplace(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nnew, const LmInt *nv, const LmInt *hint, const LmInt *reg, const double *q, PetscBool *ok);
 double         LmAMeshTetQuality(LmAMesh *M, const LmInt c[4]);
 double         LmAMeshOrient(LmAMesh *M, const LmInt c[4]);
-double         LmAMeshEdgeLength(LmAMesh *M, LmInt a, LmInt b);
+/* failed-edge set of the current sweep (see efkey) */
+PetscBool      LmAMeshEdgeFailed(LmAMesh *M, LmInt a, LmInt b);
+PetscErrorCode LmAMeshEdgeSetFailed(LmAMesh *M, LmInt a, LmInt b);
 /* metric at x, interpolated between vertices (w weights) or from the analytic metric */
 PetscErrorCode LmAMeshMetricAt(LmAMesh *M, const double x[3], int n, const LmInt *vs, const double *w, double m[6]);
 /* project x onto the patch tag (no-op when no projection is known) */
@@ -100,6 +109,52 @@ PetscBool      LmAMeshCanProject(LmAMesh *M, LmInt tag);
 void           LmAMeshFaceNormal(LmAMesh *M, LmInt t, int f, double n[3]);
 /* is the boundary edge with end faces (encoded 4t+f) fa, fb a ridge */
 PetscBool      LmAMeshIsRidge(LmAMesh *M, LmInt fa, LmInt fb);
+/* e^T m e (LmMetricLength2, inlined for the hot paths of the adapter) */
+static inline double LmALength2(const double m[6], const double e[3])
+{
+  return m[0] * e[0] * e[0] + m[2] * e[1] * e[1] + m[5] * e[2] * e[2] + 2.0 * (m[1] * e[0] * e[1] + m[3] * e[0] * e[2] + m[4] * e[1] * e[2]);
+}
+/* the metric lengths lx, ly of edge (a,b) in the metrics of its two ends */
+static inline void LmAMeshEdgeEnds(const LmAMesh *M, LmInt a, LmInt b, double *lx, double *ly)
+{
+  const double *x = &M->xyz[3 * a], *y = &M->xyz[3 * b];
+  double        e[3] = {y[0] - x[0], y[1] - x[1], y[2] - x[2]};
+  *lx = sqrt(LmALength2(&M->met[6 * a], e));
+  *ly = sqrt(LmALength2(&M->met[6 * b], e));
+}
+/* the logarithmic mean (lx - ly)/ln(lx/ly) of LmMetricEdgeLength */
+static inline double LmALogMean(double lx, double ly)
+{
+  double d = lx - ly;
+  if (fabs(d) <= 1e-6 * (lx + ly)) return 0.5 * (lx + ly);
+  return d / log(lx / ly);
+}
+/* metric length of edge (a,b), as LmMetricEdgeLength */
+static inline double LmAMeshEdgeLength(const LmAMesh *M, LmInt a, LmInt b)
+{
+  double lx, ly;
+  LmAMeshEdgeEnds(M, a, b, &lx, &ly);
+  return LmALogMean(lx, ly);
+}
+/* is the metric length of (a,b) above thr?  The logarithmic mean lies between the geometric and the
+   arithmetic means of lx, ly, so the logarithm is only needed when thr lies between them. */
+static inline PetscBool LmAMeshEdgeLonger(const LmAMesh *M, LmInt a, LmInt b, double thr)
+{
+  double lx, ly;
+  LmAMeshEdgeEnds(M, a, b, &lx, &ly);
+  if (0.5 * (lx + ly) <= thr) return PETSC_FALSE;
+  if (lx * ly > thr * thr) return PETSC_TRUE;
+  return LmALogMean(lx, ly) > thr ? PETSC_TRUE : PETSC_FALSE;
+}
+/* is the metric length of (a,b) below thr? */
+static inline PetscBool LmAMeshEdgeShorter(const LmAMesh *M, LmInt a, LmInt b, double thr)
+{
+  double lx, ly;
+  LmAMeshEdgeEnds(M, a, b, &lx, &ly);
+  if (lx * ly >= thr * thr) return PETSC_FALSE;
+  if (0.5 * (lx + ly) < thr) return PETSC_TRUE;
+  return LmALogMean(lx, ly) < thr ? PETSC_TRUE : PETSC_FALSE;
+}
 static inline int LmALocal(const LmInt *c, LmInt v) { return c[0] == v ? 0 : c[1] == v ? 1 : c[2] == v ? 2 : c[3] == v ? 3 : -1; }
 
 /* local operations: each returns *done true when applied */

@@ -17,20 +17,39 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
   PetscFunctionBegin;
   *done = PETSC_FALSE;
   if (M->vflag[a] & (LM_AV_CORNER | LM_AV_DEAD)) PetscFunctionReturn(0);
-  PetscCall(LmAMeshBall(M, a, &nb, ball));
-  if (nb < 0 || nb > M->bcap / 4) PetscFunctionReturn(0);
   M->vgen += 4;
   G = M->vgen;
-  /* cheap tests first: one region, and no new edge (b, w) too long */
-  for (LmInt i = 0; i < nb; i++) {
-    LmInt *c = &M->tet[4 * ball[i]];
-    if (M->region[ball[i]] != M->region[ball[0]]) PetscFunctionReturn(0);
-    oldmin = PetscMin(oldmin, M->qual[ball[i]]);
-    for (int k = 0; k < 4; k++) {
-      LmInt w = c[k];
-      if (w == a || w == b || M->vmark[w] == G + 2) continue;
-      M->vmark[w] = G + 2;
-      if (LmAMeshEdgeLength(M, b, w) > (M->relax ? 2.0 : M->lcollmax)) goto reject;
+  /* the ball of a (as LmAMeshBall), with the cheap tests on each tet as it is reached, so most
+     refusals stop early: one region, and no new edge (b, w) too long */
+  {
+    LmInt  head = 0, t0 = M->v2t[a], r0;
+    double lc = M->relax ? 2.0 : M->lcollmax;
+    PetscCheck(t0 >= 0 && M->tet[4 * t0] >= 0 && LmALocal(&M->tet[4 * t0], a) >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "adapt: vertex %d has no valid tet", (int)a);
+    M->mgen++;
+    nb          = 0;
+    ball[nb++]  = t0;
+    M->mark[t0] = M->mgen;
+    r0          = M->region[t0];
+    while (head < nb) {
+      LmInt  u = ball[head++], *c = &M->tet[4 * u];
+      int    la = LmALocal(c, a);
+      if (M->region[u] != r0) PetscFunctionReturn(0);
+      oldmin = PetscMin(oldmin, M->qual[u]);
+      for (int k = 0; k < 4; k++) {
+        LmInt w = c[k];
+        if (w == a || w == b || M->vmark[w] == G + 2) continue;
+        M->vmark[w] = G + 2;
+        if (LmAMeshEdgeLonger(M, b, w, lc)) goto reject;
+      }
+      for (int f = 0; f < 4; f++) {
+        LmInt o;
+        if (f == la || (o = M->adj[4 * u + f]) < 0) continue;
+        o >>= 2;
+        if (M->mark[o] == M->mgen) continue;
+        M->mark[o] = M->mgen;
+        if (nb >= M->bcap / 4) PetscFunctionReturn(0);
+        ball[nb++] = o;
+      }
     }
   }
   PetscCall(LmAMeshShell(M, t, a, b, &n, sh, ring, &open));

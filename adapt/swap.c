@@ -17,7 +17,7 @@ PetscErrorCode LmAdaptSwapEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, double qta
 {
   LmInt     n, sh[64], ring[66], m, nn = 0, tag = -1, stack[2 * MAXP], ns = 0;
   PetscBool open, ok;
-  double    oldmin = 1e300, best[MAXP][MAXP], q3[MAXP][MAXP][MAXP];
+  double    oldmin = 1e300, best[MAXP][MAXP], thr;
   int       arg[MAXP][MAXP];
 
   PetscFunctionBegin;
@@ -45,15 +45,10 @@ PetscErrorCode LmAdaptSwapEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, double qta
     if (LmDot3(n0, n1) < M->cos_bdy * LmNorm3(n0) * LmNorm3(n1)) PetscFunctionReturn(0);
     tag = M->ftag[f0];
   }
-  /* qualities of every candidate triangle (i<j<k) */
-  for (int i = 0; i < m; i++)
-    for (int j = i + 1; j < m; j++)
-      for (int k = j + 1; k < m; k++) {
-        LmInt  t1[4] = {ring[i], ring[j], ring[k], b}, t2[4] = {ring[i], ring[k], ring[j], a};
-        double q = -1;
-        if (LmAMeshOrient(M, t1) > 0 && LmAMeshOrient(M, t2) > 0) q = PetscMin(LmAMeshTetQuality(M, t1), LmAMeshTetQuality(M, t2));
-        q3[i][j][k] = q;
-      }
+  /* Klincsek's dynamic programme with the triangle qualities evaluated lazily: a triangle (i,k,j) is
+     only measured when both sub-polygons beat the best so far and the acceptance threshold (a
+     triangulation not above the threshold is useless) */
+  thr = oldmin * 1.001 + 1e-9;
   for (int i = 0; i + 1 < m; i++) best[i][i + 1] = 1e300;
   for (int len = 2; len < m; len++)
     for (int i = 0; i + len < m; i++) {
@@ -61,11 +56,18 @@ PetscErrorCode LmAdaptSwapEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, double qta
       best[i][j] = -1;
       arg[i][j]  = -1;
       for (int k = i + 1; k < j; k++) {
-        double v = PetscMin(PetscMin(best[i][k], best[k][j]), q3[i][k][j]);
-        if (v > best[i][j]) best[i][j] = v, arg[i][j] = k;
+        double v = PetscMin(best[i][k], best[k][j]), q;
+        LmInt  t1[4] = {ring[i], ring[k], ring[j], b}, t2[4] = {ring[i], ring[j], ring[k], a};
+        if (!(v > best[i][j] && v > thr)) continue;
+        if (LmAMeshOrient(M, t1) <= 0 || LmAMeshOrient(M, t2) <= 0) continue;
+        q = LmAMeshTetQuality(M, t1);
+        if (!(q > best[i][j] && q > thr)) continue;
+        q = PetscMin(q, LmAMeshTetQuality(M, t2));
+        v = PetscMin(v, q);
+        if (v > best[i][j] && v > thr) best[i][j] = v, arg[i][j] = k;
       }
     }
-  if (!(best[0][m - 1] > oldmin * 1.001 + 1e-9) || arg[0][m - 1] < 0) PetscFunctionReturn(0);
+  if (!(best[0][m - 1] > thr) || arg[0][m - 1] < 0) PetscFunctionReturn(0);
   /* triangles of the optimal triangulation */
   stack[ns++] = 0, stack[ns++] = m - 1;
   while (ns) {

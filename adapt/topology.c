@@ -51,14 +51,57 @@ static PetscErrorCode sort_keys(LmInt n, const LmInt *key, LmInt nv, LmInt **ord
 
 double LmAMeshOrient(LmAMesh *M, const LmInt c[4]) { return LmOrient3d(&M->xyz[3 * c[0]], &M->xyz[3 * c[1]], &M->xyz[3 * c[2]], &M->xyz[3 * c[3]]); }
 
-double LmAMeshTetQuality(LmAMesh *M, const LmInt c[4])
+
+static inline uint32_t edge_hash(uint64_t k) { return (uint32_t)((k * 0x9E3779B97F4A7C15ull) >> 32); }
+
+PetscBool LmAMeshEdgeFailed(LmAMesh *M, LmInt a, LmInt b)
 {
-  double m[6];
-  for (int j = 0; j < 6; j++) m[j] = 0.25 * (M->met[6 * c[0] + j] + M->met[6 * c[1] + j] + M->met[6 * c[2] + j] + M->met[6 * c[3] + j]);
-  return LmMetricRadiusRatio(&M->xyz[3 * c[0]], &M->xyz[3 * c[1]], &M->xyz[3 * c[2]], &M->xyz[3 * c[3]], m);
+  uint64_t k;
+  uint32_t mask, h;
+
+  if (!M->efcap || M->efgen[M->efcap] != M->curstamp) return PETSC_FALSE;
+  if (a > b) { LmInt s = a; a = b; b = s; }
+  k    = ((uint64_t)(uint32_t)a << 32) | (uint32_t)b;
+  mask = (uint32_t)M->efcap - 1;
+  for (h = edge_hash(k) & mask; M->efgen[h] == M->curstamp; h = (h + 1) & mask)
+    if (M->efkey[h] == k) return PETSC_TRUE;
+  return PETSC_FALSE;
 }
 
-double LmAMeshEdgeLength(LmAMesh *M, LmInt a, LmInt b) { return LmMetricEdgeLength(&M->xyz[3 * a], &M->xyz[3 * b], &M->met[6 * a], &M->met[6 * b]); }
+PetscErrorCode LmAMeshEdgeSetFailed(LmAMesh *M, LmInt a, LmInt b)
+{
+  uint64_t k;
+  uint32_t mask, h;
+
+  PetscFunctionBegin;
+  if (M->efcount > 0 && M->efgen[M->efcap] != M->curstamp) M->efcount = 0; /* a new sweep */
+  if (2 * (M->efcount + 1) > M->efcap) { /* grow (or create) and rehash the current sweep's keys */
+    LmInt     oc = M->efcap, nc = oc ? 2 * oc : 1024;
+    uint64_t *ok = M->efkey;
+    LmInt    *og = M->efgen;
+    PetscCall(PetscMalloc1((size_t)nc, &M->efkey));
+    PetscCall(PetscMalloc1((size_t)nc + 1, &M->efgen));
+    for (LmInt i = 0; i <= nc; i++) M->efgen[i] = -1;
+    M->efcap = nc;
+    mask     = (uint32_t)nc - 1;
+    for (LmInt i = 0; i < oc; i++)
+      if (og[i] == M->curstamp) {
+        for (h = edge_hash(ok[i]) & mask; M->efgen[h] == M->curstamp; h = (h + 1) & mask) {}
+        M->efkey[h] = ok[i], M->efgen[h] = M->curstamp;
+      }
+    PetscCall(PetscFree(ok));
+    PetscCall(PetscFree(og));
+  }
+  if (a > b) { LmInt s = a; a = b; b = s; }
+  k    = ((uint64_t)(uint32_t)a << 32) | (uint32_t)b;
+  mask = (uint32_t)M->efcap - 1;
+  for (h = edge_hash(k) & mask; M->efgen[h] == M->curstamp; h = (h + 1) & mask)
+    if (M->efkey[h] == k) PetscFunctionReturn(0);
+  M->efkey[h] = k, M->efgen[h] = M->curstamp;
+  M->efgen[M->efcap] = M->curstamp; /* the sweep the set belongs to */
+  M->efcount++;
+  PetscFunctionReturn(0);
+}
 
 void LmAMeshFaceNormal(LmAMesh *M, LmInt t, int f, double n[3])
 {
@@ -535,6 +578,8 @@ PetscErrorCode LmAMeshDestroy(LmAMesh *M)
   PetscCall(PetscFree(M->nslot));
   PetscCall(PetscFree(M->nlink));
   PetscCall(PetscFree(M->nltag));
+  PetscCall(PetscFree(M->efkey));
+  PetscCall(PetscFree(M->efgen));
   PetscFunctionReturn(0);
 }
 
