@@ -5,7 +5,7 @@
 # two-sided Hausdorff distance to the input <= 0.5 % of its bounding-box diagonal, all measured by the
 # independent checker meshcheck.py (topology and tags by `lumen info`).  Prints one table row per run
 # and exits non-zero when any run fails.
-# Usage: bench/remesh_cases.sh [build/lumen] [name-filter]   (CPU time per run in the last column)
+# Usage: bench/remesh_cases.sh [build/lumen] [case-regex]   (user+system CPU seconds per run in cpu_s)
 set -uo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 exe=${1:-$here/build/lumen}
@@ -17,11 +17,12 @@ trap 'rm -rf "$tmp"' EXIT
 fail=0
 printf '%-22s %-9s %6s %6s %7s %7s %7s %6s %8s  %s\n' case map N tris k_min k_mean haus% cpu_s tags/top result
 info() { "$exe" info "$1" 2>/dev/null; }
+want() { [ -z "$filter" ] || [[ $1 =~ $filter ]]; }
 # run NAME REF N [lumen remesh arguments: inputs and options]
 run() {
   local name=$1 ref=$2 n=$3
   shift 3
-  [ -n "$filter" ] && [[ $name != *$filter* ]] && return
+  want "$name" || return 0
   for map in conformal harmonic; do
     local out=$tmp/$name.$map.stl log=$tmp/$name.$map.log
     if ! /usr/bin/time -f '%U %S' -o "$tmp/time" "$exe" remesh "$@" -o "$out" -remesh_triangles "$n" -remesh_map "$map" > "$log" 2>&1; then
@@ -69,7 +70,7 @@ run aneurysm "$cases/cerebral_aneurysm/aneurysm.stl" 10000 "$cases/cerebral_aneu
 run thoracic_aorta "$cases/thoracic_aorta_raw/aorta.stl" 10000 "$cases/thoracic_aorta_raw/aorta.stl" -remesh_smooth 10
 run airways "$cases/airway_tree_raw/airways.stl" 20000 "$cases/airway_tree_raw/airways.stl"
 c=$cases/coronary_tree
-/usr/bin/python3 - "$tmp/coronary_ref.stl" "$c"/m1_fluid.stl "$c"/BC?.stl <<'PY'
+want coronary_capped && /usr/bin/python3 - "$tmp/coronary_ref.stl" "$c"/m1_fluid.stl "$c"/BC?.stl <<'PY'
 import sys, meshio, numpy as np
 ps, ts, off = [], [], 0
 for f in sys.argv[2:]:
@@ -80,6 +81,7 @@ meshio.write(sys.argv[1], meshio.Mesh(np.concatenate(ps), [("triangle", np.conca
 PY
 run coronary_capped "$tmp/coronary_ref.stl" 10000 "$c/m1_fluid.stl" "$c"/BC?.stl
 for p in arch pipe bifurcation aneurysm; do
+  want phantom_$p || continue
   "$exe" phantom $p -o "$tmp/phantom_$p.stl" > /dev/null 2>&1 || { echo "phantom $p failed"; fail=1; continue; }
   run phantom_$p "$tmp/phantom_$p.stl" 10000 "$tmp/phantom_$p.stl"
 done

@@ -169,9 +169,9 @@ static PetscErrorCode swap_pass(LmSurface s, LmInt *nsw)
       tri_normal(D, B, C, m1);
       /* a (nearly) flat old triangle has no reliable normal: use its neighbour's */
       double ka = LmTriKappa(A, B, C), kb = LmTriKappa(B, A, D);
-      if (ka < 0.05 && kb >= 0.05)
+      if (ka < 0.25 && kb >= 0.25)
         for (int i = 0; i < 3; i++) n0[i] = n1[i];
-      if (kb < 0.05 && ka >= 0.05)
+      if (kb < 0.25 && ka >= 0.25)
         for (int i = 0; i < 3; i++) n1[i] = n0[i];
       double dold = LmDot3(n0, n1), dnew = LmDot3(m0, m1);
       if (dnew < 0.5 || dnew < dold - 0.03) continue; /* the swap would fold or crease the surface */
@@ -286,7 +286,7 @@ typedef struct {
   LmInt          vcap;
   LmInt         *host;
   unsigned char *fixed, *open, *touched;
-  LmInt         *vs, *vt, *val;
+  LmInt         *vs, *vt, *val, *nfeat; /* nfeat: open boundary and tag-line edges at a vertex */
 } Iso;
 
 static double iso_h(const Iso *Z, const double *a, const double *b)
@@ -342,6 +342,13 @@ static PetscErrorCode iso_incidence(Iso *Z)
     for (int e = 0; e < 3; e++)
       if (s->nbr[3 * t + e] < 0) Z->open[s->tri[3 * t + e]] = Z->open[s->tri[3 * t + (e + 1) % 3]] = 1;
   for (LmInt v = 0; v < s->np; v++) Z->val[v] = Z->vs[v + 1] - Z->vs[v] + Z->open[v];
+  PetscCall(PetscFree(Z->nfeat));
+  PetscCall(PetscCalloc1((size_t)s->np + 1, &Z->nfeat));
+  for (LmInt t = 0; t < s->ntri; t++)
+    for (int e = 0; e < 3; e++) {
+      LmInt u = s->nbr[3 * t + e];
+      if (u == -1 || (u >= 0 && u > t && s->tag[u] != s->tag[t])) Z->nfeat[s->tri[3 * t + e]]++, Z->nfeat[s->tri[3 * t + (e + 1) % 3]]++;
+    }
   PetscFunctionReturn(0);
 }
 
@@ -358,6 +365,19 @@ static void tri_n(const double *a, const double *b, const double *c, double n[3]
 static int iso_ring_ok(const Iso *Z, LmInt v, LmInt rem, LmInt t0, LmInt t1, const double *x, double kfloor, double lmax)
 {
   LmSurface s = Z->s;
+  double    nring[3] = {0, 0, 0};
+  /* the ring's mean normal stands in for the normals of slivers (not reliable) */
+  for (int w = 0; w < 2; w++) {
+    LmInt z = w ? rem : v;
+    if (z < 0) continue;
+    for (LmInt j = Z->vs[z]; j < Z->vs[z + 1]; j++) {
+      LmInt t = Z->vt[j];
+      double n[3];
+      if (s->tri[3 * t] < 0) continue;
+      tri_n(s->xyz + 3 * s->tri[3 * t], s->xyz + 3 * s->tri[3 * t + 1], s->xyz + 3 * s->tri[3 * t + 2], n);
+      for (int i = 0; i < 3; i++) nring[i] += n[i];
+    }
+  }
   for (int w = 0; w < 2; w++) {
     LmInt z = w ? rem : v;
     if (z < 0) continue;
@@ -371,6 +391,8 @@ static int iso_ring_ok(const Iso *Z, LmInt v, LmInt rem, LmInt t0, LmInt t1, con
         P[k]    = s->xyz + 3 * q;
       }
       tri_n(P[0], P[1], P[2], nold);
+      if (LmTriKappa(P[0], P[1], P[2]) < 0.2)
+        for (int i = 0; i < 3; i++) nold[i] = nring[i];
       for (int k = 0; k < 3; k++) {
         LmInt q = s->tri[3 * t + k];
         if (q == z) P[k] = x;
@@ -399,15 +421,20 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
     if (s->tri[3 * t] < 0) continue;
     for (int e = 0; e < 3; e++) {
       LmInt u = s->nbr[3 * t + e];
-      if (u < 0 || u >= ntri0 || s->tri[3 * u] < 0 || s->tag[u] != s->tag[t]) continue;
+      if (u < -1 || u >= ntri0 || (u >= 0 && s->tri[3 * u] < 0)) continue;
+      /* a feature edge (open boundary or tag line) is only collapsed, along its line */
+      PetscBool feature = u < 0 || s->tag[u] != s->tag[t];
+      if (feature && (split || u >= 0)) continue; /* tag lines (cap rims) stay: a small cap could vanish */
       LmInt a = s->tri[3 * t + e], b = s->tri[3 * t + (e + 1) % 3], c = s->tri[3 * t + (e + 2) % 3];
-      if (split && u < t) continue;
+      if (u >= 0 && u < t && (split || feature)) continue;
       int f = -1;
-      for (int i = 0; i < 3; i++)
-        if (s->tri[3 * u + i] == b && s->tri[3 * u + (i + 1) % 3] == a) f = i;
-      if (f < 0) continue;
-      LmInt d = s->tri[3 * u + (f + 2) % 3];
-      if (Z->touched[a] || Z->touched[b] || Z->touched[c] || Z->touched[d]) continue;
+      if (u >= 0) {
+        for (int i = 0; i < 3; i++)
+          if (s->tri[3 * u + i] == b && s->tri[3 * u + (i + 1) % 3] == a) f = i;
+        if (f < 0) continue;
+      }
+      LmInt d = u >= 0 ? s->tri[3 * u + (f + 2) % 3] : -1;
+      if (Z->touched[a] || Z->touched[b] || Z->touched[c] || (d >= 0 && Z->touched[d])) continue;
       double len = LmDist3(s->xyz + 3 * a, s->xyz + 3 * b), h = iso_h(Z, s->xyz + 3 * a, s->xyz + 3 * b);
       if (split) {
         if (len <= 4.0 / 3.0 * h) continue;
@@ -427,10 +454,17 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
         (*nops)++;
         break;
       } else {
-        if (len >= 0.8 * h) continue;
-        if (Z->fixed[a] && Z->fixed[b]) continue;
-        if (Z->open[a] || Z->open[b]) continue;
-        LmInt keep = Z->fixed[b] ? b : a, rem = keep == a ? b : a;
+        LmInt keep, rem;
+        if (feature) { /* remove a vertex of the line that has exactly two feature edges */
+          if (len >= 0.6 * h) continue;
+          if (Z->nfeat[b] == 2) keep = a, rem = b;
+          else if (Z->nfeat[a] == 2) keep = b, rem = a;
+          else continue;
+        } else {
+          if (len >= 0.8 * h) continue;
+          if (Z->fixed[a] && Z->fixed[b]) continue;
+          keep = Z->fixed[b] ? b : a, rem = keep == a ? b : a;
+        }
         /* link condition: the common neighbours of a and b are c and d only */
         int bad = 0;
         for (LmInt j = Z->vs[a]; j < Z->vs[a + 1] && !bad; j++) {
@@ -447,8 +481,8 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
             }
           }
         }
-        if (bad || Z->val[c] <= 4 || Z->val[d] <= 4) continue;
-        if (Z->val[a] + Z->val[b] - 4 > 9) continue; /* would make a high valence */
+        if (bad || Z->val[c] <= 4 || (d >= 0 && Z->val[d] <= 4)) continue;
+        if (Z->val[a] + Z->val[b] - 4 > (len < 0.5 * h ? 11 : 9)) continue; /* would make a high valence */
         double x[3];
         LmInt  hh = Z->host[keep];
         if (Z->fixed[keep]) {
@@ -458,7 +492,15 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
           for (int i = 0; i < 3; i++) m[i] = 0.5 * (s->xyz[3 * a + i] + s->xyz[3 * b + i]);
           LmProjectorProject(Z->pr, m, &hh, x);
         }
-        if (!iso_ring_ok(Z, keep, rem, t, u, x, 0.3, 4.0 / 3.0 * h)) continue;
+        if (!iso_ring_ok(Z, keep, rem, t, u, x, feature ? 0.2 : 0.3, 4.0 / 3.0 * h)) {
+          /* along a line, the other end may go instead */
+          if (!(feature && Z->nfeat[keep] == 2)) continue;
+          LmInt tmp = keep;
+          keep = rem, rem = tmp;
+          for (int i = 0; i < 3; i++) x[i] = s->xyz[3 * keep + i];
+          hh = Z->host[keep];
+          if (!iso_ring_ok(Z, keep, rem, t, u, x, 0.2, 4.0 / 3.0 * h)) continue;
+        }
         /* do it */
         for (LmInt j = Z->vs[rem]; j < Z->vs[rem + 1]; j++) {
           LmInt tr = Z->vt[j];
@@ -468,7 +510,7 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
         for (int i = 0; i < 3; i++) s->xyz[3 * keep + i] = x[i];
         Z->host[keep] = hh;
         s->tri[3 * t] = s->tri[3 * t + 1] = s->tri[3 * t + 2] = -1;
-        s->tri[3 * u] = s->tri[3 * u + 1] = s->tri[3 * u + 2] = -1;
+        if (u >= 0) s->tri[3 * u] = s->tri[3 * u + 1] = s->tri[3 * u + 2] = -1;
         /* touch both rings */
         for (int w = 0; w < 2; w++) {
           LmInt z = w ? rem : keep;
@@ -637,6 +679,7 @@ PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmSizeField sf, do
     PetscCall(PetscFree(Z.vs));
     PetscCall(PetscFree(Z.vt));
     PetscCall(PetscFree(Z.val));
+    PetscCall(PetscFree(Z.nfeat));
   }
   host = *host_io, fixed = *fixed_io;
   PetscCall(PetscMalloc3((size_t)s->np + 1, &vs, 3 * (size_t)s->ntri + 1, &vt, (size_t)s->np + 1, &fill));

@@ -71,7 +71,7 @@ int main(int argc, char **argv)
       printf("hemisphere %s/%s: %d triangles, kappa min %.3f mean %.3f, patches %d, |r-1| <= %.2e, %.2f s\n", maps[m], meshers[me], (int)out->ntri, rep.kappa_min, rep.kappa_mean, (int)rep.npatches, rerr, rep.t_total);
       LM_EXPECT(t.nnonmanifold_edges == 0 && t.ninconsistent_edges == 0 && t.nboundary_loops == 1 && t.genus == 0 && t.ncomponents == 1, "hemisphere %s/%s: topology nm %d inc %d loops %d genus %d comp %d", maps[m], meshers[me], (int)t.nnonmanifold_edges, (int)t.ninconsistent_edges, (int)t.nboundary_loops, (int)t.genus, (int)t.ncomponents);
       LM_EXPECT(PetscAbsReal(out->ntri / 3000.0 - 1) <= 0.1, "hemisphere %s/%s: %d triangles for 3000", maps[m], meshers[me], (int)out->ntri);
-      LM_EXPECT(rep.kappa_min >= 0.5 && rep.kappa_mean >= 0.9, "hemisphere %s/%s: kappa min %.3f mean %.3f", maps[m], meshers[me], rep.kappa_min, rep.kappa_mean);
+      LM_EXPECT(rep.kappa_min >= 0.5 && rep.kappa_mean >= 0.97, "hemisphere %s/%s: kappa min %.3f mean %.3f", maps[m], meshers[me], rep.kappa_min, rep.kappa_mean);
       LM_EXPECT(rerr < 2e-3 && zmin > -1e-9, "hemisphere %s/%s: points off the sphere by %.2e, zmin %.2e", maps[m], meshers[me], rerr, zmin);
       LM_EXPECT(rep.nfolded_final == 0, "hemisphere %s/%s: %d folded triangles", maps[m], meshers[me], (int)rep.nfolded_final);
       LM_TRY(LmSurfaceDestroy(&out));
@@ -94,7 +94,7 @@ int main(int argc, char **argv)
     LM_EXPECT(nin > 0 && nout > 0 && nw > 0 && nin + nout + nw == out->ntri, "capped tube %s: tags wall %d inlet %d outlet %d", maps[m], nw, nin, nout);
     LM_EXPECT(capdev < 1e-9, "capped tube %s: cap points off their plane by %g", maps[m], capdev);
     LM_EXPECT(PetscAbsReal(out->ntri / 6000.0 - 1) <= 0.1, "capped tube %s: %d triangles for 6000", maps[m], (int)out->ntri);
-    LM_EXPECT(rep.kappa_min >= 0.5 && rep.kappa_mean >= 0.9, "capped tube %s: kappa min %.3f mean %.3f", maps[m], rep.kappa_min, rep.kappa_mean);
+    LM_EXPECT(rep.kappa_min >= 0.5 && rep.kappa_mean >= 0.97, "capped tube %s: kappa min %.3f mean %.3f", maps[m], rep.kappa_min, rep.kappa_mean);
     LM_EXPECT(PetscAbsReal(t.volume / (PETSC_PI * 6) - 1) < 0.01, "capped tube %s: volume %g vs %g", maps[m], t.volume, PETSC_PI * 6);
     LM_TRY(LmSurfaceDestroy(&out));
   }
@@ -107,7 +107,7 @@ int main(int argc, char **argv)
   printf("torus: %d triangles, kappa min %.3f mean %.3f, patches %d\n", (int)out->ntri, rep.kappa_min, rep.kappa_mean, (int)rep.npatches);
   LM_EXPECT(t.nboundary_edges == 0 && t.nnonmanifold_edges == 0 && t.genus == 1 && t.ninconsistent_edges == 0, "torus: boundary %d nm %d genus %d", (int)t.nboundary_edges, (int)t.nnonmanifold_edges, (int)t.genus);
   LM_EXPECT(rep.npatches >= 2 && rep.npatches_genus0 == rep.npatches, "torus: %d patches, %d discs", (int)rep.npatches, (int)rep.npatches_genus0);
-  LM_EXPECT(rep.kappa_min >= 0.5 && rep.kappa_mean >= 0.9, "torus: kappa min %.3f mean %.3f", rep.kappa_min, rep.kappa_mean);
+  LM_EXPECT(rep.kappa_min >= 0.5 && rep.kappa_mean >= 0.97, "torus: kappa min %.3f mean %.3f", rep.kappa_min, rep.kappa_mean);
   LM_TRY(LmSurfaceDestroy(&out));
   }
   LM_TRY(LmSurfaceDestroy(&in));
@@ -125,7 +125,7 @@ int main(int argc, char **argv)
     LM_EXPECT(rep.smooth_move > 0 && rep.smooth_move < 0.1, "noisy tube: smoothing moved %g", rep.smooth_move);
     LM_EXPECT(rmin > 0.93 && rmax < 1.07, "noisy tube: radius range [%g, %g]", rmin, rmax);
     LM_EXPECT(t.nboundary_loops == 2 && t.genus == 0 && t.nnonmanifold_edges == 0, "noisy tube: loops %d genus %d", (int)t.nboundary_loops, (int)t.genus);
-    LM_EXPECT(rep.kappa_min >= 0.5 && rep.kappa_mean >= 0.9, "noisy tube: kappa min %.3f mean %.3f", rep.kappa_min, rep.kappa_mean);
+    LM_EXPECT(rep.kappa_min >= 0.5 && rep.kappa_mean >= 0.97, "noisy tube: kappa min %.3f mean %.3f", rep.kappa_min, rep.kappa_mean);
   LM_TRY(LmSurfaceDestroy(&out));
   }
   LM_TRY(LmSurfaceDestroy(&in));
