@@ -1,64 +1,132 @@
 #!/usr/bin/env bash
-# Remeshing benchmark: lumen remesh vs Gmsh's STL pipeline (classifySurfaces + createGeometry + 2D mesh
-# at the same size, Debian's gmsh / python3-gmsh), on the shared aorta and (when `lumen phantom` is
-# built) a raw aortic-arch phantom.  Prints both times, kappa_min / kappa_mean (meshcheck.py) and the
-# time ratio.  Usage: bench/remesh_bench.sh [build/lumen]
+# Remeshing benchmark (issue 3): `lumen remesh` against Gmsh 4.8's own STL pipeline (python3-gmsh:
+# classifySurfaces + createGeometry + 2D mesh at one uniform size), on
+#   (a) the shared raw aorta (12.9k triangles -> ~9.4k),
+#   (b) the raw aortic-arch phantom at 0.78 mm spacing (112k triangles -> ~20k; Gmsh needs a 20 degree
+#       feature angle: it fails at its default 40 degrees, shown too),
+#   (c) the 2-million-triangle phantom (0.18 mm) -> ~200k triangles with lumen alone (target < 30 s wall).
+# Fairness: both sides are timed as whole processes (lumen: start-up, read, repair, remesh, write; Gmsh:
+# python start-up, import, merge, classify, geometry, mesh, write), wall and CPU (user+sys) -- the
+# machine may be shared, so CPU is the stable figure.  Gmsh's own core time (classify + geometry + mesh)
+# is printed as well.  Equal triangle count: Gmsh's size is calibrated by one extra run (h scaled by
+# sqrt(n_got / n_wanted)); the timed run is the calibrated one.  kappa_min / kappa_mean (eq. 7) and the
+# two-sided Hausdorff distance come from the independent ../shared/tools/meshcheck.py for both.
+# Usage: bench/remesh_bench.sh [build/lumen] [--no-2m] [--no-gmsh]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-exe=${1:-$here/build/lumen}
+exe=$here/build/lumen
+do2m=1
+dogmsh=1
+for a in "$@"; do
+  case $a in
+    --no-2m) do2m=0 ;;
+    --no-gmsh) dogmsh=0 ;;
+    *) exe=$a ;;
+  esac
+done
 cases=$here/../shared/cases
 check=$here/../shared/tools/meshcheck.py
+py=/usr/bin/python3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-if ! /usr/bin/python3 -c "import gmsh" 2>/dev/null; then
-  echo "bench: installing gmsh (apt-get install -y gmsh python3-gmsh)"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -q gmsh python3-gmsh > /dev/null
+if [ $dogmsh = 1 ] && ! $py -c "import gmsh" 2>/dev/null; then
+  echo "bench: python3-gmsh is missing (apt-get install gmsh python3-gmsh); Gmsh runs skipped"
+  dogmsh=0
 fi
 cat > "$tmp/gmsh_remesh.py" <<'PY'
-import sys, time, math, gmsh
-inp, out, ntri, angle = sys.argv[1], sys.argv[2], int(sys.argv[3]), float(sys.argv[4])
+import sys, time, math
+t_start = time.time()
+import gmsh
+inp, out, h, angle = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
 gmsh.initialize(); gmsh.option.setNumber("General.Terminal", 0)
 gmsh.merge(inp)
-# the same uniform size as lumen: area / (sqrt(3)/4 h^2) = ntri
-import numpy as np
-tags, coord, _ = gmsh.model.mesh.getNodes()
-p = np.zeros((int(max(tags)) + 1, 3)); p[np.array(tags, dtype=int)] = np.array(coord).reshape(-1, 3)
-_, _, tri = gmsh.model.mesh.getElements(2)
-t = np.array(tri[0]).reshape(-1, 3).astype(int)
-area = 0.5 * np.linalg.norm(np.cross(p[t[:, 1]] - p[t[:, 0]], p[t[:, 2]] - p[t[:, 0]]), axis=1).sum()
-h = math.sqrt(4 * area / (math.sqrt(3) * ntri))
 t0 = time.time()
 gmsh.model.mesh.classifySurfaces(angle * math.pi / 180, True, True, math.pi)
 gmsh.model.mesh.createGeometry()
 gmsh.option.setNumber("Mesh.MeshSizeMin", h); gmsh.option.setNumber("Mesh.MeshSizeMax", h)
 gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0); gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
 gmsh.model.mesh.generate(2)
-print("gmsh_time %.3f" % (time.time() - t0))
+t1 = time.time()
+_, _, tri = gmsh.model.mesh.getElements(2)
+n = sum(len(x) for x in tri) // 3
+print("gmsh_core %.3f" % (t1 - t0)); print("gmsh_triangles %d" % n)
 gmsh.write(out)
 gmsh.finalize()
 PY
-kappa() { /usr/bin/python3 "$check" "$1" --ref "$2" --json | /usr/bin/python3 -c "import json,sys; d=json.load(sys.stdin); print('%d %.3f %.3f %.3f' % (d['triangles'], d['kappa']['min'], d['kappa']['mean'], 100*d['hausdorff_rel']))"; }
-run() { # name input ntri angle
-  local name=$1 in=$2 n=$3 angle=$4 tl tg kl kg
-  local t0=$(date +%s.%N)
-  "$exe" remesh "$in" -o "$tmp/$name.lumen.stl" -remesh_triangles "$n" > "$tmp/$name.lumen.log" 2>&1 || { echo "$name: lumen failed"; tail -3 "$tmp/$name.lumen.log"; return; }
-  tl=$(echo "$(date +%s.%N) - $t0" | bc)
-  kl=$(kappa "$tmp/$name.lumen.stl" "$in")
-  if tg=$(timeout 600 /usr/bin/python3 "$tmp/gmsh_remesh.py" "$in" "$tmp/$name.gmsh.msh" "$n" "$angle" 2>&1 | grep gmsh_time | awk '{print $2}') && [ -n "$tg" ] && [ -f "$tmp/$name.gmsh.msh" ]; then
-    kg=$(kappa "$tmp/$name.gmsh.msh" "$in")
-  else
-    tg=nan; kg="failed"
+# uniform size for N triangles of the input's area: area / (sqrt(3)/4 h^2) = N
+size_for() { $py - "$1" "$2" <<'PY'
+import sys, struct, math
+import numpy as np
+path, n = sys.argv[1], int(sys.argv[2])
+data = open(path, 'rb').read()
+if data[:5] == b'solid' and b'facet' in data[:512]:
+    v = [list(map(float, l.split()[1:4])) for l in data.decode(errors='ignore').splitlines() if l.strip().startswith('vertex')]
+    p = np.array(v).reshape(-1, 3, 3)
+else:
+    m = struct.unpack('<I', data[80:84])[0]
+    p = np.frombuffer(data[84:84 + 50 * m], dtype=np.dtype([('n', '<f4', 3), ('v', '<f4', 9), ('a', '<u2')]))['v'].astype(float).reshape(-1, 3, 3)
+area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1).sum()
+print("%.9g" % math.sqrt(4 * area / (math.sqrt(3) * n)))
+PY
+}
+quality() { # mesh ref -> "triangles kappa_min kappa_mean hausdorff%"
+  $py "$check" "$1" --ref "$2" --json | $py -c "import json,sys; d=json.load(sys.stdin); print('%d %.3f %.3f %.3f' % (d['triangles'], d['kappa']['min'], d['kappa']['mean'], 100*d['hausdorff_rel']))"
+}
+timed() { # out_file cmd... : runs cmd, writes "wall user sys" to out_file, command output to out_file.log
+  local f=$1; shift
+  /usr/bin/time -f '%e %U %S' -o "$f" "$@" > "$f.log" 2>&1
+}
+cpu_of() { awk '{printf "%.2f", $2 + $3}' "$1"; }
+wall_of() { awk '{printf "%.2f", $1}' "$1"; }
+ratio() { $py -c "import sys; a, b = float(sys.argv[1]), float(sys.argv[2]); print('%.1f' % (a / b) if b > 0 else 'inf')" "$1" "$2"; }
+
+echo "remesh benchmark on $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg); lumen: $exe"
+run() { # name input ntri gmsh_angle [also_try_angle]
+  local name=$1 in=$2 n=$3 angle=$4 try=${5:-}
+  local lo=$tmp/$name.lumen.stl lt=$tmp/$name.lumen.time
+  if ! timed "$lt" "$exe" remesh "$in" -o "$lo" -remesh_triangles "$n"; then
+    echo "$name: lumen failed"; tail -3 "$lt.log"; return
   fi
-  echo "$name ($n triangles requested):"
-  echo "  lumen : $(printf '%.2f' "$tl") s (whole command: read, repair, remesh, write); triangles kappa_min kappa_mean hausdorff% = $kl"
-  echo "  gmsh  : $tg s (classify + geometry + 2D mesh); triangles kappa_min kappa_mean hausdorff% = $kg"
-  [ "$tg" != nan ] && echo "  time ratio gmsh / lumen = $(echo "scale=2; $tg / $tl" | bc)"
-  grep -E "time:" "$tmp/$name.lumen.log" | sed 's/^/  lumen stages: /'
+  local kl; kl=$(quality "$lo" "$in")
+  echo "$name ($(basename "$in"), $n triangles requested):"
+  echo "  lumen : whole command $(wall_of "$lt") s wall, $(cpu_of "$lt") s CPU; triangles kappa_min kappa_mean hausdorff% = $kl"
+  grep -E "time:|patches" "$lt.log" | sed 's/^ */          /'
+  [ $dogmsh = 1 ] || return 0
+  local h gt=$tmp/$name.gmsh.time go=$tmp/$name.gmsh.msh
+  h=$(size_for "$in" "$n")
+  if [ -n "$try" ]; then
+    if timed "$tmp/$name.try.time" timeout 900 $py "$tmp/gmsh_remesh.py" "$in" "$tmp/$name.try.msh" "$h" "$try" && [ -s "$tmp/$name.try.msh" ]; then
+      echo "  gmsh at its default ${try} deg feature angle: ran ($(grep gmsh_triangles "$tmp/$name.try.time.log" | awk '{print $2}') triangles)"
+    else
+      echo "  gmsh at its default ${try} deg feature angle: FAILED ($(grep -m1 -iE 'error|exception' "$tmp/$name.try.time.log" | cut -c1-120))"
+    fi
+  fi
+  # calibration run: scale h so that Gmsh gives the requested count
+  if ! timed "$gt" timeout 900 $py "$tmp/gmsh_remesh.py" "$in" "$go" "$h" "$angle" || [ ! -s "$go" ]; then
+    echo "  gmsh  : FAILED at ${angle} deg ($(grep -m1 -iE 'error|exception' "$gt.log" | cut -c1-120))"; return
+  fi
+  local got; got=$(grep gmsh_triangles "$gt.log" | awk '{print $2}')
+  h=$($py -c "import math,sys; print('%.9g' % (float(sys.argv[1]) * math.sqrt(float(sys.argv[2]) / float(sys.argv[3]))))" "$h" "$got" "$n")
+  if ! timed "$gt" timeout 900 $py "$tmp/gmsh_remesh.py" "$in" "$go" "$h" "$angle" || [ ! -s "$go" ]; then
+    echo "  gmsh  : FAILED at ${angle} deg after size calibration"; return
+  fi
+  local kg; kg=$(quality "$go" "$in")
+  echo "  gmsh  : whole python run $(wall_of "$gt") s wall, $(cpu_of "$gt") s CPU (core classify+geometry+mesh $(grep gmsh_core "$gt.log" | awk '{print $2}') s wall, ${angle} deg, h calibrated from $got triangles); triangles kappa_min kappa_mean hausdorff% = $kg"
+  echo "  time ratio gmsh / lumen (whole processes): CPU $(ratio "$(cpu_of "$gt")" "$(cpu_of "$lt")")x, wall $(ratio "$(wall_of "$gt")" "$(wall_of "$lt")")x"
 }
 run aorta "$cases/aorta_vmtk_raw/aorta-surface.stl" 9400 40
-run aortic_arch "$cases/aortic_arch/aorta2.stl" 10000 40
-if "$exe" -h 2>&1 | grep -q phantom; then
-  "$exe" phantom arch -o "$tmp/arch_raw.stl" > /dev/null 2>&1 && run arch_phantom_raw "$tmp/arch_raw.stl" 20000 20 || echo "arch phantom: not generated"
-else
-  echo "arch phantom: lumen phantom is not built here (skipped)"
+"$exe" phantom arch -o "$tmp/arch112k.stl" -phantom_spacing 0.78 > /dev/null 2>&1 || { echo "arch phantom: lumen phantom failed"; exit 1; }
+run arch_phantom_112k "$tmp/arch112k.stl" 20000 20 40
+if [ $do2m = 1 ]; then
+  "$exe" phantom arch -o "$tmp/arch2m.stl" -phantom_spacing 0.18 > /dev/null 2>&1 || { echo "2M phantom: lumen phantom failed"; exit 1; }
+  t=$tmp/arch2m.time
+  if timed "$t" "$exe" remesh "$tmp/arch2m.stl" -o "$tmp/arch2m.lumen.stl" -remesh_triangles 200000; then
+    echo "arch_phantom_2M ($(grep -m1 -oE '[0-9]+ -> [0-9]+' "$t.log" | head -1) triangles, 200000 requested):"
+    echo "  lumen : whole command $(wall_of "$t") s wall (target < 30 s), $(cpu_of "$t") s CPU; triangles kappa_min kappa_mean hausdorff% = $(quality "$tmp/arch2m.lumen.stl" "$tmp/arch2m.stl")"
+    grep -E "time:|patches" "$t.log" | sed 's/^ */          /'
+  else
+    echo "arch_phantom_2M: lumen failed"; tail -3 "$t.log"
+  fi
 fi
+echo "load average at the end $(cut -d' ' -f1-3 /proc/loadavg)"
