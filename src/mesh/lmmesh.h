@@ -155,8 +155,13 @@ static inline void LmCross3(const double *a, const double *b, double *c)
   c[1] = a[2] * b[0] - a[0] * b[2];
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
-PETSC_EXTERN double LmNorm3(const double *a);
-PETSC_EXTERN double LmDist3(const double *a, const double *b);
+/* inline: on the hot paths of projection, partition and optimisation (petscsys.h brings math.h) */
+static inline double LmNorm3(const double *a) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+static inline double LmDist3(const double *a, const double *b)
+{
+  double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return sqrt(x * x + y * y + z * z);
+}
 
 /* LmSortInt - sort an LmInt array ascending (n small or large).  Not collective. */
 PETSC_EXTERN PetscErrorCode LmSortInt(LmInt n, LmInt *a);

@@ -3,14 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-double LmNorm3(const double *a) { return sqrt(LmDot3(a, a)); }
-
-double LmDist3(const double *a, const double *b)
-{
-  double d[3];
-  LmSub3(a, b, d);
-  return LmNorm3(d);
-}
+/* LmNorm3 and LmDist3 are static inline in lmmesh.h */
 
 static int cmp_int(const void *a, const void *b)
 {

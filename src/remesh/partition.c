@@ -2,7 +2,9 @@
  * Laplacian map, after Marchandise et al.): the surface is first cut along tag boundaries (caps and
  * tagged regions are patch boundaries) and into edge-connected components; a patch that is not a disc
  * (genus 0 from its Euler characteristic chi = V - E + F, one boundary loop) or whose geometric aspect
- * ratio pi D^2/(4A) (D its geodesic diameter, A its area) exceeds the bound is bisected recursively.
+ * ratio pi D^2/(4A) (D its geodesic diameter, A its area) exceeds the bound, or that is bag-like
+ * (isoperimetric ratio 4 pi A / L^2 > 2.5, L its boundary length: its conformal map would distort
+ * areas exponentially), is bisected recursively.
  *
  * A bisection solves the Laplace equation (clamped cotangent weights, so the discrete maximum principle
  * holds) with u = 0 and u = 1 at the two geodesically farthest vertices A and B -- the Laplacian map,
@@ -26,7 +28,7 @@ typedef struct {
   LmInt  *rs, *ra;         /* CSR rows (nv+1) and neighbours */
   double *len, *w;         /* per CSR entry: edge length, weight */
   double *xyz;             /* 3*nv */
-  double  area;
+  double  area, blen;       /* area, boundary length */
 } Part;
 
 static void part_free(Part *P)
@@ -92,6 +94,7 @@ static PetscErrorCode part_build(LmSurface s, const LmInt *part, LmInt nt, const
         if (next[a] >= 0) pinched = PETSC_TRUE;
         next[a] = b;
         P->nb++;
+        P->blen += dist3(s->xyz + 3 * s->tri[3 * g + e], s->xyz + 3 * s->tri[3 * g + (e + 1) % 3]);
       }
       P->ne++;
       P->rs[a + 1]++;
@@ -598,10 +601,13 @@ static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea,
     double   *dA;
     PetscCall(PetscMalloc1((size_t)P.nv + 1, &dA));
     if (!split && nl >= mintri && P.area > minarea) {
-      double D;
+      double D, bag = 4 * PETSC_PI * P.area / PetscMax(P.blen * P.blen, PETSC_SMALL);
       PetscCall(far_pair(&P, &A, &B, &D, dA));
-      split = aspect_of(&P, D) > maxaspect;
-      if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, aspect %g: split\n", (int)which, (int)nl, aspect_of(&P, D));
+      /* a bag-like disc (isoperimetric ratio 4 pi A / L^2 above 2.5; a hemisphere has 2, a flat disc 1)
+         maps with exponential area distortion (half of a closed vessel: 1e7 on the aorta) and would be
+         split after its map anyway: split it before solving the map */
+      split = aspect_of(&P, D) > maxaspect || bag > 2.5;
+      if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, aspect %g, isoperimetric ratio %g: split\n", (int)which, (int)nl, aspect_of(&P, D), bag);
     } else if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, chi %d, loops %d: split\n", (int)which, (int)nl, (int)(P.nv - P.ne + P.nt), (int)P.nloops);
     if (split) {
       PetscCall(split_part(s, part, which, npart, L, &P, A, B, dA, its, g2l, seen));

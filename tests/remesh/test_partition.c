@@ -2,7 +2,9 @@
  * (genus 1) and the shared raw aorta, every part is an edge-connected disc (genus 0 from chi, one
  * boundary loop), no vertex is pinched between parts, no part crosses a tag boundary, every part large
  * enough to be split has a geometric aspect ratio within the bound, a tighter bound gives more parts,
- * the cuts are smoothed (no triangle with two neighbours in one other part), and the part lists agree
+ * no part is bag-like (isoperimetric ratio 4 pi A / L^2 <= 2.5, the criterion that spares maps that
+ * would be rejected for their distortion), the cuts are smoothed (no triangle with two neighbours in
+ * one other part), and the part lists agree
  * with part[]. */
 #include "remeshimpl.h"
 #include "lmio.h"
@@ -13,6 +15,7 @@
 typedef struct {
   LmInt  nparts, ndisc, npinched, nspikes, ncross, nlist_bad, nover, nempty;
   double aspect_max; /* over the parts that the bound applies to */
+  double iso_max;    /* largest isoperimetric ratio 4 pi A / L^2 of those parts */
 } Check;
 
 static double cpu_now(void)
@@ -74,8 +77,12 @@ static PetscErrorCode partition_check(LmSurface s, double maxaspect, double mina
     PetscCall(LmPatchBuild(s, L.cnt[q], L.tri[q], &p));
     LmPatchGenus(&p, &chi, &genus);
     c->ndisc += genus == 0 && p.nloops == 1;
+    double blen = 0;
+    for (LmInt l = 0; l < p.nloops; l++)
+      for (LmInt i = p.loopstart[l]; i < p.loopstart[l + 1]; i++) blen += LmDist3(p.xyz + 3 * p.loopv[i], p.xyz + 3 * p.loopv[i + 1 < p.loopstart[l + 1] ? i + 1 : p.loopstart[l]]);
     PetscCall(LmPatchFree(&p));
     if (area > minarea && L.cnt[q] >= 16) {
+      c->iso_max = PetscMax(c->iso_max, 4 * PETSC_PI * area / PetscMax(blen * blen, 1e-300));
       PetscCall(LmPartitionAspect(s, L.cnt[q], L.tri[q], &asp));
       c->aspect_max = PetscMax(c->aspect_max, asp);
       c->nover += asp > maxaspect;
@@ -133,6 +140,7 @@ static PetscErrorCode partition_check(LmSurface s, double maxaspect, double mina
     LM_EXPECT((c).nlist_bad == 0, "%s: part lists disagree with part[] (%d)", name, (int)(c).nlist_bad); \
     LM_EXPECT((c).nover == 0 && (c).aspect_max <= (bound), "%s: %d parts above the aspect bound %g (largest %.2f)", name, (int)(c).nover, (double)(bound), (c).aspect_max); \
     LM_EXPECT((c).nspikes == 0, "%s: %d spike triangles on the cuts", name, (int)(c).nspikes); \
+    LM_EXPECT((c).iso_max <= 2.5, "%s: a bag-like part (isoperimetric ratio %.2f > 2.5)", name, (c).iso_max); \
   } while (0)
 
 int main(int argc, char **argv)
@@ -187,7 +195,8 @@ int main(int argc, char **argv)
     LM_TRY(LmSurfaceComputeTopology(in, &topo));
     double h = sqrt(4 * topo.area / (sqrt(3.0) * 9400));
     LM_TRY(partition_check(in, 4, 8 * h * h, &c4, &cpu));
-    printf("aorta (%d triangles): %d parts, largest aspect %.2f, %.3f s CPU\n", (int)in->ntri, (int)c4.nparts, c4.aspect_max, cpu);
+    printf("aorta (%d triangles): %d parts, largest aspect %.2f, largest isoperimetric ratio %.2f, %.3f s CPU\n", (int)in->ntri, (int)c4.nparts, c4.aspect_max, c4.iso_max, cpu);
+    LM_EXPECT(c4.nparts >= 4, "aorta: %d parts (its two halves are bags: isoperimetric ratio 8.7)", (int)c4.nparts);
     EXPECT_VALID("aorta", c4, 4);
     LM_TRY(LmSurfaceDestroy(&in));
   }
