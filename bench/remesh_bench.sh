@@ -2,8 +2,8 @@
 # Remeshing benchmark (issue 3): `lumen remesh` against Gmsh 4.8's own STL pipeline (python3-gmsh:
 # classifySurfaces + createGeometry + 2D mesh at one uniform size), on
 #   (a) the shared raw aorta (12.9k triangles -> ~9.4k),
-#   (b) the raw aortic-arch phantom at 0.78 mm spacing (112k triangles -> ~20k; Gmsh needs a 20 degree
-#       feature angle: it fails at its default 40 degrees, shown too),
+#   (b) the raw aortic-arch phantom at 0.78 mm spacing (112k triangles -> ~20k; Gmsh is tried at its
+#       default 40 degree feature angle, then 20 and 30: a failure is printed and the next angle used),
 #   (c) the 2-million-triangle phantom (0.18 mm) -> ~200k triangles with lumen alone (target < 30 s wall).
 # Fairness: both sides are timed as whole processes (lumen: start-up, read, repair, remesh, write; Gmsh:
 # python start-up, import, merge, classify, geometry, mesh, write), wall and CPU (user+sys) -- the
@@ -77,13 +77,13 @@ timed() { # out_file cmd... : runs cmd, writes "wall user sys" to out_file, comm
   local f=$1; shift
   /usr/bin/time -f '%e %U %S' -o "$f" "$@" > "$f.log" 2>&1
 }
-cpu_of() { awk '{printf "%.2f", $2 + $3}' "$1"; }
-wall_of() { awk '{printf "%.2f", $1}' "$1"; }
+cpu_of() { tail -1 "$1" | awk '{printf "%.2f", $2 + $3}'; }
+wall_of() { tail -1 "$1" | awk '{printf "%.2f", $1}'; }
 ratio() { $py -c "import sys; a, b = float(sys.argv[1]), float(sys.argv[2]); print('%.1f' % (a / b) if b > 0 else 'inf')" "$1" "$2"; }
 
 echo "remesh benchmark on $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg); lumen: $exe"
-run() { # name input ntri gmsh_angle [also_try_angle]
-  local name=$1 in=$2 n=$3 angle=$4 try=${5:-}
+run() { # name input ntri "gmsh feature angles to try, in order"
+  local name=$1 in=$2 n=$3 angles=$4
   local lo=$tmp/$name.lumen.stl lt=$tmp/$name.lumen.time
   if ! timed "$lt" "$exe" remesh "$in" -o "$lo" -remesh_triangles "$n"; then
     echo "$name: lumen failed"; tail -3 "$lt.log"; return
@@ -93,31 +93,28 @@ run() { # name input ntri gmsh_angle [also_try_angle]
   echo "  lumen : whole command $(wall_of "$lt") s wall, $(cpu_of "$lt") s CPU; triangles kappa_min kappa_mean hausdorff% = $kl"
   grep -E "time:|patches" "$lt.log" | sed 's/^ */          /'
   [ $dogmsh = 1 ] || return 0
-  local h gt=$tmp/$name.gmsh.time go=$tmp/$name.gmsh.msh
-  h=$(size_for "$in" "$n")
-  if [ -n "$try" ]; then
-    if timed "$tmp/$name.try.time" timeout 900 $py "$tmp/gmsh_remesh.py" "$in" "$tmp/$name.try.msh" "$h" "$try" && [ -s "$tmp/$name.try.msh" ]; then
-      echo "  gmsh at its default ${try} deg feature angle: ran ($(grep gmsh_triangles "$tmp/$name.try.time.log" | awk '{print $2}') triangles)"
-    else
-      echo "  gmsh at its default ${try} deg feature angle: FAILED ($(grep -m1 -iE 'error|exception' "$tmp/$name.try.time.log" | cut -c1-120))"
+  local h0 h gt=$tmp/$name.gmsh.time go=$tmp/$name.gmsh.msh angle= a got=
+  h0=$(size_for "$in" "$n")
+  # first run at each angle until one works; it also calibrates the size
+  for a in $angles; do
+    rm -f "$go"
+    if timed "$gt" timeout 900 $py "$tmp/gmsh_remesh.py" "$in" "$go" "$h0" "$a" && [ -s "$go" ]; then
+      angle=$a; got=$(grep gmsh_triangles "$gt.log" | awk '{print $2}'); break
     fi
-  fi
-  # calibration run: scale h so that Gmsh gives the requested count
-  if ! timed "$gt" timeout 900 $py "$tmp/gmsh_remesh.py" "$in" "$go" "$h" "$angle" || [ ! -s "$go" ]; then
-    echo "  gmsh  : FAILED at ${angle} deg ($(grep -m1 -iE 'error|exception' "$gt.log" | cut -c1-120))"; return
-  fi
-  local got; got=$(grep gmsh_triangles "$gt.log" | awk '{print $2}')
-  h=$($py -c "import math,sys; print('%.9g' % (float(sys.argv[1]) * math.sqrt(float(sys.argv[2]) / float(sys.argv[3]))))" "$h" "$got" "$n")
+    echo "  gmsh at a ${a} deg feature angle: FAILED after $(wall_of "$gt" 2>/dev/null || echo ?) s ($(grep -m1 -iE 'error|exception' "$gt.log" | sed 's/^ *//' | cut -c1-100))"
+  done
+  [ -n "$angle" ] || return 0
+  h=$($py -c "import math,sys; print('%.9g' % (float(sys.argv[1]) * math.sqrt(float(sys.argv[2]) / float(sys.argv[3]))))" "$h0" "$got" "$n")
   if ! timed "$gt" timeout 900 $py "$tmp/gmsh_remesh.py" "$in" "$go" "$h" "$angle" || [ ! -s "$go" ]; then
     echo "  gmsh  : FAILED at ${angle} deg after size calibration"; return
   fi
   local kg; kg=$(quality "$go" "$in")
-  echo "  gmsh  : whole python run $(wall_of "$gt") s wall, $(cpu_of "$gt") s CPU (core classify+geometry+mesh $(grep gmsh_core "$gt.log" | awk '{print $2}') s wall, ${angle} deg, h calibrated from $got triangles); triangles kappa_min kappa_mean hausdorff% = $kg"
+  echo "  gmsh  : whole python run $(wall_of "$gt") s wall, $(cpu_of "$gt") s CPU (core classify+geometry+mesh $(grep gmsh_core "$gt.log" | awk '{print $2}') s wall, ${angle} deg feature angle, size calibrated from $got triangles); triangles kappa_min kappa_mean hausdorff% = $kg"
   echo "  time ratio gmsh / lumen (whole processes): CPU $(ratio "$(cpu_of "$gt")" "$(cpu_of "$lt")")x, wall $(ratio "$(wall_of "$gt")" "$(wall_of "$lt")")x"
 }
-run aorta "$cases/aorta_vmtk_raw/aorta-surface.stl" 9400 40
+run aorta "$cases/aorta_vmtk_raw/aorta-surface.stl" 9400 "40"
 "$exe" phantom arch -o "$tmp/arch112k.stl" -phantom_spacing 0.78 > /dev/null 2>&1 || { echo "arch phantom: lumen phantom failed"; exit 1; }
-run arch_phantom_112k "$tmp/arch112k.stl" 20000 20 40
+run arch_phantom_112k "$tmp/arch112k.stl" 20000 "40 20 30"
 if [ $do2m = 1 ]; then
   "$exe" phantom arch -o "$tmp/arch2m.stl" -phantom_spacing 0.18 > /dev/null 2>&1 || { echo "2M phantom: lumen phantom failed"; exit 1; }
   t=$tmp/arch2m.time
