@@ -55,6 +55,82 @@ int main(int argc, char **argv)
     vo.size = 0;
     LM_TRY(LmVolumeDestroy(&v));
   }
+  /* 1b. the core graded by a size field (-volume_size*, through the mesher): 5 layers in the tube, the
+     core target 0.5 (3 x the boundary edge 0.157) reached at the axis, the boundary's size next to the
+     front; measured: mean edge of core tets touching the front vs of those around the axis (z in the
+     middle third), for a uniform target and for the radius-relative field h = 0.5 r */
+  {
+    const char *what[2][2] = {{"-volume_size", "0.5"}, {"-volume_size_radius", "0.5"}};
+    for (int k = 0; k < 2; k++) {
+      LmVolumeMesher  vm;
+      LmVolumeReport  rep;
+      LmLayersOptions *lo;
+      double          near = 0, centre = 0, hb = 0;
+      LmInt           nn = 0, nc = 0, nfront = 0, ncore0 = 0;
+      for (int pass = 0; pass < 2; pass++) {
+        if (pass) {
+          LM_TRY(PetscOptionsSetValue(NULL, what[k][0], what[k][1]));
+          LM_TRY(PetscOptionsSetValue(NULL, "-volume_grading", "1.5"));
+        }
+        LM_TRY(LmVolumeMesherCreate(&vm));
+        LM_TRY(LmVolumeMesherSetFromOptions(vm));
+        LM_TRY(PetscOptionsClearValue(NULL, what[k][0]));
+        LM_TRY(PetscOptionsClearValue(NULL, "-volume_grading"));
+        LM_TRY(LmVolumeMesherGetOptions(vm, NULL, &lo));
+        lo->thickness_re = 450;
+        LM_TRY(LmVolumeMesherApply(vm, s, &v));
+        LM_TRY(LmVolumeMesherGetReport(vm, &rep));
+        if (!pass) {
+          ncore0 = rep.ncore;
+          LM_TRY(LmVolumeDestroy(&v));
+          LM_TRY(LmVolumeMesherDestroy(&vm));
+          continue;
+        }
+        LM_TRY(vcheck(v, s, &ck));
+        VCHECK_EXPECT(v, ck, what[k][0]);
+        LM_EXPECT(rep.core_min_dihedral >= 10, "%s: core min dihedral %.2f", what[k][0], rep.core_min_dihedral);
+        {
+          /* the front: points of layer tets that are also core points */
+          char *infront, *incore;
+          LM_TRY(PetscCalloc1(v->np, &infront));
+          LM_TRY(PetscCalloc1(v->np, &incore));
+          for (LmInt t = 0; t < v->ntet; t++)
+            for (int i = 0; i < 4; i++) {
+              if (v->tet_region[t] == LM_REGION_FLUID_CORE) incore[v->tet[4 * t + i]] = 1;
+              else infront[v->tet[4 * t + i]] = 1;
+            }
+          for (LmInt t = 0; t < v->ntet; t++) {
+            const LmInt *q = &v->tet[4 * t];
+            double       c[3] = {0, 0, 0}, e = 0;
+            int          touch = 0;
+            if (v->tet_region[t] != LM_REGION_FLUID_CORE) continue;
+            for (int i = 0; i < 4; i++) {
+              touch |= infront[q[i]];
+              for (int d = 0; d < 3; d++) c[d] += 0.25 * v->xyz[3 * q[i] + d];
+              for (int j = i + 1; j < 4; j++) e += LmDist3(&v->xyz[3 * q[i]], &v->xyz[3 * q[j]]) / 6;
+            }
+            if (c[2] < 4.0 / 3 || c[2] > 8.0 / 3) continue;
+            if (touch) near += e, nn++;
+            else if (sqrt(c[0] * c[0] + c[1] * c[1]) < 0.3 * R) centre += e, nc++;
+          }
+          for (LmInt f = 0; f < s->ntri; f++)
+            for (int i = 0; i < 3; i++) hb += LmDist3(&s->xyz[3 * s->tri[3 * f + i]], &s->xyz[3 * s->tri[3 * f + (i + 1) % 3]]), nfront++;
+          hb /= nfront;
+          LM_TRY(PetscFree(infront));
+          LM_TRY(PetscFree(incore));
+        }
+        near /= PetscMax(nn, 1);
+        centre /= PetscMax(nc, 1);
+        PetscCall(PetscPrintf(PETSC_COMM_SELF, "graded core %s %s (grading 1.5): %d core tets (%d without the field); mean edge %.3f next to the front (%d tets), %.3f around the axis (%d tets); boundary edge %.3f\n", what[k][0], what[k][1], (int)rep.ncore, (int)ncore0, near, (int)nn, centre, (int)nc, hb));
+        LM_EXPECT(nn > 0 && nc > 0 && centre > 1.8 * near, "%s: axis edge %.3f vs front edge %.3f: not graded", what[k][0], centre, near);
+        LM_EXPECT(centre > 0.6 * 0.5 && centre < 1.3 * 0.5, "%s: axis edge %.3f, target 0.5", what[k][0], centre);
+        LM_EXPECT(near < 1.5 * hb, "%s: edge next to the front %.3f vs boundary edge %.3f", what[k][0], near, hb);
+        if (!k) LM_EXPECT(rep.ncore < ncore0, "%s: %d core tets, %d without the field (the target is coarser than the boundary)", what[k][0], (int)rep.ncore, (int)ncore0);
+        LM_TRY(LmVolumeDestroy(&v));
+        LM_TRY(LmVolumeMesherDestroy(&vm));
+      }
+    }
+  }
   /* 2. unsuitable input is caught before TetGen: a wall point pushed through the opposite wall */
   {
     PetscErrorCode e;
