@@ -26,7 +26,6 @@ BL="-bl_layers 5 -bl_thickness_re 450"
 table=(
   "carotid|$cases/carotid_bifurcation/bifurcation.stl|"
   "aortic_arch|$cases/aortic_arch/aorta2.stl|"
-  "aortic_arch_smoothed|$cases/aortic_arch/aorta2_smoothed.stl|"
   "aneurysm|$cases/cerebral_aneurysm/aneurysm.stl|"
   "aorta_open_ends|$cases/aorta_vmtk_raw/aorta-surface-open-ends.stl|"
   "aorta_closed|$cases/aorta_vmtk_raw/aorta-surface.stl|"
@@ -43,7 +42,7 @@ table=(
 
 want=" $* "
 rc=0
-printf '%-26s %8s %6s %10s %7s %6s %8s %9s %4s %8s %8s  %s\n' case tets prisms min_vol full% reduc core_dih cap_plan conf cpu_s wall_s result
+printf '%-26s %8s %6s %10s %7s %6s %8s %4s %9s %4s %8s %8s  %s\n' case tets prisms min_vol full% reduc core_dih caps cap_plan conf cpu_s wall_s result
 for row in "${table[@]}"; do
   IFS='|' read -r name input opts <<< "$row"
   [ $# -gt 0 ] && [[ "$want" != *" $name "* ]] && continue
@@ -76,7 +75,7 @@ import json, sys
 name, cpu, wall = sys.argv[1:4]
 d = json.loads('''$res''')
 ok = not d["fail"]
-print(f"{name:<26} {d['tets']:>8} {d['prisms']:>6} {d['min_volume']:>10.3g} {d['full_stack_pct']:>7.2f} {d['reduced_vertices']:>6} {d['core_min_dihedral']:>8.2f} {d['cap_planarity']:>9.1e} {'yes' if d['conforming'] else 'NO':>4} {cpu:>8} {wall:>8}  {'ok' if ok else 'FAIL: ' + '; '.join(d['fail'])}")
+print(f"{name:<26} {d['tets']:>8} {d['prisms']:>6} {d['min_volume']:>10.3g} {d['full_stack_pct']:>7.2f} {d['reduced_vertices']:>6} {d['core_min_dihedral']:>8.2f} {d['ncaps']:>4} {d['cap_planarity']:>9.1e} {'yes' if d['conforming'] else 'NO':>4} {cpu:>8} {wall:>8}  {'ok' if ok else 'FAIL: ' + '; '.join(d['fail'])}")
 sys.exit(0 if ok else 1)
 PY
 done

@@ -17,7 +17,11 @@ const char LmCmdVolumeUsage[] =
   "  -bl_wall t                also mesh the vessel wall outward with thickness t (-bl_wall_layers M)\n"
   "  -bl_keep_prisms           keep prisms\n"
   "  -bl_directions FILE       extrusion directions, one 'dx dy dz' line per input point\n"
-  "  -volume_size s            core edge length bound (default: graded from the boundary)\n"
+  "  -volume_size s            core target edge length, graded from the last layer's face size (-volume_grading\n"
+  "                            1.3: sizes grow by at most 0.3 per unit distance); or -volume_size_radius f\n"
+  "                            (f x local radius, the OpenVDB size field of the remesher; -volume_size_match\n"
+  "                            scales it to the surface's edges), -volume_size_min/max; default: TetGen's\n"
+  "                            interpolation of the boundary sizes\n"
   "  -volume_quality 1.3       TetGen radius-edge bound; -volume_min_dihedral 12, -volume_max_dihedral 150\n"
   "  -volume_no_layers         no layers: tetrahedra only\n";
 
