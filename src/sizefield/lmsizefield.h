@@ -31,6 +31,9 @@ PETSC_EXTERN PetscErrorCode LmSizeFieldSetClamp(LmSizeField sf, double hmin, dou
 /* LmSizeFieldSetGradation - |grad h| bounded so that neighbouring sizes differ by at most a factor
    g per edge length (g >= 1; 0 = off). */
 PETSC_EXTERN PetscErrorCode LmSizeFieldSetGradation(LmSizeField sf, double g);
+/* LmSizeFieldSetVoxelSize - grid spacing used by LmSizeFieldBuild (0, the default: max(diag/400, half
+   the mean edge length)); a coarser grid is cheaper (the volume mesher's core sizes use the mean edge). */
+PETSC_EXTERN PetscErrorCode LmSizeFieldSetVoxelSize(LmSizeField sf, double vs);
 /* LmSizeFieldSetFromOptions - reads -<prefix>size h, -<prefix>size_radius f,
    -<prefix>size_curvature n, -<prefix>size_min, -<prefix>size_max, -<prefix>gradation g. */
 PETSC_EXTERN PetscErrorCode LmSizeFieldSetFromOptions(LmSizeField sf, const char *prefix);

@@ -18,7 +18,7 @@
 #include "lmsizefield.h"
 
 struct _p_LmSizeField {
-  double              h = 1, radius = 0, curvature = 0, hmin = 0, hmax = 0, gradation = 0, scale = 1;
+  double              h = 1, radius = 0, curvature = 0, hmin = 0, hmax = 0, gradation = 0, scale = 1, voxel = 0;
   openvdb::FloatGrid::Ptr grid;
   double              hfar = 1; // value off the stamped band
 };
@@ -68,6 +68,14 @@ extern "C" PetscErrorCode LmSizeFieldSetClamp(LmSizeField sf, double hmin, doubl
   PetscCheck(hmin >= 0 && hmax >= 0 && (hmax == 0 || hmin <= hmax), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "size field: bad clamp [%g, %g]", hmin, hmax);
   sf->hmin = hmin;
   sf->hmax = hmax;
+  PetscFunctionReturn(0);
+}
+
+extern "C" PetscErrorCode LmSizeFieldSetVoxelSize(LmSizeField sf, double vs)
+{
+  PetscFunctionBegin;
+  PetscCheck(vs >= 0 && std::isfinite(vs), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "size field: voxel size %g must be >= 0", vs);
+  sf->voxel = vs;
   PetscFunctionReturn(0);
 }
 
@@ -161,7 +169,7 @@ extern "C" PetscErrorCode LmSizeFieldBuild(LmSizeField sf, LmSurface s)
     double l = LmNorm3(&nrm[3 * v]);
     for (int i = 0; i < 3; i++) nrm[3 * v + i] = l > 0 ? nrm[3 * v + i] / l : 0;
   }
-  double vs = std::max(diag / 400, elen * 0.5);
+  double vs = sf->voxel > 0 ? sf->voxel : std::max(diag / 400, elen * 0.5);
   auto   xform = openvdb::math::Transform::createLinearTransform(vs);
   if (sf->radius > 0) {
     std::vector<openvdb::Vec3s> pts((size_t)s->np);

@@ -200,6 +200,12 @@ PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s_in, LmVolume *
   {
     LmVolumeOptions o = vm->opt;
     if (vm->use_sf) {
+      /* the grid at the surface's mean edge length (twice the remesher's default spacing: the core
+         sizes need the radius to a fraction of it, and the band is 8 times cheaper) */
+      double e = 0, bb[6], diag;
+      for (LmInt f = 0; f < s->ntri; f++) e += LmDist3(&s->xyz[3 * s->tri[3 * f]], &s->xyz[3 * s->tri[3 * f + 1]]);
+      PetscCall(LmSurfaceBoundingBox(s, bb, &diag));
+      PetscCall(LmSizeFieldSetVoxelSize(vm->sf, PetscMax(diag / 400, s->ntri ? e / s->ntri : 0)));
       PetscCall(LmSizeFieldBuild(vm->sf, s));
       if (vm->match) PetscCall(match_field(vm, s));
       o.size_field = vm->sf;
