@@ -56,6 +56,13 @@ PetscErrorCode LmVolumeMesherSetFromOptions(LmVolumeMesher vm)
     PetscBool a, b, c;
     /* the core's target sizes: the size field of src/sizefield with the prefix volume_ (-volume_size h,
        -volume_size_radius f, -volume_size_curvature n, -volume_size_min/max, -volume_gradation) */
+    const char *pos[] = {"-volume_size", "-volume_size_radius", "-volume_size_curvature"};
+    for (int k = 0; k < 3; k++) {
+      PetscReal x;
+      PetscBool set;
+      PetscCall(PetscOptionsGetReal(NULL, NULL, pos[k], &x, &set));
+      PetscCheck(!set || (x > 0 && x < PETSC_INFINITY), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "%s %g: must be positive", pos[k], x);
+    }
     PetscCall(LmSizeFieldSetFromOptions(vm->sf, "volume_"));
     PetscCall(PetscOptionsHasName(NULL, NULL, "-volume_size", &a));
     PetscCall(PetscOptionsHasName(NULL, NULL, "-volume_size_radius", &b));

@@ -219,6 +219,22 @@ int main(int argc, char **argv)
     fp = fopen("test_volume_bad.msh", "r");
     LM_EXPECT(rc != 0 && fp == NULL, "-bl_layers 0: exit %d, output %s", rc, fp ? "written" : "absent");
     if (fp) fclose(fp);
+    PetscCall(PetscSNPrintf(cmd, sizeof(cmd), "%s volume test_volume_tube_surface.msh -o test_volume_bad.msh -volume_size -1 > test_volume_bad.log 2>&1", getenv("LUMEN_EXE")));
+    rc = system(cmd);
+    fp = fopen("test_volume_bad.msh", "r");
+    LM_EXPECT(rc != 0 && fp == NULL, "-volume_size -1: exit %d, output %s", rc, fp ? "written" : "absent");
+    if (fp) fclose(fp);
+    /* the graded core from the command line: -volume_size 0.4 */
+    remove("test_volume_cli_graded.msh");
+    PetscCall(PetscSNPrintf(cmd, sizeof(cmd), "%s volume test_volume_tube_surface.msh -o test_volume_cli_graded.msh -bl_thickness_re 450 -volume_size 0.4 > test_volume_cli_graded.log 2>&1", getenv("LUMEN_EXE")));
+    rc = system(cmd);
+    {
+      const char *k3[] = {"tet_nonpositive_volume", "tri_faces_overshared", "boundary_faces_not_in_surface"};
+      double      v3[3];
+      LM_EXPECT(rc == 0, "lumen volume -volume_size 0.4: exit %d", rc);
+      LM_TRY(meshcheck("test_volume_cli_graded.msh", 3, k3, v3));
+      LM_EXPECT(v3[0] == 0 && v3[1] == 0 && v3[2] == 0, "meshcheck graded cli: %g non-positive, %g over-shared, %g untagged", v3[0], v3[1], v3[2]);
+    }
   }
   LM_TRY(LmSurfaceDestroy(&s));
   LM_TEST_END();
