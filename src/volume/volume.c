@@ -56,6 +56,13 @@ PetscErrorCode LmVolumeMesherSetFromOptions(LmVolumeMesher vm)
     PetscBool a, b, c;
     /* the core's target sizes: the size field of src/sizefield with the prefix volume_ (-volume_size h,
        -volume_size_radius f, -volume_size_curvature n, -volume_size_min/max, -volume_gradation) */
+    const char *pos[] = {"-volume_size", "-volume_size_radius", "-volume_size_curvature"};
+    for (int k = 0; k < 3; k++) {
+      PetscReal x;
+      PetscBool set;
+      PetscCall(PetscOptionsGetReal(NULL, NULL, pos[k], &x, &set));
+      PetscCheck(!set || (x > 0 && x < PETSC_INFINITY), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "%s %g: must be positive", pos[k], x);
+    }
     PetscCall(LmSizeFieldSetFromOptions(vm->sf, "volume_"));
     PetscCall(PetscOptionsHasName(NULL, NULL, "-volume_size", &a));
     PetscCall(PetscOptionsHasName(NULL, NULL, "-volume_size_radius", &b));
@@ -200,6 +207,12 @@ PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s_in, LmVolume *
   {
     LmVolumeOptions o = vm->opt;
     if (vm->use_sf) {
+      /* the grid at the surface's mean edge length (twice the remesher's default spacing: the core
+         sizes need the radius to a fraction of it, and the band is 8 times cheaper) */
+      double e = 0, bb[6], diag;
+      for (LmInt f = 0; f < s->ntri; f++) e += LmDist3(&s->xyz[3 * s->tri[3 * f]], &s->xyz[3 * s->tri[3 * f + 1]]);
+      PetscCall(LmSurfaceBoundingBox(s, bb, &diag));
+      PetscCall(LmSizeFieldSetVoxelSize(vm->sf, PetscMax(diag / 400, s->ntri ? e / s->ntri : 0)));
       PetscCall(LmSizeFieldBuild(vm->sf, s));
       if (vm->match) PetscCall(match_field(vm, s));
       o.size_field = vm->sf;
