@@ -264,10 +264,12 @@ static PetscErrorCode solve_step(LmNS ns, const char *what)
 {
   SNESConvergedReason reason;
   PetscInt            its, lits;
-  PetscReal           fnorm;
+  PetscReal           fnorm, fnorm0;
 
   PetscFunctionBegin;
   PetscCall(apply_dirichlet(ns, ns->X));
+  PetscCall(LmNSFormFunction(ns->snes, ns->X, ns->F, ns));
+  PetscCall(VecNorm(ns->F, NORM_2, &fnorm0));
   PetscCall(SNESSolve(ns->snes, NULL, ns->X));
   PetscCall(SNESGetConvergedReason(ns->snes, &reason));
   PetscCall(SNESGetIterationNumber(ns->snes, &its));
@@ -286,6 +288,8 @@ static PetscErrorCode solve_step(LmNS ns, const char *what)
     ns->hist_krylov[ns->nhist] = lits;
     ns->hist_scale[ns->nhist]  = ns->inflow_scale * (ns->conv_scale > 0 ? 1 : 0);
     ns->hist_fnorm[ns->nhist]  = fnorm;
+    ns->hist_fnorm0[ns->nhist] = fnorm0;
+    ns->hist_reason[ns->nhist] = (int)reason;
     ns->nhist++;
   }
   ns->stats.newton_its += its;

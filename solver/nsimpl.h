@@ -90,7 +90,8 @@ struct _p_LmNS {
   LmNSStats   stats;
   PetscInt    nhist;
   PetscInt    hist_newton[64], hist_krylov[64];
-  double      hist_scale[64], hist_fnorm[64];
+  double      hist_scale[64], hist_fnorm[64], hist_fnorm0[64];
+  int         hist_reason[64];
   double      time_jac_total;
   PetscInt    njac;
 };
