@@ -7,6 +7,7 @@
 #include "lmsolver.h"
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 const char LmCmdAdaptUsage[] = "usage: lumen adapt IN.mesh -adapt_metric M.sol -o OUT.mesh [-adapt_metric_out OUT.sol] [-adapt_* ...]\n"
                                "  Adapts the tetrahedra of IN (medit .mesh, .msh or .vtu) to the metric M (medit .sol with one\n"
@@ -17,7 +18,8 @@ const char LmCmdAdaptUsage[] = "usage: lumen adapt IN.mesh -adapt_metric M.sol -
                                "  -adapt_surface S: project boundary points onto the surface S instead (e.g. the remeshed wall).\n"
                                "  Without -adapt_metric: the loop solve -> metric -> adapt -> transfer (-adapt_cycles K,\n"
                                "  -adapt_complexity N, -adapt_bl ...) with the Navier-Stokes solver (-ns_* options); OUT is the\n"
-                               "  last mesh, OUT_cycleK.mesh each intermediate one.\n";
+                               "  last mesh, OUT_cycleK.mesh each intermediate one; -adapt_section x,y,z,nx,ny,nz [-adapt_section_ref x,y,z]\n"
+                               "  writes OUT_cycleK_section.csv (WSS along the wall cut by that plane, as `lumen section`).\n";
 
 typedef struct {
   LmSurface  s;
@@ -52,54 +54,112 @@ static int edge_cmp(const void *x, const void *y)
 
 typedef struct {
   const char *out;
+  LmNS        ns;         /* the last solve (kept for the WSS of the summary) */
+  PetscBool   section;    /* -adapt_section x,y,z,nx,ny,nz given */
+  double      plane[6], ref[3];
+  PetscBool   hasref;
+  LmNSStats   st;
+  clock_t     c0;         /* processor clock at the start of the loop */
 } LoopCtx;
 
-/* one flow solve; the solver's P2 edge order is mapped onto lumen's (LmVolumeEdges).  The solver starts
-   from its Stokes solution (it takes no initial guess yet), so the transferred guess is not used. */
+/* base name of OUT without .mesh */
+static PetscErrorCode out_base(const char *out, char *base, size_t len)
+{
+  size_t n;
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrncpy(base, out, len));
+  PetscCall(PetscStrlen(base, &n));
+  if (n > 5 && !strcmp(base + n - 5, ".mesh")) base[n - 5] = 0;
+  PetscFunctionReturn(0);
+}
+
+/* one flow solve; lumen's P2 order (vertices, then the edges of LmVolumeEdges) is mapped onto the
+   solver's (LmNSGetNodes).  With have_guess the transferred field in u, p is the Newton initial guess
+   (LmNSSetInitialGuess: Newton at the full Re, no Stokes solve). */
 static PetscErrorCode loop_solve(void *ctx, LmVolume mesh, LmInt ne, const LmInt *edges, PetscBool have_guess, double *u, double *p)
 {
+  LoopCtx      *c = (LoopCtx *)ctx;
   LmNS          ns;
   LmInt         nv, ne2;
   const LmInt  *e2;
   const double *u2, *p2;
   EdgeKey      *k;
+  LmInt        *map; /* lumen edge e -> solver edge */
 
   PetscFunctionBegin;
+  PetscCall(LmNSDestroy(&c->ns));
   PetscCall(LmNSCreate(PETSC_COMM_WORLD, &ns));
+  c->ns = ns;
   PetscCall(LmNSSetMesh(ns, mesh));
   PetscCall(LmNSSetFromOptions(ns));
-  PetscCall(LmNSSolve(ns));
-  PetscCall(LmNSGetSolution(ns, &nv, &ne2, &e2, &u2, &p2));
+  PetscCall(LmNSGetNodes(ns, &nv, &ne2, &e2));
   PetscCheck(nv == mesh->np && ne2 == ne, PETSC_COMM_SELF, PETSC_ERR_PLIB, "adapt: the solver has %d vertices and %d edges, the mesh %d and %d", (int)nv, (int)ne2, (int)mesh->np, (int)ne);
   PetscCall(PetscMalloc1((size_t)ne2 + 1, &k));
+  PetscCall(PetscMalloc1((size_t)ne + 1, &map));
   for (LmInt e = 0; e < ne2; e++) k[e].a = PetscMin(e2[2 * e], e2[2 * e + 1]), k[e].b = PetscMax(e2[2 * e], e2[2 * e + 1]), k[e].id = e;
   qsort(k, (size_t)ne2, sizeof(EdgeKey), edge_cmp);
-  PetscCall(PetscArraycpy(u, u2, 3 * (size_t)nv));
-  PetscCall(PetscArraycpy(p, p2, (size_t)nv));
   for (LmInt e = 0; e < ne; e++) {
     EdgeKey key = {edges[2 * e], edges[2 * e + 1], 0}, *f = (EdgeKey *)bsearch(&key, k, (size_t)ne2, sizeof(EdgeKey), edge_cmp);
     PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_PLIB, "adapt: edge (%d,%d) is not among the solver's", (int)key.a, (int)key.b);
-    for (int c = 0; c < 3; c++) u[3 * (nv + e) + c] = u2[3 * (nv + f->id) + c];
+    map[e] = f->id;
   }
   PetscCall(PetscFree(k));
-  PetscCall(LmNSDestroy(&ns));
-  (void)have_guess;
+  if (have_guess) {
+    double *g;
+    PetscCall(PetscMalloc1(3 * ((size_t)nv + ne2), &g));
+    PetscCall(PetscArraycpy(g, u, 3 * (size_t)nv));
+    for (LmInt e = 0; e < ne; e++)
+      for (int d = 0; d < 3; d++) g[3 * (nv + map[e]) + d] = u[3 * (nv + e) + d];
+    PetscCall(LmNSSetInitialGuess(ns, g, p));
+    PetscCall(PetscFree(g));
+  }
+  PetscCall(LmNSSolve(ns));
+  PetscCall(LmNSGetStats(ns, &c->st));
+  PetscCall(LmNSGetSolution(ns, &nv, &ne2, &e2, &u2, &p2));
+  PetscCall(PetscArraycpy(u, u2, 3 * (size_t)nv));
+  PetscCall(PetscArraycpy(p, p2, (size_t)nv));
+  for (LmInt e = 0; e < ne; e++)
+    for (int d = 0; d < 3; d++) u[3 * (nv + e) + d] = u2[3 * (nv + map[e]) + d];
+  PetscCall(PetscFree(map));
   PetscFunctionReturn(0);
 }
 
+/* per cycle: the mesh (OUT_cycleK.mesh), a line with elements, Newton iterations, solve time and the
+   WSS summary, and with -adapt_section the WSS along the section (OUT_cycleK_section.csv, the columns
+   of `lumen section`) */
 static PetscErrorCode loop_summary(void *ctx, LmInt cycle, LmVolume mesh, LmInt ne, const LmInt *edges, const double *u, const double *p)
 {
-  LoopCtx *c = (LoopCtx *)ctx;
-  char     path[PETSC_MAX_PATH_LEN], base[PETSC_MAX_PATH_LEN];
-  double   umax = 0;
-  size_t   len;
+  LoopCtx    *c = (LoopCtx *)ctx;
+  char        path[PETSC_MAX_PATH_LEN], base[PETSC_MAX_PATH_LEN];
+  double      umax = 0, wmean = 0, wmax = 0;
+  LmWallField w;
+  LmInt       nsec = 0;
 
   PetscFunctionBegin;
+  (void)ne, (void)edges, (void)p;
   for (LmInt i = 0; i < mesh->np; i++) umax = PetscMax(umax, LmNorm3(&u[3 * i]));
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "adapt cycle %d: %d points, %d tets, max |u| %.4g m/s\n", (int)cycle, (int)mesh->np, (int)mesh->ntet, umax));
-  PetscCall(PetscStrncpy(base, c->out, sizeof(base)));
-  PetscCall(PetscStrlen(base, &len));
-  if (len > 5 && !strcmp(base + len - 5, ".mesh")) base[len - 5] = 0;
+  PetscCall(LmNSComputeWSS(c->ns, &w));
+  for (LmInt i = 0; i < w.nnode; i++) {
+    double m = LmNorm3(&w.wss[3 * i]);
+    wmean += m / w.nnode, wmax = PetscMax(wmax, m);
+  }
+  PetscCall(out_base(c->out, base, sizeof(base)));
+  if (c->section) {
+    double   *ang, *xyz, *wss;
+    LmOutFile f;
+    PetscCall(LmWallSection(&w, c->plane, &c->plane[3], c->hasref ? c->ref : NULL, &nsec, &ang, &xyz, &wss));
+    PetscCall(PetscSNPrintf(path, sizeof(path), "%s_cycle%d_section.csv", base, (int)cycle));
+    PetscCall(LmFileOpenAtomic(path, "w", &f));
+    fprintf(f.fp, "angle_deg,x,y,z,wss_magnitude,wss_x,wss_y,wss_z\n");
+    for (LmInt i = 0; i < nsec; i++) fprintf(f.fp, "%.6f,%.10g,%.10g,%.10g,%.8g,%.8g,%.8g,%.8g\n", ang[i], xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], LmNorm3(&wss[3 * i]), wss[3 * i], wss[3 * i + 1], wss[3 * i + 2]);
+    PetscCall(LmFileCommit(&f));
+    PetscCall(PetscFree(ang));
+    PetscCall(PetscFree(xyz));
+    PetscCall(PetscFree(wss));
+  }
+  PetscCall(LmWallFieldDestroy(&w));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "adapt cycle %d: %d points, %d tets, %d unknowns, %d Newton its, %d Krylov its, solve %.3g s wall; max |u| %.4g m/s, wall WSS mean %.4g max %.4g Pa; %d section points; loop %.1f s cpu so far\n", (int)cycle, (int)mesh->np, (int)mesh->ntet, (int)c->st.ndofs, (int)c->st.newton_its, (int)c->st.krylov_its, c->st.time_solve, umax, wmean, wmax, (int)nsec, (double)(clock() - c->c0) / CLOCKS_PER_SEC));
   PetscCall(PetscSNPrintf(path, sizeof(path), "%s_cycle%d.mesh", base, (int)cycle));
   PetscCall(LmVolumeWrite(mesh, path));
   PetscFunctionReturn(0);
@@ -117,13 +177,20 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
   LmInt         np;
   int           ncomp;
   ProjCtx       pc = {NULL, NULL};
+  LoopCtx       lc;
+  PetscInt      nplane = 6, nref = 3;
 
   PetscFunctionBegin;
+  PetscCall(PetscMemzero(&lc, sizeof(lc)));
   PetscOptionsBegin(PETSC_COMM_SELF, NULL, "lumen adapt", NULL);
   PetscCall(PetscOptionsString("-adapt_metric", "vertex metric (medit .sol, tensor or size)", NULL, metpath, metpath, sizeof(metpath), &hasmet));
   PetscCall(PetscOptionsString("-adapt_metric_out", "write the output mesh's metric here (medit .sol)", NULL, metout, metout, sizeof(metout), NULL));
   PetscCall(PetscOptionsString("-adapt_surface", "reference surface for boundary projection (default: IN's boundary)", NULL, surf, surf, sizeof(surf), NULL));
+  PetscCall(PetscOptionsRealArray("-adapt_section", "loop: write the WSS along the wall cut by this plane x,y,z,nx,ny,nz per cycle", NULL, lc.plane, &nplane, &lc.section));
+  PetscCall(PetscOptionsRealArray("-adapt_section_ref", "loop: reference point x,y,z of angle 0 on the section", NULL, lc.ref, &nref, &lc.hasref));
   PetscOptionsEnd();
+  PetscCheck(!lc.section || nplane == 6, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "adapt: -adapt_section needs 6 numbers x,y,z,nx,ny,nz (got %d)", (int)nplane);
+  PetscCheck(!lc.hasref || nref == 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "adapt: -adapt_section_ref needs 3 numbers x,y,z (got %d)", (int)nref);
   PetscCall(LmAdaptCreate(&ad));
   PetscCall(LmAdaptSetFromOptions(ad));
   if (LmCliWantsHelp()) {
@@ -135,20 +202,31 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
   PetscCall(LmCliRequireInput(argc, argv, "adapt", &in));
   PetscCall(LmCliRequireOutput("adapt", out, sizeof(out)));
   PetscCall(LmVolumeRead(in, &v));
+  /* boundary projection: onto -adapt_surface, or IN's own boundary */
+  if (surf[0]) PetscCall(LmSurfaceRead(surf, &pc.s));
+  else PetscCall(LmVolumeBoundarySurface(v, &pc.s));
+  if (pc.s->ntri) {
+    PetscCall(LmAABBTreeCreate(pc.s, &pc.tree));
+    PetscCall(LmAdaptSetProjection(ad, project_closest, &pc));
+  }
   if (!(hasmet && metpath[0])) { /* the solve -> metric -> adapt loop */
     LmAdaptLoopParams lp;
     LmAdaptSolver     sv;
-    LoopCtx           lc = {out};
     PetscBool         cyc = PETSC_FALSE;
     PetscCall(PetscOptionsHasName(NULL, NULL, "-adapt_cycles", &cyc));
     PetscCheck(cyc, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "adapt: give the metric with -adapt_metric M.sol, or -adapt_cycles K to run the solve -> adapt loop");
     PetscCall(LmAdaptLoopParamsSetFromOptions(&lp));
+    lc.out     = out;
+    lc.c0      = clock();
     sv.solve   = loop_solve;
     sv.summary = loop_summary;
     sv.ctx     = &lc;
     PetscCall(LmAdaptLoop(ad, &lp, &sv, &v, NULL, NULL));
     PetscCall(LmVolumeWrite(v, out));
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: wrote %s (%d points, %d tets)\n", out, (int)v->np, (int)v->ntet));
+    PetscCall(LmNSDestroy(&lc.ns));
+    PetscCall(LmAABBTreeDestroy(&pc.tree));
+    PetscCall(LmSurfaceDestroy(&pc.s));
     PetscCall(LmVolumeDestroy(&v));
     PetscCall(LmAdaptDestroy(&ad));
     PetscFunctionReturn(0);
@@ -168,12 +246,6 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
       m[0] = r[0], m[1] = r[1], m[2] = r[3], m[3] = r[2], m[4] = r[4], m[5] = r[5];
       PetscCheck(m[0] > 0 && LmMetricDet(m) > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: the tensor at vertex %d is not positive definite", metpath, (int)i + 1);
     }
-  }
-  if (surf[0]) PetscCall(LmSurfaceRead(surf, &pc.s));
-  else PetscCall(LmVolumeBoundarySurface(v, &pc.s));
-  if (pc.s->ntri) {
-    PetscCall(LmAABBTreeCreate(pc.s, &pc.tree));
-    PetscCall(LmAdaptSetProjection(ad, project_closest, &pc));
   }
   PetscCall(LmAdaptApply(ad, v, met, &w, &mo));
   PetscCall(LmAdaptGetReport(ad, &rep));

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# The adaptation loop on the aortic-arch phantom at Re = 450 (issue 6 acceptance): solve -> Hessian metric of
+# the velocity (intersected with a boundary-layer metric) at fixed complexity -> adapt -> transfer -> re-solve,
+# CYCLES cycles, each restarting Newton from the transferred field (LmNSSetInitialGuess), writing the WSS along a
+# section of the descending aorta per cycle; and a reference solve on a fine isotropic mesh with >= 10x the
+# adapted meshes' tetrahedra.  Prints per cycle: tetrahedra, Newton iterations, times, and the relative L2
+# difference of the WSS-magnitude section profile (against azimuthal angle) from the fine one.
+#   bench/adapt_loop.sh [WORKDIR] [CYCLES]      (long: many minutes on 2 cores; not in the default suite)
+# Sizes (env): FINE_TRI (wall triangles of the fine surface, 12000), COARSE_TRI (start mesh, 3000),
+# COMPLEXITY (target metric complexity of the adapted meshes, 550), SOLVER (-ns_direct).  Steps whose outputs
+# exist in WORKDIR are not redone.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+lumen=${LUMEN_EXE:-$here/build/lumen}
+work=${1:-/tmp/lumen_adapt_loop}
+cycles=${2:-4}
+fine_tri=${FINE_TRI:-12000}
+coarse_tri=${COARSE_TRI:-3000}
+complexity=${COMPLEXITY:-550}
+solver=${SOLVER:--ns_direct}
+plane=13,28,30,0,0,1     # across the descending aorta, 20 mm below the arch's centre
+ref=30,28,30             # angle 0 towards +x (patient left)
+flow=(-mesh_unit mm -ns_re 450 $solver)
+mkdir -p "$work"
+cd "$work"
+t() { /usr/bin/time -f "%U+%S s cpu %e s wall %M KB" -o "$1.time" "${@:2}"; }
+[ -s raw.stl ] || t phantom "$lumen" phantom arch -o raw.stl > phantom.log 2>&1
+[ -s rep.vtp ] || t repair "$lumen" repair raw.stl -o rep.vtp > repair.log 2>&1
+[ -s surf_fine.vtp ] || t remesh_fine "$lumen" remesh rep.vtp -o surf_fine.vtp -remesh_map conformal -remesh_triangles "$fine_tri" > remesh_fine.log 2>&1
+[ -s surf_coarse.vtp ] || t remesh_coarse "$lumen" remesh rep.vtp -o surf_coarse.vtp -remesh_map conformal -remesh_triangles "$coarse_tri" > remesh_coarse.log 2>&1
+[ -s fine.msh ] || t volume_fine "$lumen" volume surf_fine.vtp -o fine.msh -volume_no_layers > volume_fine.log 2>&1
+[ -s start.msh ] || t volume_coarse "$lumen" volume surf_coarse.vtp -o start.msh -volume_no_layers > volume_coarse.log 2>&1
+# the fine isotropic reference
+if [ ! -s fine_out/wall.vtp ]; then
+  t fine_solve "$lumen" solve fine.msh -o fine_out "${flow[@]}" -snes_monitor > fine_solve.log 2>&1
+fi
+"$lumen" section fine_out -plane "$plane" -ref "$ref" -o fine_section.csv > /dev/null
+# the loop: boundary points projected onto the fine surface (the reference geometry)
+if [ ! -s "adapt_cycle${cycles}_section.csv" ]; then
+  t loop "$lumen" adapt start.msh -o adapt.mesh -adapt_cycles "$cycles" -adapt_complexity "$complexity" \
+    -adapt_surface surf_fine.vtp -adapt_bl -adapt_bl_first 0.5 -adapt_bl_thickness 4 -adapt_hmin 0.2 -adapt_hmax 10 -adapt_amax 20 \
+    -adapt_section "$plane" -adapt_section_ref "$ref" "${flow[@]}" -snes_monitor > loop.log 2>&1
+fi
+fine_tets=$(grep -o '[0-9]* core tets' volume_fine.log | grep -o '[0-9]*')
+/usr/bin/python3 - "$cycles" "$fine_tets" <<'PY'
+import csv, math, re, sys
+cycles, fine_tets = int(sys.argv[1]), int(sys.argv[2])
+def profile(path):
+    rows = [(float(r["angle_deg"]), float(r["wss_magnitude"])) for r in csv.DictReader(open(path))]
+    rows.sort()
+    return rows
+def at(rows, a):  # periodic linear interpolation in angle
+    n = len(rows)
+    for i in range(n):
+        a0, w0 = rows[i]; a1, w1 = rows[(i + 1) % n]
+        if i == n - 1: a1 += 360
+        aa = a if a >= a0 else a + 360
+        if a0 <= aa <= a1: return w0 + (w1 - w0) * (aa - a0) / max(a1 - a0, 1e-12)
+    return rows[0][1]
+def l2(c, f):
+    grid = [0.5 * k for k in range(720)]
+    num = sum((at(c, a) - at(f, a)) ** 2 for a in grid); den = sum(at(f, a) ** 2 for a in grid)
+    return math.sqrt(num / den)
+fine = profile("fine_section.csv")
+log = open("loop.log").read()
+fs = open("fine_solve.log").read() if True else ""
+m = re.search(r"(\d+) unknowns, (\d+) Newton iterations.*?, ([0-9.e+]+) s,", fs)
+ft = open("fine_solve.time").read().strip() if __import__("os").path.exists("fine_solve.time") else "?"
+print("adapt_loop: fine isotropic reference: %d tets, %s unknowns, %s Newton its, solve %s s wall (%s); section %d points, mean WSS %.4g Pa"
+      % (fine_tets, m.group(1) if m else "?", m.group(2) if m else "?", m.group(3) if m else "?", ft, len(fine), sum(w for _, w in fine) / len(fine)))
+print("%5s %8s %8s %7s %9s %9s %9s %12s" % ("cycle", "tets", "fine/ad", "newton", "solve_s", "adapt_s", "cpu_s", "wss_L2_diff"))
+adapt_s = {int(a): float(b) for a, b in re.findall(r"adapt cycle (\d+): \d+ -> \d+ tets, [0-9.]+% unit edges, worst metric quality [0-9.e+-]+, ([0-9.]+) s", log)}
+for c, pts, tets, newton, solve, cpu in re.findall(r"adapt cycle (\d+): (\d+) points, (\d+) tets, \d+ unknowns, (\d+) Newton its, \d+ Krylov its, solve ([0-9.e+]+) s wall.*?loop ([0-9.]+) s cpu", log):
+    c = int(c)
+    try:
+        d = "%.2f%%" % (100 * l2(profile("adapt_cycle%d_section.csv" % c), fine))
+    except Exception as ex:
+        d = "n/a (%s)" % ex
+    print("%5d %8s %8.1f %7s %9s %9s %9s %12s" % (c, tets, fine_tets / int(tets), newton, solve, "%.2f" % adapt_s.get(c, 0.0), cpu, d))
+print("adapt_loop: target: WSS section L2 difference <= 5% at cycle 4 with the fine mesh >= 10x the adapted one")
+PY
