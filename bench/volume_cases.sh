@@ -22,7 +22,9 @@ BL="-bl_layers 5 -bl_thickness_re 450"
 # thoracic_aorta_raw: binary-mask marching cubes (staircase, z x10): Taubin denoising before the maps
 # and a finer target (the default 5000 triangles leave 12-unit edges on a 445-unit aorta).
 # airway_tree_raw: closed (no caps), genus 10: layers everywhere, core by TetGen; the 9 spurious handles
-# shorter than 10 mm are cut first (with all 10 handles kept, the remesher fails on one patch).
+# shorter than 10 mm are cut first (with all 10 handles kept, the remesher fails on one patch at its default
+# size; at -remesh_triangles 20000 it succeeds, and the layers then stop with a clear error at the 1.3 mm,
+# 3-edge handle at (236.8, 165.1, 165.5), where the wall folds by more than 180 degrees).
 table=(
   "carotid|$cases/carotid_bifurcation/bifurcation.stl|"
   "aortic_arch|$cases/aortic_arch/aorta2.stl|"

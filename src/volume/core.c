@@ -5,8 +5,10 @@
  * size towards the interior; -volume_size caps it with a largest volume a = s^3 / (6 sqrt 2) (a regular
  * tetrahedron of edge s) — or, with a target size field (-volume_size*, the OpenVDB field of src/sizefield),
  * the core is graded from the boundary's edge length to the target through a background mesh (TetGen's
- * bgmesh for -m): sizes h = min(h_t(b), h_b + (g - 1) d), d the distance to the nearest boundary point b
- * along the background's edges (Dijkstra), a Lipschitz grading as in Borouchaki, Hecht and Frey, "Mesh
+ * bgmesh for -m): sizes h = min(max(h_t(b), h_b - (g - 1) d), h_b + (g - 1) d), d the distance to the
+ * nearest boundary point b along the background's edges (Dijkstra): the target, reached from the boundary's
+ * size at a slope of at most g - 1 whether it is coarser or finer (a target much finer than the fixed
+ * boundary faces, right at them, leaves slivers), a Lipschitz grading as in Borouchaki, Hecht and Frey, "Mesh
  * gradation control", IJNME 43, 1998; the slivers TetGen leaves are then removed by moving its interior points
  * (sliver.c).  The boundary is validated first (closed, manifold, outward, no degenerate
  * triangle, no crossing pair) so that TetGen is never handed a bad PLC.
@@ -57,8 +59,8 @@ static void heap_pop(Heap *h, double *k, LmInt *v)
 }
 
 /* Graded sizes on the background mesh (points 0..nb-1 are the boundary's, with sizes hb and targets ht):
-   every other point gets min(ht[b], hb[b] + (g - 1) d) with b its nearest boundary point along the edges
-   and d that distance; boundary points keep hb (their edges are fixed). */
+   every other point gets ht[b] clamped to [hb[b] - (g - 1) d, hb[b] + (g - 1) d], b its nearest boundary
+   point along the edges and d that distance; boundary points keep hb (their edges are fixed). */
 static PetscErrorCode graded_sizes(LmInt nb, const double *hb, const double *ht, LmInt np, const double *xyz, LmInt ntet, const LmInt *tet, double g, double *h)
 {
   LmInt *off, *adj, *src, *cnt;
@@ -107,7 +109,7 @@ static PetscErrorCode graded_sizes(LmInt nb, const double *hb, const double *ht,
   for (LmInt v = 0; v < np; v++) {
     if (v < nb) h[v] = hb[v];
     else if (src[v] < 0) h[v] = ht[0];
-    else h[v] = PetscMin(ht[src[v]], hb[src[v]] + (g - 1) * d[v]);
+    else h[v] = PetscMin(PetscMax(ht[src[v]], hb[src[v]] - (g - 1) * d[v]), hb[src[v]] + (g - 1) * d[v]);
   }
   PetscCall(PetscFree(off));
   PetscCall(PetscFree(adj));
@@ -171,7 +173,7 @@ PetscErrorCode LmCoreFill(LmSurface b, const LmVolumeOptions *o, LmInt region, L
   if (o->size_field || o->size > 0) {
     /* graded core: a background mesh (a loose quality pass on the boundary sizes) carries the sizes */
     LmInt   nbg, nbgt, *bgt;
-    double *bgx, *ht, *hbg, g = o->grading > 1 ? o->grading : 1.3;
+    double *bgx, *ht, *hbg, g = o->grading >= 1 ? o->grading : 1.3;
     PetscCall(LmTetGenFill(n, c->xyz, size, c->ntri, c->tri, 2.0, 0, 0, 0, NULL, PETSC_FALSE, &nbg, &bgx, &nbgt, &bgt));
     PetscCall(PetscMalloc1(n, &ht));
     PetscCall(PetscMalloc1(nbg, &hbg));

@@ -18,8 +18,8 @@
 typedef struct {
   double      size;       /* uniform core target edge length (0: none; set by -volume_size through the size field) */
   LmSizeField size_field; /* core target sizes h(x) (NULL: none); -volume_size, -volume_size_radius f, ... */
-  double      grading;    /* -volume_grading g: core sizes grow at most by (g - 1) per unit distance from the
-                             core boundary's edge length to the target (default 1.3) */
+  double      grading;    /* -volume_grading g: core sizes change at most by (g - 1) per unit distance from
+                             the core boundary's edge length to the target (default 1.3) */
   double    ratio;       /* -volume_quality: TetGen radius-edge bound (default 1.3) */
   double    mindihedral; /* -volume_min_dihedral: TetGen dihedral bound in degrees (default 12) */
   double    maxdihedral; /* -volume_max_dihedral: TetGen's optimisation target, largest dihedral (default 150) */
@@ -73,8 +73,8 @@ PETSC_EXTERN PetscErrorCode LmVolumeMesherReportView(LmVolumeMesher vm);
    appended.  Sizes: the mean edge length h_b at each boundary point; without a target (o->size_field
    NULL and o->size 0) TetGen interpolates them inside (-m).  With a target h_t(x) (the size field, or
    the uniform o->size) the core is graded: a first TetGen pass gives a background mesh whose points
-   get h(x) = min(h_t(b), h_b + (g - 1) d(x)), b the boundary point nearest to x along the background
-   edges (Dijkstra), d that distance, g = o->grading; the final TetGen pass interpolates h in it.  Before TetGen the boundary is checked (closed, manifold, oriented, no
+   get h(x) = h_t(b) clamped to [h_b - (g - 1) d(x), h_b + (g - 1) d(x)], b the boundary point nearest
+   to x along the background edges (Dijkstra), d that distance, g = o->grading; the final TetGen pass interpolates h in it.  Before TetGen the boundary is checked (closed, manifold, oriented, no
    degenerate triangle, no crossing pair: the error names the triangles and a point).  Region: region. */
 PETSC_EXTERN PetscErrorCode LmCoreFill(LmSurface b, const LmVolumeOptions *o, LmInt region, LmVolume v);
 
