@@ -287,6 +287,7 @@ typedef struct {
   LmInt         *host;
   unsigned char *fixed, *open, *touched;
   LmInt         *vs, *vt, *val, *nfeat; /* nfeat: open boundary and tag-line edges at a vertex */
+  LmInt         *tagcnt;                /* triangles per tag (NULL if the tags are too large) */
 } Iso;
 
 static double iso_h(const Iso *Z, const double *a, const double *b)
@@ -424,7 +425,9 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
       if (u < -1 || u >= ntri0 || (u >= 0 && s->tri[3 * u] < 0)) continue;
       /* a feature edge (open boundary or tag line) is only collapsed, along its line */
       PetscBool feature = u < 0 || s->tag[u] != s->tag[t];
-      if (feature && (split || u >= 0)) continue; /* tag lines (cap rims) stay: a small cap could vanish */
+      if (feature && split) continue;
+      /* along a tag line (cap rim), keep at least 6 triangles of each tag: a small cap must not vanish */
+      if (feature && u >= 0 && (!Z->tagcnt || Z->tagcnt[s->tag[t]] <= 6 || Z->tagcnt[s->tag[u]] <= 6)) continue;
       LmInt a = s->tri[3 * t + e], b = s->tri[3 * t + (e + 1) % 3], c = s->tri[3 * t + (e + 2) % 3];
       if (u >= 0 && u < t && (split || feature)) continue;
       int f = -1;
@@ -511,6 +514,10 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
         Z->host[keep] = hh;
         s->tri[3 * t] = s->tri[3 * t + 1] = s->tri[3 * t + 2] = -1;
         if (u >= 0) s->tri[3 * u] = s->tri[3 * u + 1] = s->tri[3 * u + 2] = -1;
+        if (Z->tagcnt) {
+          Z->tagcnt[s->tag[t]]--;
+          if (u >= 0) Z->tagcnt[s->tag[u]]--;
+        }
         /* touch both rings */
         for (int w = 0; w < 2; w++) {
           LmInt z = w ? rem : keep;
@@ -637,7 +644,8 @@ static PetscErrorCode iso_smooth(Iso *Z, double lambda)
 static PetscErrorCode iso_improve(Iso *Z, LmInt rounds)
 {
   PetscFunctionBegin;
-  for (LmInt r = 0; r < rounds; r++) {
+  /* `rounds` rounds, more (up to 4x) while splits and collapses still change over 0.5 % of the mesh */
+  for (LmInt r = 0, nops = Z->s->ntri; r < rounds || (r < 4 * rounds && nops > 0.005 * Z->s->ntri); r++) {
     LmInt ns, nc, nf, nft = 0;
     PetscCall(iso_split_collapse(Z, PETSC_TRUE, &ns));
     PetscCall(iso_split_collapse(Z, PETSC_FALSE, &nc));
@@ -649,6 +657,7 @@ static PetscErrorCode iso_improve(Iso *Z, LmInt rounds)
     }
     PetscCall(iso_smooth(Z, 0.5));
     PetscCall(iso_smooth(Z, 0.5));
+    nops = ns + nc;
     if (getenv("LUMEN_DEBUG_OPTIMISE")) {
       double kmin, kmean;
       PetscCall(LmSurfaceKappa(Z->s, &kmin, &kmean));
@@ -672,7 +681,16 @@ PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmSizeField sf, do
     Z.host = *host_io, Z.fixed = *fixed_io;
     PetscCall(PetscCalloc1(Z.vcap + 1, &Z.open));
     PetscCall(PetscCalloc1(Z.vcap + 1, &Z.touched));
+    {
+      LmInt maxtag = 0, mintag = 0;
+      for (LmInt t = 0; t < s->ntri; t++) maxtag = PetscMax(maxtag, s->tag[t]), mintag = PetscMin(mintag, s->tag[t]);
+      if (mintag >= 0 && maxtag < (1 << 20)) {
+        PetscCall(PetscCalloc1((size_t)maxtag + 1, &Z.tagcnt));
+        for (LmInt t = 0; t < s->ntri; t++) Z.tagcnt[s->tag[t]]++;
+      }
+    }
     PetscCall(iso_improve(&Z, niter));
+    PetscCall(PetscFree(Z.tagcnt));
     *host_io = Z.host, *fixed_io = Z.fixed;
     PetscCall(PetscFree(Z.open));
     PetscCall(PetscFree(Z.touched));
