@@ -363,7 +363,7 @@ static void tri_n(const double *a, const double *b, const double *c, double n[3]
 
 /* would moving vertex `v` to x (and renaming vertex `rem` to v, dropping triangles t0,t1) keep the ring
    valid?  Checks orientation against the old normals, kappa >= kfloor, edges from x shorter than lmax. */
-static int iso_ring_ok(const Iso *Z, LmInt v, LmInt rem, LmInt t0, LmInt t1, const double *x, double kfloor, double lmax)
+static int iso_ring_ok(const Iso *Z, LmInt v, LmInt rem, LmInt t0, LmInt t1, const double *x, double kfloor, double lmax, double ncos)
 {
   LmSurface s = Z->s;
   double    nring[3] = {0, 0, 0};
@@ -401,7 +401,7 @@ static int iso_ring_ok(const Iso *Z, LmInt v, LmInt rem, LmInt t0, LmInt t1, con
       }
       tri_n(P[0], P[1], P[2], nnew);
       double ln = LmNorm3(nnew), lo = LmNorm3(nold);
-      if (!(ln > 0) || LmDot3(nnew, nold) < 0.7 * ln * lo) return 0;
+      if (!(ln > 0) || LmDot3(nnew, nold) < ncos * ln * lo) return 0;
       if (LmTriKappa(P[0], P[1], P[2]) < kfloor) return 0;
     }
   }
@@ -495,14 +495,14 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
           for (int i = 0; i < 3; i++) m[i] = 0.5 * (s->xyz[3 * a + i] + s->xyz[3 * b + i]);
           LmProjectorProject(Z->pr, m, &hh, x);
         }
-        if (!iso_ring_ok(Z, keep, rem, t, u, x, feature ? 0.2 : 0.3, 4.0 / 3.0 * h)) {
+        if (!iso_ring_ok(Z, keep, rem, t, u, x, feature ? 0.2 : 0.3, 4.0 / 3.0 * h, 0.7)) {
           /* along a line, the other end may go instead */
           if (!(feature && Z->nfeat[keep] == 2)) continue;
           LmInt tmp = keep;
           keep = rem, rem = tmp;
           for (int i = 0; i < 3; i++) x[i] = s->xyz[3 * keep + i];
           hh = Z->host[keep];
-          if (!iso_ring_ok(Z, keep, rem, t, u, x, 0.2, 4.0 / 3.0 * h)) continue;
+          if (!iso_ring_ok(Z, keep, rem, t, u, x, 0.2, 4.0 / 3.0 * h, 0.7)) continue;
         }
         /* do it */
         for (LmInt j = Z->vs[rem]; j < Z->vs[rem + 1]; j++) {
@@ -634,9 +634,125 @@ static PetscErrorCode iso_smooth(Iso *Z, double lambda)
     for (int i = 0; i < 3; i++) q[i] = s->xyz[3 * v + i] + lambda * (dl[i] - dn * nrm[i]);
     LmInt hh = Z->host[v];
     LmProjectorProject(Z->pr, q, &hh, x);
-    if (!iso_ring_ok(Z, v, -1, -1, -1, x, 0.05, 0)) continue;
+    if (!iso_ring_ok(Z, v, -1, -1, -1, x, 0.05, 0, 0.7)) continue;
     for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x[i];
     Z->host[v] = hh;
+  }
+  PetscFunctionReturn(0);
+}
+
+/* targeted repair of the triangles still below kappa 0.5: collapse the shortest edge (when it is short)
+   or flip the longest, with looser creasing checks than the sweeps, if the worst kappa around rises */
+static PetscErrorCode iso_fix_worst(Iso *Z, LmInt *nfix)
+{
+  LmSurface s = Z->s;
+
+  PetscFunctionBegin;
+  *nfix = 0;
+  PetscCall(iso_incidence(Z));
+  PetscCall(PetscArrayzero(Z->touched, s->np));
+  for (LmInt t = 0; t < s->ntri; t++) {
+    const LmInt *tv = s->tri + 3 * t;
+    if (tv[0] < 0) continue;
+    double kt = LmTriKappa(s->xyz + 3 * tv[0], s->xyz + 3 * tv[1], s->xyz + 3 * tv[2]);
+    if (kt >= 0.5 || Z->touched[tv[0]] || Z->touched[tv[1]] || Z->touched[tv[2]]) continue;
+    double len[3];
+    int    es = 0, el = 0;
+    for (int e = 0; e < 3; e++) {
+      len[e] = LmDist3(s->xyz + 3 * tv[e], s->xyz + 3 * tv[(e + 1) % 3]);
+      if (len[e] < len[es]) es = e;
+      if (len[e] > len[el]) el = e;
+    }
+    for (int pass = 0; pass < 2; pass++) {
+      int   e = pass ? el : es;
+      LmInt u = s->nbr[3 * t + e];
+      if (u < 0 || s->tri[3 * u] < 0 || s->tag[u] != s->tag[t]) continue;
+      LmInt a = tv[e], b = tv[(e + 1) % 3], c = tv[(e + 2) % 3];
+      int   f = -1;
+      for (int i = 0; i < 3; i++)
+        if (s->tri[3 * u + i] == b && s->tri[3 * u + (i + 1) % 3] == a) f = i;
+      if (f < 0) continue;
+      LmInt d = s->tri[3 * u + (f + 2) % 3];
+      if (Z->touched[d]) continue;
+      double h = iso_h(Z, s->xyz + 3 * a, s->xyz + 3 * b);
+      if (pass == 0) { /* collapse */
+        if (len[e] > 0.7 * h || (Z->fixed[a] && Z->fixed[b]) || Z->val[c] <= 4 || Z->val[d] <= 4) continue;
+        LmInt keep = Z->fixed[b] ? b : a, rem = keep == a ? b : a;
+        int   bad = 0;
+        for (LmInt j = Z->vs[a]; j < Z->vs[a + 1] && !bad; j++)
+          for (int k = 0; k < 3 && !bad; k++) {
+            LmInt q = s->tri[3 * Z->vt[j] + k];
+            if (q == a || q == b || q == c || q == d) continue;
+            for (LmInt jj = Z->vs[b]; jj < Z->vs[b + 1]; jj++) {
+              const LmInt *w = s->tri + 3 * Z->vt[jj];
+              if (w[0] == q || w[1] == q || w[2] == q) {
+                bad = 1;
+                break;
+              }
+            }
+          }
+        if (bad) continue;
+        double x[3];
+        LmInt  hh = Z->host[keep];
+        if (Z->fixed[keep])
+          for (int i = 0; i < 3; i++) x[i] = s->xyz[3 * keep + i];
+        else {
+          double m[3];
+          for (int i = 0; i < 3; i++) m[i] = 0.5 * (s->xyz[3 * a + i] + s->xyz[3 * b + i]);
+          LmProjectorProject(Z->pr, m, &hh, x);
+        }
+        if (!iso_ring_ok(Z, keep, rem, t, u, x, PetscMin(kt + 0.1, 0.5), 1.6 * h, 0.3)) continue;
+        for (LmInt j = Z->vs[rem]; j < Z->vs[rem + 1]; j++)
+          for (int k = 0; k < 3; k++)
+            if (s->tri[3 * Z->vt[j] + k] == rem) s->tri[3 * Z->vt[j] + k] = keep;
+        for (int i = 0; i < 3; i++) s->xyz[3 * keep + i] = x[i];
+        Z->host[keep] = hh;
+        for (int w = 0; w < 2; w++) {
+          LmInt z = w ? rem : keep;
+          for (LmInt j = Z->vs[z]; j < Z->vs[z + 1]; j++)
+            for (int k = 0; k < 3; k++) {
+              LmInt q = s->tri[3 * Z->vt[j] + k];
+              if (q >= 0) Z->touched[q] = 1;
+            }
+        }
+        Z->touched[rem] = 1;
+        s->tri[3 * t] = s->tri[3 * t + 1] = s->tri[3 * t + 2] = -1;
+        s->tri[3 * u] = s->tri[3 * u + 1] = s->tri[3 * u + 2] = -1;
+        if (Z->tagcnt) Z->tagcnt[s->tag[t]] -= 2;
+        (*nfix)++;
+        break;
+      } else { /* flip the longest edge: (a,b,c),(b,a,d) -> (a,d,c),(d,b,c) */
+        const double *A = s->xyz + 3 * a, *B = s->xyz + 3 * b, *C = s->xyz + 3 * c, *D = s->xyz + 3 * d;
+        double        k0 = PetscMin(kt, LmTriKappa(B, A, D)), k1 = PetscMin(LmTriKappa(A, D, C), LmTriKappa(D, B, C));
+        if (!(k1 > k0 + 0.05)) continue;
+        double n0[3], n1[3], m0[3], m1[3], nq[3];
+        tri_n(A, B, C, n0);
+        tri_n(B, A, D, n1);
+        for (int i = 0; i < 3; i++) nq[i] = n0[i] + n1[i];
+        tri_normal(A, D, C, m0);
+        tri_normal(D, B, C, m1);
+        double lq = LmNorm3(nq);
+        if (!(lq > 0) || LmDot3(m0, m1) < 0.3 || LmDot3(m0, nq) < 0.3 * lq || LmDot3(m1, nq) < 0.3 * lq) continue;
+        if (has_edge(s, t, c, d)) continue;
+        /* rewrite both triangles; adjacency is rebuilt after the pass */
+        s->tri[3 * t] = a, s->tri[3 * t + 1] = d, s->tri[3 * t + 2] = c;
+        s->tri[3 * u] = d, s->tri[3 * u + 1] = b, s->tri[3 * u + 2] = c;
+        Z->touched[a] = Z->touched[b] = Z->touched[c] = Z->touched[d] = 1;
+        (*nfix)++;
+        break;
+      }
+    }
+  }
+  if (*nfix) {
+    LmInt nt = 0;
+    for (LmInt t = 0; t < s->ntri; t++) {
+      if (s->tri[3 * t] < 0) continue;
+      for (int k = 0; k < 3; k++) s->tri[3 * nt + k] = s->tri[3 * t + k];
+      s->tag[nt++] = s->tag[t];
+    }
+    s->ntri = nt;
+    PetscCall(LmSurfaceInvalidate(s));
+    PetscCall(LmSurfaceBuildAdjacency(s));
   }
   PetscFunctionReturn(0);
 }
@@ -663,6 +779,13 @@ static PetscErrorCode iso_improve(Iso *Z, LmInt rounds)
       PetscCall(LmSurfaceKappa(Z->s, &kmin, &kmean));
       fprintf(stderr, "iso round %d: %d splits, %d collapses, %d flips; %d triangles, kappa min %.3f mean %.4f\n", (int)r, (int)ns, (int)nc, (int)nft, (int)Z->s->ntri, kmin, kmean);
     }
+  }
+  for (int k = 0; k < 4; k++) {
+    LmInt nfix;
+    PetscCall(iso_fix_worst(Z, &nfix));
+    if (getenv("LUMEN_DEBUG_OPTIMISE")) fprintf(stderr, "worst-triangle repairs: %d\n", (int)nfix);
+    if (!nfix) break;
+    PetscCall(iso_smooth(Z, 0.5));
   }
   PetscFunctionReturn(0);
 }
