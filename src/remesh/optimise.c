@@ -2,7 +2,14 @@
  * smoothing): edge swaps that raise the smaller kappa (eq. 7) of the two triangles sharing an edge,
  * and tangential Laplacian smoothing; every moved vertex is put back onto the input surface by a local
  * closest-point walk from its previous host triangle, so points never leave the input surface.
- * Tag boundaries and open boundaries are never swapped; vertices on them (fixed[]) do not move. */
+ * Tag boundaries and open boundaries are never swapped; vertices on them (fixed[]) do not move.
+ * Before these sweeps, rounds of isotropic edge operations to the size field (Botsch & Kobbelt, "A
+ * remeshing approach to multiresolution modeling", SGP 2004): split edges > 4/3 h, collapse edges
+ * < 4/5 h (link condition, no fold, no new edge > 4/3 h; along open boundaries and cap rims only the
+ * vertex goes, each tag keeps >= 6 triangles), valence-driven flips, tangential smoothing, then a
+ * targeted repair of the triangles left below kappa 0.5.  Measured (bench/remesh_cases.sh): the raw
+ * aorta at 10k triangles, conformal kappa min/mean 0.575/0.969 -> 0.891/0.988, harmonic
+ * 0.188/0.938 -> 0.82/0.985. */
 #include "remeshimpl.h"
 #include <math.h>
 
