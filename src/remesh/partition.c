@@ -577,9 +577,9 @@ PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *np
 }
 
 /* Check parts `first` and [from, *npart) (and the parts their splits create): split every part that
-   is not a disc, or has an aspect ratio above maxaspect while its area exceeds minarea and it has at
-   least mintri triangles. */
-static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea, LmInt mintri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt first, LmInt from)
+   is not a disc, or has an aspect ratio above maxaspect or is bag-like while its area exceeds minarea
+   and it has at least mintri triangles, or has more than maxtri triangles. */
+static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea, LmInt mintri, LmInt maxtri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt first, LmInt from)
 {
   LmInt         *g2l, *todo, ntodo = 0, cap;
   unsigned char *seen;
@@ -609,6 +609,11 @@ static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea,
       split = aspect_of(&P, D) > maxaspect || bag > 2.5;
       if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, aspect %g, isoperimetric ratio %g: split\n", (int)which, (int)nl, aspect_of(&P, D), bag);
     } else if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, chi %d, loops %d: split\n", (int)which, (int)nl, (int)(P.nv - P.ne + P.nt), (int)P.nloops);
+    if (!split && nl > maxtri) { /* the map's sparse Cholesky costs O(n^1.5) in the patch size, and big
+                                    patches of a fine input distort more */
+      split = PETSC_TRUE;
+      if (getenv("LUMEN_DEBUG_PARTITION")) fprintf(stderr, "partition: part %d, %d triangles: split for its size\n", (int)which, (int)nl);
+    }
     if (split) {
       PetscCall(split_part(s, part, which, npart, L, &P, A, B, dA, its, g2l, seen));
       if (ntodo + 1 + (*npart - np0) > cap) {
@@ -631,15 +636,15 @@ static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea,
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from)
+PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from)
 {
   PetscFunctionBegin;
   PetscCall(LmSurfaceBuildAdjacency(s));
-  PetscCall(check_parts(s, maxaspect, minarea, 16, its, part, npart, L, which, from));
+  PetscCall(check_parts(s, maxaspect, minarea, 16, maxtri, its, part, npart, L, which, from));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L)
+PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L)
 {
   LmInt *stack, n;
 
@@ -675,6 +680,6 @@ PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea,
   }
   for (LmInt t = 0; t < s->ntri; t++) L->tri[part[t]][L->cnt[part[t]]++] = t;
   /* recursive bisection */
-  PetscCall(check_parts(s, maxaspect, minarea, 16, its, part, npart, L, -1, 0));
+  PetscCall(check_parts(s, maxaspect, minarea, 16, maxtri, its, part, npart, L, -1, 0));
   PetscFunctionReturn(0);
 }

@@ -27,6 +27,7 @@ struct _p_LmRemesh {
   LmInt          smooth;     /* Taubin iterations */
   LmInt          optimise;   /* optimisation rounds */
   LmInt          laplace_its; /* CG steps of the partition's Laplacian map (0: the geodesic field) */
+  LmInt          maxtri;     /* patches with more input triangles are bisected */
   double         minarea;    /* patches smaller than this are not split for their aspect ratio */
   LmSizeField    sf;
   LmRemeshReport rep;
@@ -44,6 +45,7 @@ PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
   (*r)->maxdistortion = 30;
   (*r)->optimise  = 8;
   (*r)->laplace_its = 40;
+  (*r)->maxtri      = 20000;
   PetscCall(LmSizeFieldCreate(&(*r)->sf));
   PetscFunctionReturn(0);
 }
@@ -106,6 +108,8 @@ PetscErrorCode LmRemeshSetFromOptions(LmRemesh r)
   PetscCall(PetscOptionsInt("-optimise", "rounds of edge swaps + smoothing", "", op, &op, NULL));
   PetscCall(PetscOptionsInt("-partition_laplace_its", "CG steps of the Laplacian map on the geodesic field of each partition cut", "", r->laplace_its, &r->laplace_its, NULL));
   PetscCheck(r->laplace_its >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_partition_laplace_its %d: must be >= 0", (int)r->laplace_its);
+  PetscCall(PetscOptionsInt("-partition_max_triangles", "bisect patches with more input triangles (the map's Cholesky grows as n^1.5)", "", r->maxtri, &r->maxtri, NULL));
+  PetscCheck(r->maxtri >= 64, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_partition_max_triangles %d: must be >= 64", (int)r->maxtri);
   PetscCheck(op >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_optimise %d: must be >= 0", (int)op);
   PetscCall(PetscOptionsBool("-verbose", "print per-patch details", "", r->verbose, &r->verbose, NULL));
   PetscOptionsEnd();
@@ -281,7 +285,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       LmInt np0 = *npart;
       PetscCall(LmPatchFree(&q->p));
       PetscCall(LmPartitionSplit(s, part, which, npart, L, r->laplace_its));
-      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->laplace_its, part, npart, L, which, np0));
+      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, part, npart, L, which, np0));
       which--;
       continue;
     }
@@ -295,7 +299,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       PetscCall(LmPatchFree(&q->p));
       PetscCall(PetscFree(q->uv));
       PetscCall(LmPartitionSplit(s, part, which, npart, L, r->laplace_its));
-      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->laplace_its, part, npart, L, which, np0));
+      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, part, npart, L, which, np0));
       r->rep.nfold_splits++;
       which--;
       continue;
@@ -691,7 +695,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   PetscCall(PetscMalloc1((size_t)s->ntri + 1, &part));
   LmPartLists L;
   r->minarea = 8 * r->rep.h * r->rep.h * hscale * hscale; /* about 18 output triangles */
-  PetscCall(LmPartitionSurface(s, r->maxaspect, r->minarea, r->laplace_its, part, &npart, &L));
+  PetscCall(LmPartitionSurface(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, part, &npart, &L));
   PetscCall(PetscTime(&t1));
   r->rep.t_partition = t1 - t0;
   c1                 = cpu_now();

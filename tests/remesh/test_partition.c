@@ -13,7 +13,7 @@
 #include <time.h>
 
 typedef struct {
-  LmInt  nparts, ndisc, npinched, nspikes, ncross, nlist_bad, nover, nempty;
+  LmInt  nparts, ndisc, npinched, nspikes, ncross, nlist_bad, nover, nempty, ntri_max;
   double aspect_max; /* over the parts that the bound applies to */
   double iso_max;    /* largest isoperimetric ratio 4 pi A / L^2 of those parts */
 } Check;
@@ -35,7 +35,7 @@ static double tri_area(LmSurface s, LmInt t)
 }
 
 /* partition s and measure the invariants */
-static PetscErrorCode partition_check(LmSurface s, double maxaspect, double minarea, Check *c, double *cpu)
+static PetscErrorCode partition_check(LmSurface s, double maxaspect, double minarea, LmInt maxtri, Check *c, double *cpu)
 {
   LmInt      *part, npart, *vs, *vt, *fill, *changes;
   LmPartLists L;
@@ -46,7 +46,7 @@ static PetscErrorCode partition_check(LmSurface s, double maxaspect, double mina
   PetscCall(LmSurfaceBuildAdjacency(s));
   PetscCall(PetscMalloc1(s->ntri, &part));
   double t0 = cpu_now();
-  PetscCall(LmPartitionSurface(s, maxaspect, minarea, 40, part, &npart, &L));
+  PetscCall(LmPartitionSurface(s, maxaspect, minarea, maxtri, 40, part, &npart, &L));
   *cpu = cpu_now() - t0;
   /* lists agree with part[] */
   {
@@ -66,6 +66,7 @@ static PetscErrorCode partition_check(LmSurface s, double maxaspect, double mina
       continue;
     }
     c->nparts++;
+    c->ntri_max = PetscMax(c->ntri_max, L.cnt[q]);
     tag = s->tag[L.tri[q][0]];
     for (LmInt i = 0; i < L.cnt[q]; i++) {
       area += tri_area(s, L.tri[q][i]);
@@ -152,34 +153,39 @@ int main(int argc, char **argv)
   LM_TEST_BEGIN(argc, argv);
   /* 1. a long open tube (an annulus): cut into discs within the bound */
   LM_TRY(synth_tube(1.0, 24.0, 0, 48, 288, &in));
-  LM_TRY(partition_check(in, 4, 0.05, &c4, &cpu));
+  LM_TRY(partition_check(in, 4, 0.05, 20000, &c4, &cpu));
   printf("open tube R 1 L 24 (%d triangles), bound 4: %d parts, largest aspect %.2f, %.3f s CPU\n", (int)in->ntri, (int)c4.nparts, c4.aspect_max, cpu);
   EXPECT_VALID("open tube", c4, 4);
   LM_EXPECT(c4.nparts >= 2, "open tube: %d parts", (int)c4.nparts);
+  /* ... and with a size cap of 1000 triangles (for fine inputs: the map's Cholesky grows as n^1.5) */
+  LM_TRY(partition_check(in, 4, 0.05, 1000, &c2, &cpu));
+  printf("open tube, at most 1000 triangles a part: %d parts, largest %d triangles\n", (int)c2.nparts, (int)c2.ntri_max);
+  EXPECT_VALID("open tube / 1000 triangles", c2, 4);
+  LM_EXPECT(c2.ntri_max <= 1000 && c2.nparts >= 28, "open tube: %d parts, largest %d triangles for the cap 1000", (int)c2.nparts, (int)c2.ntri_max);
   LM_TRY(LmSurfaceDestroy(&in));
   /* 1b. a long strip (already a disc, aspect pi (W^2 + L^2) / (4 W L) = 9.6): split under the bound 4,
          kept whole under the bound 12.  (A bound below pi cannot be guaranteed: a right-angled
          triangular piece has aspect pi, and bisection would then go down to the minimum area.) */
   LM_TRY(synth_strip(3.0, 2.0, 24.0, 24, 288, &in));
-  LM_TRY(partition_check(in, 4, 0.05, &c4, &cpu));
+  LM_TRY(partition_check(in, 4, 0.05, 20000, &c4, &cpu));
   printf("strip 2 x 24 (%d triangles), bound 4: %d parts, largest aspect %.2f, %.3f s CPU\n", (int)in->ntri, (int)c4.nparts, c4.aspect_max, cpu);
   EXPECT_VALID("strip / 4", c4, 4);
   LM_EXPECT(c4.nparts >= 3, "strip / 4: %d parts", (int)c4.nparts);
-  LM_TRY(partition_check(in, 12, 0.05, &c2, &cpu));
+  LM_TRY(partition_check(in, 12, 0.05, 20000, &c2, &cpu));
   printf("strip 2 x 24, bound 12: %d parts, largest aspect %.2f\n", (int)c2.nparts, c2.aspect_max);
   EXPECT_VALID("strip / 12", c2, 12);
   LM_EXPECT(c2.nparts == 1 && c2.aspect_max > 8, "strip / 12: %d parts, aspect %.2f (one part of aspect ~9.6 expected)", (int)c2.nparts, c2.aspect_max);
   LM_TRY(LmSurfaceDestroy(&in));
   /* 2. capped tube: caps (tags inlet / outlet_1) are separate parts */
   LM_TRY(synth_capped_tube(1.0, 6.0, 64, 96, 8, &in));
-  LM_TRY(partition_check(in, 4, 0.05, &c4, &cpu));
+  LM_TRY(partition_check(in, 4, 0.05, 20000, &c4, &cpu));
   printf("capped tube (%d triangles): %d parts, largest aspect %.2f, %.3f s CPU\n", (int)in->ntri, (int)c4.nparts, c4.aspect_max, cpu);
   EXPECT_VALID("capped tube", c4, 4);
   LM_EXPECT(c4.nparts >= 3, "capped tube: %d parts (two caps and the wall at least)", (int)c4.nparts);
   LM_TRY(LmSurfaceDestroy(&in));
   /* 3. torus (genus 1): cut until every part is a disc */
   LM_TRY(synth_torus(3.0, 1.0, 96, 32, &in));
-  LM_TRY(partition_check(in, 4, 0.05, &c4, &cpu));
+  LM_TRY(partition_check(in, 4, 0.05, 20000, &c4, &cpu));
   printf("torus (%d triangles): %d parts, largest aspect %.2f, %.3f s CPU\n", (int)in->ntri, (int)c4.nparts, c4.aspect_max, cpu);
   EXPECT_VALID("torus", c4, 4);
   LM_EXPECT(c4.nparts >= 2, "torus: %d parts", (int)c4.nparts);
@@ -194,7 +200,7 @@ int main(int argc, char **argv)
     LM_TRY(LmSurfaceWeldExact(in, &nm));
     LM_TRY(LmSurfaceComputeTopology(in, &topo));
     double h = sqrt(4 * topo.area / (sqrt(3.0) * 9400));
-    LM_TRY(partition_check(in, 4, 8 * h * h, &c4, &cpu));
+    LM_TRY(partition_check(in, 4, 8 * h * h, 20000, &c4, &cpu));
     printf("aorta (%d triangles): %d parts, largest aspect %.2f, largest isoperimetric ratio %.2f, %.3f s CPU\n", (int)in->ntri, (int)c4.nparts, c4.aspect_max, c4.iso_max, cpu);
     LM_EXPECT(c4.nparts >= 4, "aorta: %d parts (its two halves are bags: isoperimetric ratio 8.7)", (int)c4.nparts);
     EXPECT_VALID("aorta", c4, 4);
