@@ -80,6 +80,8 @@ struct _p_LmNS {
   SNES        snes;
   VecScatter  toall;
   Vec         Xall;
+  /* initial guess (LmNSSetInitialGuess), node layout */
+  double     *guess_u, *guess_p;
   /* gathered solution */
   double     *u, *p;
   /* inlet information */
@@ -88,7 +90,8 @@ struct _p_LmNS {
   LmNSStats   stats;
   PetscInt    nhist;
   PetscInt    hist_newton[64], hist_krylov[64];
-  double      hist_scale[64], hist_fnorm[64];
+  double      hist_scale[64], hist_fnorm[64], hist_fnorm0[64];
+  int         hist_reason[64];
   double      time_jac_total;
   PetscInt    njac;
 };
