@@ -18,6 +18,7 @@ const char LmCmdRemeshUsage[] =
   "  -remesh_map conformal         conformal (LSCM) or harmonic\n"
   "  -remesh_mesher frontal        frontal (frontal-Delaunay) or delaunay (Delaunay refinement)\n"
   "  -remesh_aspect 4              largest patch aspect ratio; -remesh_max_distortion 30 area distortion bound\n"
+  "  -remesh_partition_max_triangles 20000, -remesh_partition_laplace_its 40   patch size cap, cut smoothing\n"
   "  -remesh_smooth 0              Taubin denoising iterations before mapping (staircase artefacts)\n"
   "  -remesh_optimise 8            rounds of edge swaps and smoothing\n"
   "  -remesh_ksp_type, -remesh_pc_type   the map solver (default Cholesky; e.g. cg + gamg)\n";

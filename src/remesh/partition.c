@@ -4,14 +4,18 @@
  * (genus 0 from its Euler characteristic chi = V - E + F, one boundary loop) or whose geometric aspect
  * ratio pi D^2/(4A) (D its geodesic diameter, A its area) exceeds the bound, or that is bag-like
  * (isoperimetric ratio 4 pi A / L^2 > 2.5, L its boundary length: its conformal map would distort
- * areas exponentially), is bisected recursively.
+ * areas exponentially), or that has more input triangles than a cap (the map's sparse Cholesky costs
+ * O(n^1.5)), is bisected recursively.  Patches under a minimum area (a few output triangles) are not
+ * split for aspect or shape: a bound below about pi could otherwise never be met (a right-angled
+ * triangular piece has aspect pi) and the recursion would only stop at single triangles.
  *
  * A bisection solves the Laplace equation (clamped cotangent weights, so the discrete maximum principle
  * holds) with u = 0 and u = 1 at the two geodesically farthest vertices A and B -- the Laplacian map,
  * whose level sets are smooth cross-sections of a vessel -- and cuts at the area median.  Multiscale:
  * the large scales come from the geodesic field dA/(dA+dB) (two Dijkstra sweeps), which starts a short
  * Jacobi-preconditioned conjugate gradient run that only has to remove the small-scale error; the cut
- * is then smoothed by relabelling triangles that have two neighbours across it.  Everything works on
+ * is then smoothed by relabelling triangles that have two neighbours across it, and a vertex whose fan
+ * would change sides more than twice (a pinched side) gives its fan to the majority.  Everything works on
  * the surface's adjacency (s->nbr) with scratch arrays of the surface size, so a bisection costs
  * O(n log n) in the part's size and the whole partition O(n log n log P).
  * Pieces that are disconnected become separate patches. */
