@@ -83,15 +83,22 @@ void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, d
   LmInt           t = *host;
   double          best = PETSC_MAX_REAL, x[3];
 
+  LmInt           seen[96], nseen = 0; /* triangles already measured: none can be strictly closer than best */
+
   closest_on_tri(q, s->xyz + 3 * s->tri[3 * t], s->xyz + 3 * s->tri[3 * t + 1], s->xyz + 3 * s->tri[3 * t + 2], out);
   best = LmDist3(q, out);
+  seen[nseen++] = t;
   for (int it = 0; it < 64; it++) {
     LmInt bt = t;
     for (int k = 0; k < 3; k++) {
       LmInt v = s->tri[3 * t + k];
       for (LmInt j = pr->vtstart[v]; j < pr->vtstart[v + 1]; j++) {
         LmInt u = pr->vt[j];
+        int   dup = 0;
         if (u == t) continue;
+        for (LmInt i = nseen - 1; i >= 0 && !dup; i--) dup = seen[i] == u;
+        if (dup) continue;
+        if (nseen < 96) seen[nseen++] = u;
         closest_on_tri(q, s->xyz + 3 * s->tri[3 * u], s->xyz + 3 * s->tri[3 * u + 1], s->xyz + 3 * s->tri[3 * u + 2], x);
         double d = LmDist3(q, x);
         if (d < best - 1e-15 * (1 + d)) {
