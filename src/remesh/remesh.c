@@ -293,7 +293,9 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
     if (r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, q->uv));
     else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, q->uv));
     PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
-    if ((nf > 0 || dist > r->maxdistortion) && nl > 200) {
+    /* split down to 48 triangles before Tutte's fall-back: its uniform weights make poor triangles on
+       raw staircase patches (aorta, harmonic map: kappa_min 0.23 with a 200-triangle floor, 0.88 with 48) */
+    if ((nf > 0 || dist > r->maxdistortion) && nl > 48) {
       if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d (%d triangles) map folds %d triangles (distortion %.3g): split\n", (int)which, (int)nl, (int)nf, dist));
       LmInt np0 = *npart;
       PetscCall(LmPatchFree(&q->p));
