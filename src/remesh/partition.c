@@ -4,14 +4,18 @@
  * (genus 0 from its Euler characteristic chi = V - E + F, one boundary loop) or whose geometric aspect
  * ratio pi D^2/(4A) (D its geodesic diameter, A its area) exceeds the bound, or that is bag-like
  * (isoperimetric ratio 4 pi A / L^2 > 2.5, L its boundary length: its conformal map would distort
- * areas exponentially), is bisected recursively.
+ * areas exponentially), or that has more input triangles than a cap (the map's sparse Cholesky costs
+ * O(n^1.5)), is bisected recursively.  Patches under a minimum area (a few output triangles) are not
+ * split for aspect or shape: a bound below about pi could otherwise never be met (a right-angled
+ * triangular piece has aspect pi) and the recursion would only stop at single triangles.
  *
  * A bisection solves the Laplace equation (clamped cotangent weights, so the discrete maximum principle
  * holds) with u = 0 and u = 1 at the two geodesically farthest vertices A and B -- the Laplacian map,
  * whose level sets are smooth cross-sections of a vessel -- and cuts at the area median.  Multiscale:
  * the large scales come from the geodesic field dA/(dA+dB) (two Dijkstra sweeps), which starts a short
  * Jacobi-preconditioned conjugate gradient run that only has to remove the small-scale error; the cut
- * is then smoothed by relabelling triangles that have two neighbours across it.  Everything works on
+ * is then smoothed by relabelling triangles that have two neighbours across it, and a vertex whose fan
+ * would change sides more than twice (a pinched side) gives its fan to the majority.  Everything works on
  * the surface's adjacency (s->nbr) with scratch arrays of the surface size, so a bisection costs
  * O(n log n) in the part's size and the whole partition O(n log n log P).
  * Pieces that are disconnected become separate patches. */
@@ -577,9 +581,9 @@ PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *np
 }
 
 /* Check parts `first` and [from, *npart) (and the parts their splits create): split every part that
-   is not a disc, or has an aspect ratio above maxaspect while its area exceeds minarea and it has at
-   least mintri triangles. */
-static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea, LmInt mintri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt first, LmInt from)
+   is not a disc, or has an aspect ratio above maxaspect or is bag-like while its area exceeds minarea
+   and it has at least mintri triangles, or has more than maxtri triangles. */
+static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea, LmInt mintri, LmInt maxtri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt first, LmInt from)
 {
   LmInt         *g2l, *todo, ntodo = 0, cap;
   unsigned char *seen;
@@ -609,6 +613,11 @@ static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea,
       split = aspect_of(&P, D) > maxaspect || bag > 2.5;
       if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, aspect %g, isoperimetric ratio %g: split\n", (int)which, (int)nl, aspect_of(&P, D), bag);
     } else if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, chi %d, loops %d: split\n", (int)which, (int)nl, (int)(P.nv - P.ne + P.nt), (int)P.nloops);
+    if (!split && nl > maxtri) { /* the map's sparse Cholesky costs O(n^1.5) in the patch size, and big
+                                    patches of a fine input distort more */
+      split = PETSC_TRUE;
+      if (getenv("LUMEN_DEBUG_PARTITION")) fprintf(stderr, "partition: part %d, %d triangles: split for its size\n", (int)which, (int)nl);
+    }
     if (split) {
       PetscCall(split_part(s, part, which, npart, L, &P, A, B, dA, its, g2l, seen));
       if (ntodo + 1 + (*npart - np0) > cap) {
@@ -631,15 +640,15 @@ static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea,
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from)
+PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from)
 {
   PetscFunctionBegin;
   PetscCall(LmSurfaceBuildAdjacency(s));
-  PetscCall(check_parts(s, maxaspect, minarea, 16, its, part, npart, L, which, from));
+  PetscCall(check_parts(s, maxaspect, minarea, 16, maxtri, its, part, npart, L, which, from));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L)
+PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L)
 {
   LmInt *stack, n;
 
@@ -675,6 +684,6 @@ PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea,
   }
   for (LmInt t = 0; t < s->ntri; t++) L->tri[part[t]][L->cnt[part[t]]++] = t;
   /* recursive bisection */
-  PetscCall(check_parts(s, maxaspect, minarea, 16, its, part, npart, L, -1, 0));
+  PetscCall(check_parts(s, maxaspect, minarea, 16, maxtri, its, part, npart, L, -1, 0));
   PetscFunctionReturn(0);
 }
