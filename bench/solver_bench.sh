@@ -4,8 +4,11 @@
 # iterations, Krylov iterations per Newton step, Jacobian assembly rate, time, peak memory, unknowns per second and
 # the WSS error against 4 mu Q / (pi R_h^3) (R_h from the discrete inlet area).  Then the same P2-P1 problem on the
 # medium mesh with FreeFEM++ (Newton, its default sparse direct solver), printing both times, both WSS errors and
-# the ratio.  Usage: bench/solver_bench.sh [BUILD_DIR]   (needs python3-meshio? no: meshes come from lumen's test
-# generator via build/tests/solver/solver_bench_mesh).
+# the ratio (lumen: max over all wall nodes of the middle third; FreeFEM: max over the wall vertices there, against
+# 4 mu Q_h / (pi R_h^3) of its own inflow).  Meshes come from lumen's test generator
+# (build/tests/solver/solver_bench_mesh: graded rings, prisms split into tets).  Time is wall time (report CPU
+# separately on a shared machine).  Env: RE (450), STEPS (1: Re continuation steps).
+# Usage: bench/solver_bench.sh [BUILD_DIR]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$here/build}
@@ -14,8 +17,8 @@ lumen=$build/lumen
 work=$(mktemp -d /tmp/lumen_solver_bench.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 RE=${RE:-450}
-STEPS=${STEPS:-5}
-levels=("4 32 4" "8 64 8" "16 128 16")   # rings, points per ring, layers: ~8x cells per level
+STEPS=${STEPS:-1}
+levels=("3 24 3" "6 48 6" "12 96 12")   # rings, points per ring, layers: 8x cells per level
 names=(coarse medium fine)
 printf "%-7s %8s %9s %7s %14s %12s %8s %9s %10s %8s\n" level tets unknowns newton "krylov/newton" "jac tets/s" time_s mem_MB "unk/s" wss_err%
 for i in 0 1 2; do
@@ -44,7 +47,7 @@ if ! command -v FreeFem++ > /dev/null; then
   (apt-get install -y -q freefem++ libfreefem++-dev > /dev/null 2>&1) || { echo "FreeFem++ not available; skipping the comparison"; exit 0; }
 fi
 export FF_LOADPATH=${FF_LOADPATH:-/usr/lib/freefem++}
-"$gen" "$work/medium.mesh" 1.5 15 8 64 8 > /dev/null
+"$gen" "$work/medium.mesh" 1.5 15 6 48 6 > /dev/null
 read -r tau lerr < "$work/out1/summary.json.tau"
 Q=$(python3 -c "import json; print(-json.load(open('$work/out1/summary.json'))['flow_rates']['inlet'])")
 A=$(python3 -c "import json; print(json.load(open('$work/out1/summary.json'))['areas']['inlet'])")
@@ -54,8 +57,7 @@ mesh3 Th = readmesh3("$work/medium.mesh");
 real mu = 3.5e-3, rho = 1060, Q = $Q, A = $A, Rh = sqrt(A/pi);
 real scale = 1e-3;
 Th = movemesh3(Th, transfo=[x*scale, y*scale, z*scale]);
-real R2 = Rh*scale*Rh*scale/(scale*scale) ; // placeholder
-func uin = 2*Q/(pi*(Rh*1e-3)^2) * max(0., 1 - (x^2+y^2)/((1.5e-3)^2));
+func uin = 2*Q/(pi*Rh^2) * max(0., 1 - (x^2+y^2)/((1.5e-3)^2)); // Q (m^3/s), A (m^2) from lumen's summary
 fespace Vh(Th, P2); fespace Qh(Th, P1);
 Vh u1, u2, u3, v1, v2, v3, du1, du2, du3; Qh p, q, dp;
 macro grad(f) [dx(f), dy(f), dz(f)] //
@@ -65,6 +67,7 @@ macro ugrad(a1,a2,a3,f) (a1*dx(f)+a2*dy(f)+a3*dz(f)) //
 solve stokes([u1,u2,u3,p],[v1,v2,v3,q]) = int3d(Th)(mu*(grad(u1)'*grad(v1)+grad(u2)'*grad(v2)+grad(u3)'*grad(v3)) - p*div(v1,v2,v3) - q*div(u1,u2,u3) - 1e-10*p*q)
   + on(1, u1=0, u2=0, u3=0) + on(2, u1=0, u2=0, u3=uin);
 real t0 = clock();
+real unorm = sqrt(u1[]'*u1[] + u2[]'*u2[] + u3[]'*u3[]);
 for (int it = 0; it < 15; it++) {
   solve newton([du1,du2,du3,dp],[v1,v2,v3,q]) = int3d(Th)(mu*(grad(du1)'*grad(v1)+grad(du2)'*grad(v2)+grad(du3)'*grad(v3))
       + rho*(ugrad(u1,u2,u3,du1)*v1 + ugrad(u1,u2,u3,du2)*v2 + ugrad(u1,u2,u3,du3)*v3)
@@ -77,16 +80,20 @@ for (int it = 0; it < 15; it++) {
   u1[] += du1[]; u2[] += du2[]; u3[] += du3[]; p[] += dp[];
   real nr = sqrt(du1[]'*du1[] + du2[]'*du2[] + du3[]'*du3[]);
   cout << "newton " << it << " |du| " << nr << endl;
-  if (nr < 1e-9) break;
+  if (nr < 1e-7 * unorm) break; // relative Newton update 1e-7 (FreeFEM's UMFPACK stagnates near 1e-7..1e-6)
 }
-// WSS on the wall (label 1) over the middle third: mu |du_z/dn| with n radial
+cout << "FFNEWTON " << (clock() - t0) << endl;
+// WSS at the wall vertices (r = 1.5 mm) of the middle third: mu |du_z/dn| with n radial
 real L = 15e-3, err = 0;
 Vh wz = mu*abs(dx(u3)*x/sqrt(x^2+y^2+1e-30) + dy(u3)*y/sqrt(x^2+y^2+1e-30));
 int[int] lab = [1];
-real tau = $tau;
+// reference from FreeFEM's own discrete inflow and cap area, as for lumen: 4 mu Q_h / (pi R_h^3)
+real Qff = abs(int2d(Th, 2)(u3)), Aff = int2d(Th, 2)(1.), Rff = sqrt(Aff/pi);
+real tau = 4*mu*Qff/(pi*Rff^3);
+cout << "FFTAU " << tau << " lumen " << $tau << endl;
 for (int i = 0; i < Th.nv; i++) {
   real xx = Th(i).x, yy = Th(i).y, zz = Th(i).z;
-  if (Th(i).label == 1 && zz >= L/3 && zz <= 2*L/3) err = max(err, abs(wz(xx, yy, zz) - tau)/tau);
+  if (abs(sqrt(xx^2 + yy^2) - 1.5e-3) < 1e-9 && zz >= L/3 && zz <= 2*L/3) err = max(err, abs(wz(xx, yy, zz) - tau)/tau);
 }
 cout << "FFWSSERR " << err << endl;
 EOF2
