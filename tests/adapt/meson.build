@@ -8,3 +8,5 @@ test('adapt_metric', e, env : test_env, suite : ['adapt', 'asan'], timeout : 300
 e = executable('test_adapt_loop', 'test_adapt_loop.c', dependencies : lumen_dep, include_directories : test_inc)
 test('adapt_loop', e, env : test_env, suite : ['adapt', 'asan'], timeout : 300)
 test('adapt_cli', find_program('bash'), args : [files('test_adapt_cli.sh')], env : test_env, suite : ['adapt'], timeout : 300)
+e = executable('test_adapt_arch', 'test_adapt_arch.c', dependencies : lumen_dep, include_directories : test_inc)
+test('adapt_arch', find_program('bash'), args : [files('test_adapt_arch.sh'), e], env : test_env, suite : ['adapt'], timeout : 300)
