@@ -31,10 +31,10 @@ t() { /usr/bin/time -f "%U+%S s cpu %e s wall %M KB" -o "$1.time" "${@:2}"; }
 [ -s fine.msh ] || t volume_fine "$lumen" volume surf_fine.vtp -o fine.msh -volume_no_layers > volume_fine.log 2>&1
 [ -s start.msh ] || t volume_coarse "$lumen" volume surf_coarse.vtp -o start.msh -volume_no_layers > volume_coarse.log 2>&1
 # the fine isotropic reference
-if [ ! -s fine_out/wall.vtp ]; then
+if [ ! -s fine_out/wall.vtp ] && [ -z "${SKIP_FINE:-}" ]; then
   t fine_solve "$lumen" solve fine.msh -o fine_out "${flow[@]}" -snes_monitor > fine_solve.log 2>&1
 fi
-"$lumen" section fine_out -plane "$plane" -ref "$ref" -o fine_section.csv > /dev/null
+[ -s fine_out/wall.vtp ] && "$lumen" section fine_out -plane "$plane" -ref "$ref" -o fine_section.csv > /dev/null
 # the loop: boundary points projected onto the fine surface (the reference geometry)
 if [ ! -s "adapt_cycle${cycles}_section.csv" ]; then
   t loop "$lumen" adapt start.msh -o adapt.mesh -adapt_cycles "$cycles" -adapt_complexity "$complexity" \
@@ -61,21 +61,26 @@ def l2(c, f):
     grid = [0.5 * k for k in range(720)]
     num = sum((at(c, a) - at(f, a)) ** 2 for a in grid); den = sum(at(f, a) ** 2 for a in grid)
     return math.sqrt(num / den)
-fine = profile("fine_section.csv")
+import os
+fine = profile("fine_section.csv") if os.path.exists("fine_section.csv") else None
 log = open("loop.log").read()
-fs = open("fine_solve.log").read() if True else ""
+fs = open("fine_solve.log").read() if os.path.exists("fine_solve.log") else ""
 m = re.search(r"(\d+) unknowns, (\d+) Newton iterations.*?, ([0-9.e+]+) s,", fs)
 ft = open("fine_solve.time").read().strip() if __import__("os").path.exists("fine_solve.time") else "?"
-print("adapt_loop: fine isotropic reference: %d tets, %s unknowns, %s Newton its, solve %s s wall (%s); section %d points, mean WSS %.4g Pa"
-      % (fine_tets, m.group(1) if m else "?", m.group(2) if m else "?", m.group(3) if m else "?", ft, len(fine), sum(w for _, w in fine) / len(fine)))
-print("%5s %8s %8s %7s %9s %9s %9s %12s" % ("cycle", "tets", "fine/ad", "newton", "solve_s", "adapt_s", "cpu_s", "wss_L2_diff"))
+if fine:
+    print("adapt_loop: fine isotropic reference: %d tets, %s unknowns, %s Newton its, solve %s s wall (%s); section %d points, mean WSS %.4g Pa"
+          % (fine_tets, m.group(1) if m else "?", m.group(2) if m else "?", m.group(3) if m else "?", ft, len(fine), sum(w for _, w in fine) / len(fine)))
+else:
+    print("adapt_loop: no fine reference solve (fine_out/wall.vtp missing): only cycle-to-cycle differences")
+print("%5s %8s %8s %7s %9s %9s %9s %12s %12s" % ("cycle", "tets", "fine/ad", "newton", "solve_s", "adapt_s", "cpu_s", "wss_L2_fine", "L2_vs_prev"))
+prev = None
 adapt_s = {int(a): float(b) for a, b in re.findall(r"adapt cycle (\d+): \d+ -> \d+ tets, [0-9.]+% unit edges, worst metric quality [0-9.e+-]+, ([0-9.]+) s", log)}
 for c, pts, tets, newton, solve, cpu in re.findall(r"adapt cycle (\d+): (\d+) points, (\d+) tets, \d+ unknowns, (\d+) Newton its, \d+ Krylov its, solve ([0-9.e+]+) s wall.*?loop ([0-9.]+) s cpu", log):
     c = int(c)
-    try:
-        d = "%.2f%%" % (100 * l2(profile("adapt_cycle%d_section.csv" % c), fine))
-    except Exception as ex:
-        d = "n/a (%s)" % ex
-    print("%5d %8s %8.1f %7s %9s %9s %9s %12s" % (c, tets, fine_tets / int(tets), newton, solve, "%.2f" % adapt_s.get(c, 0.0), cpu, d))
+    cur = profile("adapt_cycle%d_section.csv" % c)
+    d = "%.2f%%" % (100 * l2(cur, fine)) if fine else "n/a"
+    dp = "%.2f%%" % (100 * l2(cur, prev)) if prev else "-"
+    prev = cur
+    print("%5d %8s %8.1f %7s %9s %9s %9s %12s %12s" % (c, tets, fine_tets / int(tets), newton, solve, "%.2f" % adapt_s.get(c, 0.0), cpu, d, dp))
 print("adapt_loop: target: WSS section L2 difference <= 5% at cycle 4 with the fine mesh >= 10x the adapted one")
 PY
