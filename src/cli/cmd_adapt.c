@@ -19,7 +19,8 @@ const char LmCmdAdaptUsage[] = "usage: lumen adapt IN.mesh -adapt_metric M.sol -
                                "  Without -adapt_metric: the loop solve -> metric -> adapt -> transfer (-adapt_cycles K,\n"
                                "  -adapt_complexity N, -adapt_bl ...) with the Navier-Stokes solver (-ns_* options); OUT is the\n"
                                "  last mesh, OUT_cycleK.mesh each intermediate one; -adapt_section x,y,z,nx,ny,nz [-adapt_section_ref x,y,z]\n"
-                               "  writes OUT_cycleK_section.csv (WSS along the wall cut by that plane, as `lumen section`).\n";
+                               "  writes OUT_cycleK_section.csv (WSS along the wall cut by that plane, as `lumen section`);\n"
+                               "  -adapt_reference FINE.mesh then solves on FINE from the last solution (OUT_reference_section.csv).\n";
 
 typedef struct {
   LmSurface  s;
@@ -149,7 +150,8 @@ static PetscErrorCode loop_summary(void *ctx, LmInt cycle, LmVolume mesh, LmInt 
     double   *ang, *xyz, *wss;
     LmOutFile f;
     PetscCall(LmWallSection(&w, c->plane, &c->plane[3], c->hasref ? c->ref : NULL, &nsec, &ang, &xyz, &wss));
-    PetscCall(PetscSNPrintf(path, sizeof(path), "%s_cycle%d_section.csv", base, (int)cycle));
+    if (cycle < 0) PetscCall(PetscSNPrintf(path, sizeof(path), "%s_reference_section.csv", base));
+    else PetscCall(PetscSNPrintf(path, sizeof(path), "%s_cycle%d_section.csv", base, (int)cycle));
     PetscCall(LmFileOpenAtomic(path, "w", &f));
     fprintf(f.fp, "angle_deg,x,y,z,wss_magnitude,wss_x,wss_y,wss_z\n");
     for (LmInt i = 0; i < nsec; i++) fprintf(f.fp, "%.6f,%.10g,%.10g,%.10g,%.8g,%.8g,%.8g,%.8g\n", ang[i], xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], LmNorm3(&wss[3 * i]), wss[3 * i], wss[3 * i + 1], wss[3 * i + 2]);
@@ -159,16 +161,18 @@ static PetscErrorCode loop_summary(void *ctx, LmInt cycle, LmVolume mesh, LmInt 
     PetscCall(PetscFree(wss));
   }
   PetscCall(LmWallFieldDestroy(&w));
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "adapt cycle %d: %d points, %d tets, %d unknowns, %d Newton its, %d Krylov its, solve %.3g s wall; max |u| %.4g m/s, wall WSS mean %.4g max %.4g Pa; %d section points; loop %.1f s cpu so far\n", (int)cycle, (int)mesh->np, (int)mesh->ntet, (int)c->st.ndofs, (int)c->st.newton_its, (int)c->st.krylov_its, c->st.time_solve, umax, wmean, wmax, (int)nsec, (double)(clock() - c->c0) / CLOCKS_PER_SEC));
-  PetscCall(PetscSNPrintf(path, sizeof(path), "%s_cycle%d.mesh", base, (int)cycle));
-  PetscCall(LmVolumeWrite(mesh, path));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, cycle < 0 ? "adapt reference %d: %d points" : "adapt cycle %d: %d points, %d tets, %d unknowns, %d Newton its, %d Krylov its, solve %.3g s wall; max |u| %.4g m/s, wall WSS mean %.4g max %.4g Pa; %d section points; loop %.1f s cpu so far\n", (int)cycle, (int)mesh->np, (int)mesh->ntet, (int)c->st.ndofs, (int)c->st.newton_its, (int)c->st.krylov_its, c->st.time_solve, umax, wmean, wmax, (int)nsec, (double)(clock() - c->c0) / CLOCKS_PER_SEC));
+  if (cycle >= 0) {
+    PetscCall(PetscSNPrintf(path, sizeof(path), "%s_cycle%d.mesh", base, (int)cycle));
+    PetscCall(LmVolumeWrite(mesh, path));
+  }
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode LmCmdAdapt(int argc, char **argv)
 {
   const char   *in;
-  char          out[PETSC_MAX_PATH_LEN] = "", metpath[PETSC_MAX_PATH_LEN] = "", metout[PETSC_MAX_PATH_LEN] = "", surf[PETSC_MAX_PATH_LEN] = "";
+  char          out[PETSC_MAX_PATH_LEN] = "", metpath[PETSC_MAX_PATH_LEN] = "", metout[PETSC_MAX_PATH_LEN] = "", surf[PETSC_MAX_PATH_LEN] = "", refmesh[PETSC_MAX_PATH_LEN] = "";
   PetscBool     hasmet = PETSC_FALSE;
   LmVolume      v = NULL, w = NULL;
   LmAdapt       ad = NULL;
@@ -187,6 +191,7 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
   PetscCall(PetscOptionsString("-adapt_metric_out", "write the output mesh's metric here (medit .sol)", NULL, metout, metout, sizeof(metout), NULL));
   PetscCall(PetscOptionsString("-adapt_surface", "reference surface for boundary projection (default: IN's boundary)", NULL, surf, surf, sizeof(surf), NULL));
   PetscCall(PetscOptionsRealArray("-adapt_section", "loop: write the WSS along the wall cut by this plane x,y,z,nx,ny,nz per cycle", NULL, lc.plane, &nplane, &lc.section));
+  PetscCall(PetscOptionsString("-adapt_reference", "loop: after the last cycle, solve on this (fine) mesh from the last solution interpolated onto it", NULL, refmesh, refmesh, sizeof(refmesh), NULL));
   PetscCall(PetscOptionsRealArray("-adapt_section_ref", "loop: reference point x,y,z of angle 0 on the section", NULL, lc.ref, &nref, &lc.hasref));
   PetscOptionsEnd();
   PetscCheck(!lc.section || nplane == 6, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "adapt: -adapt_section needs 6 numbers x,y,z,nx,ny,nz (got %d)", (int)nplane);
@@ -213,6 +218,7 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
     LmAdaptLoopParams lp;
     LmAdaptSolver     sv;
     PetscBool         cyc = PETSC_FALSE;
+    double           *uv = NULL, *pv = NULL;
     PetscCall(PetscOptionsHasName(NULL, NULL, "-adapt_cycles", &cyc));
     PetscCheck(cyc, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "adapt: give the metric with -adapt_metric M.sol, or -adapt_cycles K to run the solve -> adapt loop");
     PetscCall(LmAdaptLoopParamsSetFromOptions(&lp));
@@ -221,9 +227,28 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
     sv.solve   = loop_solve;
     sv.summary = loop_summary;
     sv.ctx     = &lc;
-    PetscCall(LmAdaptLoop(ad, &lp, &sv, &v, NULL, NULL));
+    PetscCall(LmAdaptLoop(ad, &lp, &sv, &v, &uv, &pv));
     PetscCall(LmVolumeWrite(v, out));
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: wrote %s (%d points, %d tets)\n", out, (int)v->np, (int)v->ntet));
+    if (refmesh[0]) { /* the reference: Newton on the fine mesh from the last solution (P1-interpolated) */
+      LmVolume f;
+      LmInt    nef, *ef;
+      double  *uf, *pf;
+      PetscCall(LmVolumeRead(refmesh, &f));
+      PetscCall(LmVolumeEdges(f, &nef, &ef));
+      PetscCall(PetscMalloc2(3 * ((size_t)f->np + nef), &uf, (size_t)f->np + 1, &pf));
+      PetscCall(LmTransferP1(v, 3, uv, f, uf));
+      PetscCall(LmTransferP1(v, 1, pv, f, pf));
+      for (LmInt e = 0; e < nef; e++)
+        for (int d = 0; d < 3; d++) uf[3 * (f->np + e) + d] = 0.5 * (uf[3 * ef[2 * e] + d] + uf[3 * ef[2 * e + 1] + d]);
+      PetscCall(loop_solve(&lc, f, nef, ef, PETSC_TRUE, uf, pf));
+      PetscCall(loop_summary(&lc, -1, f, nef, ef, uf, pf));
+      PetscCall(PetscFree2(uf, pf));
+      PetscCall(PetscFree(ef));
+      PetscCall(LmVolumeDestroy(&f));
+    }
+    PetscCall(PetscFree(uv));
+    PetscCall(PetscFree(pv));
     PetscCall(LmNSDestroy(&lc.ns));
     PetscCall(LmAABBTreeDestroy(&pc.tree));
     PetscCall(LmSurfaceDestroy(&pc.s));
