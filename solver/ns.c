@@ -86,12 +86,12 @@ PetscErrorCode LmNSSetInitialGuess(LmNS ns, const double *u, const double *p)
   PetscCall(PetscMalloc1(3 * nn, &ns->guess_u));
   PetscCall(PetscCalloc1(ns->m.nv, &ns->guess_p));
   for (PetscInt i = 0; i < 3 * nn; i++) {
-    PetscCheck(PetscIsNormalReal(u[i]) || u[i] == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "LmNSSetInitialGuess: velocity entry %d (node %d) is not finite", (int)i, (int)(i / 3));
+    PetscCheck(!PetscIsInfOrNanReal(u[i]), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "LmNSSetInitialGuess: velocity entry %d (node %d) is not finite", (int)i, (int)(i / 3));
     ns->guess_u[i] = u[i];
   }
   if (p)
     for (PetscInt i = 0; i < ns->m.nv; i++) {
-      PetscCheck(PetscIsNormalReal(p[i]) || p[i] == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "LmNSSetInitialGuess: pressure at vertex %d is not finite", (int)i);
+      PetscCheck(!PetscIsInfOrNanReal(p[i]), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "LmNSSetInitialGuess: pressure at vertex %d is not finite", (int)i);
       ns->guess_p[i] = p[i];
     }
   PetscFunctionReturn(0);
@@ -270,6 +270,10 @@ static PetscErrorCode solve_step(LmNS ns, const char *what)
   PetscCall(apply_dirichlet(ns, ns->X));
   PetscCall(LmNSFormFunction(ns->snes, ns->X, ns->F, ns));
   PetscCall(VecNorm(ns->F, NORM_2, &fnorm0));
+  /* absolute floor 1e-13 of the first residual of the solve: a later step that starts near the solution (a pipe,
+     where Stokes is nearly Navier-Stokes) must not chase round-off with its relative tolerance */
+  if (ns->nhist == 0) ns->fscale = fnorm0;
+  PetscCall(SNESSetTolerances(ns->snes, PetscMax(ns->atol, 1e-13 * ns->fscale), ns->rtol, 1e-14, ns->max_it, 100000));
   PetscCall(SNESSolve(ns->snes, NULL, ns->X));
   PetscCall(SNESGetConvergedReason(ns->snes, &reason));
   PetscCall(SNESGetIterationNumber(ns->snes, &its));

@@ -60,6 +60,7 @@ struct _p_LmNS {
   PetscBool   set_q, set_re, direct;
   PetscInt    re_steps, max_it;
   double      rtol, atol;
+  double      fscale;       /* residual norm at the start of the solve (Dirichlet data only): absolute floor */
   double      conv_scale;   /* multiplies rho in the convection term (0 for Stokes) */
   double      inflow_scale; /* continuation factor on the inlet velocity */
   LmNSPointFn force, bcvel, traction;

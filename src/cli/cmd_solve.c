@@ -13,7 +13,8 @@ const char LmCmdSolveUsage[] =
   "  -ns_flow_rate Q         inflow m^3/s of each inlet;  -ns_re Re: from Re = rho U D_h / mu of the inlet cap\n"
   "  -ns_re_steps N          continuation in Re (N Newton solves at inflow k/N)\n"
   "  -ns_gamma G             grad-div parameter factor (gamma = G max(mu, rho U D_h))\n"
-  "  -ns_direct              MUMPS LU instead of the FGMRES + field-split Schur preconditioner\n"
+  "  -ns_direct              MUMPS LU instead of the default: FGMRES + field-split Schur (grad-div Schur\n"
+  "                          approximation, GAMG velocity block), inexact Newton (Eisenstat-Walker)\n"
   "  -ns_forces TAG[,TAG]    forces on these tags into summary.json\n"
   "  PETSc options (-snes_monitor, -ksp_monitor, -snes_view, ...) pass through; run in parallel with mpiexec.\n";
 
