@@ -270,10 +270,20 @@ static PetscErrorCode solve_step(LmNS ns, const char *what)
   PetscCall(apply_dirichlet(ns, ns->X));
   PetscCall(LmNSFormFunction(ns->snes, ns->X, ns->F, ns));
   PetscCall(VecNorm(ns->F, NORM_2, &fnorm0));
-  /* absolute floor 1e-13 of the first residual of the solve: a later step that starts near the solution (a pipe,
-     where Stokes is nearly Navier-Stokes) must not chase round-off with its relative tolerance */
+  /* absolute floor 1e-11 of the first residual of the solve: a later step that starts near the solution (a pipe,
+     where Stokes is nearly Navier-Stokes) must not chase round-off with its relative tolerance; the Krylov solve
+     stops at a tenth of that floor (CONVERGED_ATOL) instead of failing on round-off */
   if (ns->nhist == 0) ns->fscale = fnorm0;
-  PetscCall(SNESSetTolerances(ns->snes, PetscMax(ns->atol, 1e-13 * ns->fscale), ns->rtol, 1e-14, ns->max_it, 100000));
+  {
+    const PetscReal floor_ = PetscMax(ns->atol, 1e-11 * ns->fscale);
+    KSP             ksp;
+    PetscReal       krtol, kdtol;
+    PetscInt        kmax;
+    PetscCall(SNESSetTolerances(ns->snes, floor_, ns->rtol, 1e-14, ns->max_it, 100000));
+    PetscCall(SNESGetKSP(ns->snes, &ksp));
+    PetscCall(KSPGetTolerances(ksp, &krtol, NULL, &kdtol, &kmax));
+    PetscCall(KSPSetTolerances(ksp, krtol, 0.1 * floor_, kdtol, kmax));
+  }
   PetscCall(SNESSolve(ns->snes, NULL, ns->X));
   PetscCall(SNESGetConvergedReason(ns->snes, &reason));
   PetscCall(SNESGetIterationNumber(ns->snes, &its));
