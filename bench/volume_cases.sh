@@ -21,6 +21,8 @@ BL="-bl_layers 5 -bl_thickness_re 450"
 # name | input (a case file, or phantom:KIND[:options]) | extra options for lumen mesh.
 # thoracic_aorta_raw: binary-mask marching cubes (staircase, z x10): Taubin denoising before the maps
 # and a finer target (the default 5000 triangles leave 12-unit edges on a 445-unit aorta).
+# aorta2_smoothed.stl: already smooth and fine; the default size (from its radius) would give 426k
+# triangles, so the same 20000 as its raw sibling is asked for.
 # airway_tree_raw: closed (no caps), genus 10: layers everywhere, core by TetGen; the 9 spurious handles
 # shorter than 10 mm are cut first (with all 10 handles kept, the remesher fails on one patch at its default
 # size; at -remesh_triangles 20000 it succeeds, and the layers then stop with a clear error at the 1.3 mm,
@@ -28,6 +30,7 @@ BL="-bl_layers 5 -bl_thickness_re 450"
 table=(
   "carotid|$cases/carotid_bifurcation/bifurcation.stl|"
   "aortic_arch|$cases/aortic_arch/aorta2.stl|"
+  "aortic_arch_smoothed|$cases/aortic_arch/aorta2_smoothed.stl|-remesh_triangles 20000"
   "aneurysm|$cases/cerebral_aneurysm/aneurysm.stl|"
   "aorta_open_ends|$cases/aorta_vmtk_raw/aorta-surface-open-ends.stl|"
   "aorta_closed|$cases/aorta_vmtk_raw/aorta-surface.stl|"
