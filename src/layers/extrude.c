@@ -186,6 +186,54 @@ static void prism_ids(const LmBLTopo *t, const LmBLStack *st, int w, LmInt f, Lm
 
 static double layer_height(const LmBLStack *st, LmInt v, LmInt k) { return LmBLLayerOffset(st, v, k + 1) - LmBLLayerOffset(st, v, k); }
 
+/* The acceptance threshold of each layer cell.  A cell's ratio 6V/(2 A h) does not change when its three
+   heights shrink together: it is set by its triangle and its three directions.  Where the directions already
+   make the vanishing-height ratio smaller than -bl_min_ratio (a strongly folded point of a coarse surface,
+   after the most-normal correction), shrinking cannot help; such a cell is held to half that ratio, which
+   still rejects what the neighbours' heights make worse.  Cells whose vanishing-height ratio is not positive
+   keep -bl_min_ratio, so they shrink until the stack stops with an error. */
+static PetscErrorCode intrinsic_thresholds(const LmBLTopo *t, const LmBLStack *st, int nst, const LmLayersOptions *o, double *P, double *thr, LmInt *naccepted)
+{
+  const LmSurface s = t->s;
+  double          emin = PETSC_MAX_REAL;
+
+  PetscFunctionBegin;
+  *naccepted = 0;
+  for (LmInt f = 0; f < s->ntri; f++) {
+    const LmInt *v = &s->tri[3 * f];
+    if (s->tag[f] != LM_TAG_WALL) continue;
+    for (int i = 0; i < 3; i++) {
+      double e[3];
+      LmSub3(&s->xyz[3 * v[(i + 1) % 3]], &s->xyz[3 * v[i]], e);
+      emin = PetscMin(emin, LmNorm3(e));
+    }
+  }
+  if (emin == PETSC_MAX_REAL) PetscFunctionReturn(0);
+  double eps = 1e-4 * emin;
+  for (LmInt v = 0; v < t->np; v++) {
+    PetscCall(PetscArraycpy(&P[3 * v], &s->xyz[3 * v], 3));
+    if (t->widx[v] < 0) continue;
+    for (int w = 0; w < nst; w++) {
+      LmInt q = pid(t, st, w, v, 1);
+      for (int i = 0; i < 3; i++) P[3 * q + i] = s->xyz[3 * v + i] + eps * st[w].dir[3 * v + i];
+    }
+  }
+  for (int w = 0; w < nst; w++)
+    for (LmInt f = 0; f < s->ntri; f++) {
+      LmInt  q[6];
+      double rr;
+      thr[(size_t)w * s->ntri + f] = o->min_ratio;
+      if (s->tag[f] != LM_TAG_WALL) continue;
+      prism_ids(t, st, w, f, 0, q);
+      rr = prism_ratio(P, q, t->fa[f], eps);
+      if (rr > 0 && rr < o->min_ratio) {
+        thr[(size_t)w * s->ntri + f] = 0.5 * rr;
+        (*naccepted)++;
+      }
+    }
+  PetscFunctionReturn(0);
+}
+
 /* the surface made of the original wall, the fronts and the inner caps, for the crossing test */
 static PetscErrorCode check_surface(const LmBLTopo *t, const LmBLStack *st, int nst, const double *P, LmInt ntot, LmSurface chk, LmInt *base, LmInt *owner)
 {
@@ -231,6 +279,7 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
   LmInt                  ntot, *base, *owner, iter;
   double                *P, *u;
   char                  *bad;
+  double                *thr;
   LmSurface              chk;
   LmVolume               vol;
 
@@ -252,6 +301,8 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
   PetscCall(PetscMalloc1(ntot, &base));
   PetscCall(PetscMalloc1((size_t)s->ntri * (1 + nst), &owner));
   PetscCall(LmSurfaceCreate(&chk));
+  PetscCall(PetscMalloc1((size_t)nst * s->ntri, &thr));
+  PetscCall(intrinsic_thresholds(&t, st, nst, o, P, thr, &r->nflat_accepted));
   r->min_cell_ratio = PETSC_MAX_REAL;
   for (iter = 0;; iter++) {
     LmInt  nbad = 0, npairs, t1, t2;
@@ -272,7 +323,7 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
           prism_ids(&t, st, w, f, k, q);
           double rr = prism_ratio(P, q, t.fa[f], h);
           minr      = PetscMin(minr, rr);
-          if (rr < o->min_ratio)
+          if (rr < thr[(size_t)w * s->ntri + f])
             for (int i = 0; i < 3; i++) {
               if (!w && !bad[v[i]]) r->nshrink_flat++;
               bad[w * t.np + v[i]] = 1;
@@ -443,6 +494,7 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
   PetscCall(PetscFree(P));
   PetscCall(PetscFree(u));
   PetscCall(PetscFree(bad));
+  PetscCall(PetscFree(thr));
   PetscCall(PetscFree(base));
   PetscCall(PetscFree(owner));
   for (int w = 0; w < nst; w++) PetscCall(LmBLStackFree(&st[w]));

@@ -80,6 +80,7 @@ PetscErrorCode LmLayersReportView(const LmLayersReport *r)
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "  reduced stack on %d vertices in [%g %g %g] - [%g %g %g]; smallest %.3f of the stack at (%g %g %g)\n", (int)r->nreduced, r->reduced_bbox[0], r->reduced_bbox[1], r->reduced_bbox[2], r->reduced_bbox[3], r->reduced_bbox[4], r->reduced_bbox[5], r->min_scale, r->where_min[0], r->where_min[1], r->where_min[2]));
   if (r->wall_min_scale > 0) PetscCall(PetscPrintf(PETSC_COMM_SELF, "  wall stack: full on %d of %d wall vertices, smallest fraction %.3f\n", (int)r->wall_nfull, (int)r->nwall, r->wall_min_scale));
   if (r->nreduced) PetscCall(PetscPrintf(PETSC_COMM_SELF, "  causes: %d vertices limited by the reach (gap or crotch), shrink steps: %d flat cells, %d front crossings, %d folded inner caps\n", (int)r->nreach, (int)r->nshrink_flat, (int)r->nshrink_cross, (int)r->nshrink_cap));
+  if (r->nflat_accepted) PetscCall(PetscPrintf(PETSC_COMM_SELF, "  %d layer cells flatter than -bl_min_ratio by their own directions at any height (a strongly folded wall): held to half their vanishing-height ratio\n", (int)r->nflat_accepted));
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "  worst direction-face angle %.1f deg, worst layer cell ratio 6V/(2Ah) %.3f, %d collision passes\n", acos(PetscMax(-1.0, PetscMin(1.0, r->min_direction_cos))) * 180 / PETSC_PI, r->min_cell_ratio, (int)r->iterations));
   PetscFunctionReturn(0);
 }

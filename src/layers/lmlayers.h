@@ -54,6 +54,9 @@ typedef struct {
                               surface within 1/0.45 of the thickness (narrow gap, crotch) */
   LmInt  nshrink_flat, nshrink_cross, nshrink_cap; /* shrink events (vertex x pass) by cause: a flat or
                               inverted layer cell, a front crossing, a folded inner cap */
+  LmInt  nflat_accepted;   /* layer cells whose own directions cannot reach -bl_min_ratio at any height (a
+                              strongly folded wall point on a coarse surface): held to half their vanishing-
+                              height ratio instead of shrinking the stack to nothing */
   LmInt  wall_nfull;       /* with -bl_wall: wall vertices with the full outward stack */
   double wall_min_scale;   /* with -bl_wall: smallest outward stack fraction */
 } LmLayersReport;

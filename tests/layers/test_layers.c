@@ -1,5 +1,5 @@
 /* Boundary layers on synthetic capped vessels: a straight tube, a tight bend (torus section), a sharp
- * ridge in the lumen (a crotch-like crest), a flattened lumen with a stack too thick for it (narrow gap:
+ * ridge in the lumen (a crotch-like crest), a narrow outward slot (a strongly folded wall), a flattened lumen with a stack too thick for it (narrow gap:
  * the stack must shrink locally), and the outward wall stack.  Every mesh is checked for positivity,
  * conformity, exact tagged boundary, no overlap, planar caps; the figures are printed. */
 #include "lmvolume.h"
@@ -142,6 +142,21 @@ int main(int argc, char **argv)
     LM_TRY(LmVolumeDestroy(&v));
     LM_TRY(LmSurfaceDestroy(&s));
     LM_TRY(LmSurfaceDestroy(&s2));
+  }
+  /* 7. a narrow outward slot (a crevice of the lumen a few points wide, half-angle ~2 degrees): no direction
+     keeps the cells at its bottom above -bl_min_ratio at any height, since a cell's ratio does not change
+     when its heights shrink together; the stack must stay valid (those cells are held to half their
+     vanishing-height ratio, and counted) instead of shrinking to nothing and failing */
+  {
+    Notch nt = {1, -1.5, 0.035};
+    LM_TRY(synth_tube(96, 30, 3.0, 0, 0, notch_section, &nt, &s));
+    LM_TRY(mesh_case("narrow outward slot", s, 5, 450, 0, 0, PETSC_FALSE, &v, &rep));
+    LM_TRY(vcheck(v, s, &ck));
+    VCHECK_EXPECT(v, ck, "slot");
+    LM_EXPECT(rep.layers.nflat_accepted > 0, "slot: %d cells held to their own ratio (the case must exercise it)", (int)rep.layers.nflat_accepted);
+    LM_EXPECT(rep.layers.full_fraction >= 0.99, "slot: full stack on %.4f", rep.layers.full_fraction);
+    LM_TRY(LmVolumeDestroy(&v));
+    LM_TRY(LmSurfaceDestroy(&s));
   }
   LM_TEST_END();
 }
