@@ -84,38 +84,52 @@ static void closest_on_tri(const double *p, const double *a, const double *b, co
   for (int i = 0; i < 3; i++) out[i] = a[i] + ab[i] * v + ac[i] * w;
 }
 
+/* Closest-point walk: from the host triangle, move to the closest triangle of the current triangle's
+   vertex ring while that is strictly closer.  Each ring triangle is measured once per step: a triangle
+   that shares a vertex with an earlier vertex of the current triangle, or with the previous triangle
+   (whose whole ring was measured in the step before), is skipped, and squared distances cull before
+   the square root -- neither can change the result, since a triangle measured before can never be
+   strictly closer than the best so far. */
 void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, double out[3])
 {
   const LmSurface s = pr->in;
-  LmInt           t = *host;
-  double          best = PETSC_MAX_REAL, x[3];
+  const LmInt    *tri = s->tri;
+  const double   *xyz = s->xyz;
+  LmInt           t = *host, prev[3] = {-1, -1, -1};
+  double          best, x[3];
 
-  LmInt           seen[96], nseen = 0; /* triangles already measured: none can be strictly closer than best */
-
-  closest_on_tri(q, s->xyz + 3 * s->tri[3 * t], s->xyz + 3 * s->tri[3 * t + 1], s->xyz + 3 * s->tri[3 * t + 2], out);
+  closest_on_tri(q, xyz + 3 * tri[3 * t], xyz + 3 * tri[3 * t + 1], xyz + 3 * tri[3 * t + 2], out);
   best = LmDist3(q, out);
-  seen[nseen++] = t;
   for (int it = 0; it < 64; it++) {
-    LmInt bt = t;
+    LmInt        bt = t;
+    const LmInt *tv = tri + 3 * t;
+    double       best2 = best * best;
     for (int k = 0; k < 3; k++) {
-      LmInt v = s->tri[3 * t + k];
+      LmInt v = tv[k];
       for (LmInt j = pr->vtstart[v]; j < pr->vtstart[v + 1]; j++) {
-        LmInt u = pr->vt[j];
-        int   dup = 0;
+        LmInt        u = pr->vt[j];
+        const LmInt *uv = tri + 3 * u;
+        int          skip = 0;
         if (u == t) continue;
-        for (LmInt i = nseen - 1; i >= 0 && !dup; i--) dup = seen[i] == u;
-        if (dup) continue;
-        if (nseen < 96) seen[nseen++] = u;
-        closest_on_tri(q, s->xyz + 3 * s->tri[3 * u], s->xyz + 3 * s->tri[3 * u + 1], s->xyz + 3 * s->tri[3 * u + 2], x);
-        double d = LmDist3(q, x);
+        for (int i = 0; i < 3 && !skip; i++) {
+          LmInt w = uv[i];
+          skip = (k > 0 && w == tv[0]) || (k > 1 && w == tv[1]) || w == prev[0] || w == prev[1] || w == prev[2];
+        }
+        if (skip) continue;
+        closest_on_tri(q, xyz + 3 * uv[0], xyz + 3 * uv[1], xyz + 3 * uv[2], x);
+        double dx = q[0] - x[0], dy = q[1] - x[1], dz = q[2] - x[2], d2 = dx * dx + dy * dy + dz * dz;
+        if (!(d2 < best2)) continue;
+        double d = sqrt(d2);
         if (d < best - 1e-15 * (1 + d)) {
-          best = d;
-          bt   = u;
+          best  = d;
+          best2 = d2;
+          bt    = u;
           for (int i = 0; i < 3; i++) out[i] = x[i];
         }
       }
     }
     if (bt == t) break;
+    for (int i = 0; i < 3; i++) prev[i] = tv[i];
     t = bt;
   }
   *host = t;
