@@ -23,17 +23,35 @@ vtk = declare_dependency(include_directories : include_directories('/usr/include
                          dependencies : vtk_libs)
 openvdb = declare_dependency(dependencies : [cxx.find_library('openvdb'), dependency('tbb')])
 tetgen = declare_dependency(dependencies : cxx.find_library('tet'), compile_args : ['-DTETLIBRARY'])
-deps = [petsc, mpi, m, vtk, openvdb, tetgen]
+# VTK, OpenVDB and TetGen are used only through the bridge modules below, loaded with dlopen on first
+# use (src/io/module.c): linking them into lumen cost every process ~0.12 s CPU of start-up.
+dl = dependency('dl')
+deps = [petsc, mpi, m, dl]
+lumen_vtk_sources = []
+lumen_vdb_sources = []
+lumen_tetgen_sources = []
+module_dir = get_option('prefix') / get_option('libdir') / 'lumen'
+conf = configuration_data()
+conf.set_quoted('LUMEN_BUILD_MODULE_DIR', meson.project_build_root())
+conf.set_quoted('LUMEN_INSTALL_MODULE_DIR', module_dir)
+configure_file(output : 'lumen_modules.h', configuration : conf)
 
 # --- the library: every stage appends its sources ----------------------------------------
 lumen_sources = []
-lumen_inc = [include_directories('src/mesh', 'src/io', 'src/repair', 'src/phantom', 'src/remesh',
+lumen_inc = [include_directories('.', 'src/mesh', 'src/io', 'src/repair', 'src/phantom', 'src/remesh',
                                  'src/sizefield', 'src/layers', 'src/volume', 'src/cli', 'solver', 'adapt')]
 subdir('src')
 subdir('solver')
 subdir('adapt')
 
 liblumen = static_library('lumen', lumen_sources, include_directories : lumen_inc, dependencies : deps)
+# the bridge modules: -Bsymbolic so that their entry points bind inside the module, not to the
+# forwarding functions of the same names in lumen (module.c)
+module_args = {'include_directories' : lumen_inc, 'link_args' : ['-Wl,-Bsymbolic'], 'install' : true, 'install_dir' : module_dir}
+lumen_vtk_module = shared_module('lumen_vtk', lumen_vtk_sources, dependencies : [petsc, mpi, vtk], kwargs : module_args)
+lumen_vdb_module = shared_module('lumen_vdb', lumen_vdb_sources, dependencies : [petsc, mpi, openvdb, dependency('Imath')], kwargs : module_args)
+lumen_tetgen_module = shared_module('lumen_tetgen', lumen_tetgen_sources, dependencies : [petsc, mpi, tetgen], kwargs : module_args)
+lumen_modules = [lumen_vtk_module, lumen_vdb_module, lumen_tetgen_module]
 lumen_dep = declare_dependency(link_with : liblumen, include_directories : lumen_inc, dependencies : deps)
 
 lumen_exe = executable('lumen', lumen_cli_sources, dependencies : lumen_dep, install : true)

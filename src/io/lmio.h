@@ -111,6 +111,11 @@ PETSC_EXTERN PetscErrorCode LmMergeExactPoints(LmInt n, double *xyz, LmInt *map,
    triangles that result are kept).  Output: number of points removed (may be NULL). */
 PETSC_EXTERN PetscErrorCode LmSurfaceMergeExactPoints(LmSurface s, LmInt *nmerged);
 
+/* LmModuleSymbol - the address of `symbol` in the lazily loaded bridge module liblumen_<name>.so
+   (name: "vtk", "vdb" or "tetgen"; see src/io/module.c for the search path), loading it on first use.
+   Output: *fn.  Error (naming the module and the reason) when it cannot be loaded.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmModuleSymbol(const char *name, const char *symbol, void **fn);
+
 /* Atomic output: open a temporary file beside path; LmFileCommit closes it and renames it onto path;
    LmFileAbort closes and removes it. */
 typedef struct {

@@ -1,3 +1,3 @@
-lumen_sources += files('vdb_bridge.cxx')
-# OpenVDB's headers use Imath's half type: link it explicitly (Debian's libopenvdb does not pull it in)
-deps += dependency('Imath')
+lumen_sources += files('sizefield.c')
+lumen_vdb_sources += files('vdb_bridge.cxx') # the lazily loaded OpenVDB module
+# (OpenVDB's headers use Imath's half type: the module links it explicitly, see ../../meson.build)

@@ -1,4 +1,5 @@
-// Size fields on an OpenVDB grid (the C interface is lmsizefield.h).
+// Size fields on an OpenVDB grid: the grid builder of the radius, curvature and gradation modes, built
+// as the lazily loaded module liblumen_vdb.so (the C front end is sizefield.c, the interface lmsizefield.h).
 //
 // Modes: uniform; radius-based h = f r, with r the local lumen radius estimated on the surface from an
 // unsigned distance field (OpenVDB meshToUnsignedDistanceField): walking from a surface point along the
@@ -15,144 +16,30 @@
 #include <cmath>
 #include <vector>
 
-#include "lmsizefield.h"
+#include "sizefieldimpl.h"
 
-struct _p_LmSizeField {
-  double              h = 1, radius = 0, curvature = 0, hmin = 0, hmax = 0, gradation = 0, scale = 1, voxel = 0;
-  openvdb::FloatGrid::Ptr grid;
-  double              hfar = 1; // value off the stamped band
-};
+static double grid_sample(void *g, const double x[3])
+{
+  const openvdb::FloatGrid &grid = **static_cast<openvdb::FloatGrid::Ptr *>(g);
+  openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> smp(grid);
+  return smp.wsSample(openvdb::Vec3d(x[0], x[1], x[2]));
+}
 
-extern "C" PetscErrorCode LmSizeFieldCreate(LmSizeField *sf)
+static void grid_free(void *g) { delete static_cast<openvdb::FloatGrid::Ptr *>(g); }
+
+extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
 {
   PetscFunctionBegin;
-  *sf = new _p_LmSizeField();
-  PetscFunctionReturn(0);
-}
-
-extern "C" PetscErrorCode LmSizeFieldDestroy(LmSizeField *sf)
-{
-  PetscFunctionBegin;
-  delete *sf;
-  *sf = nullptr;
-  PetscFunctionReturn(0);
-}
-
-extern "C" PetscErrorCode LmSizeFieldSetUniform(LmSizeField sf, double h)
-{
-  PetscFunctionBegin;
-  PetscCheck(h > 0 && std::isfinite(h), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "size field: uniform size %g must be positive", h);
-  sf->h = h;
-  PetscFunctionReturn(0);
-}
-
-extern "C" PetscErrorCode LmSizeFieldSetRadius(LmSizeField sf, double f)
-{
-  PetscFunctionBegin;
-  PetscCheck(f >= 0 && std::isfinite(f), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "size field: radius factor %g must be >= 0", f);
-  sf->radius = f;
-  PetscFunctionReturn(0);
-}
-
-extern "C" PetscErrorCode LmSizeFieldSetCurvature(LmSizeField sf, double n)
-{
-  PetscFunctionBegin;
-  PetscCheck(n >= 0 && std::isfinite(n), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "size field: curvature resolution %g must be >= 0", n);
-  sf->curvature = n;
-  PetscFunctionReturn(0);
-}
-
-extern "C" PetscErrorCode LmSizeFieldSetClamp(LmSizeField sf, double hmin, double hmax)
-{
-  PetscFunctionBegin;
-  PetscCheck(hmin >= 0 && hmax >= 0 && (hmax == 0 || hmin <= hmax), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "size field: bad clamp [%g, %g]", hmin, hmax);
-  sf->hmin = hmin;
-  sf->hmax = hmax;
-  PetscFunctionReturn(0);
-}
-
-extern "C" PetscErrorCode LmSizeFieldSetVoxelSize(LmSizeField sf, double vs)
-{
-  PetscFunctionBegin;
-  PetscCheck(vs >= 0 && std::isfinite(vs), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "size field: voxel size %g must be >= 0", vs);
-  sf->voxel = vs;
-  PetscFunctionReturn(0);
-}
-
-extern "C" PetscErrorCode LmSizeFieldSetGradation(LmSizeField sf, double g)
-{
-  PetscFunctionBegin;
-  PetscCheck(g == 0 || g >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "size field: gradation %g must be >= 1 (or 0 = off)", g);
-  sf->gradation = g;
-  PetscFunctionReturn(0);
-}
-
-extern "C" PetscErrorCode LmSizeFieldSetFromOptions(LmSizeField sf, const char *prefix)
-{
-  char      name[256];
-  PetscBool set;
-  PetscReal v;
-
-  PetscFunctionBegin;
-  PetscOptionsBegin(PETSC_COMM_SELF, prefix, "Size field", "LmSizeField");
-  v = sf->h;
-  PetscCall(PetscOptionsReal("-size", "uniform target edge length", "LmSizeFieldSetUniform", v, &v, &set));
-  if (set) PetscCall(LmSizeFieldSetUniform(sf, v));
-  v = sf->radius;
-  PetscCall(PetscOptionsReal("-size_radius", "h = f * local lumen radius (0 = off)", "LmSizeFieldSetRadius", v, &v, &set));
-  if (set) PetscCall(LmSizeFieldSetRadius(sf, v));
-  v = sf->curvature;
-  PetscCall(PetscOptionsReal("-size_curvature", "elements per 2 pi of curvature (0 = off)", "LmSizeFieldSetCurvature", v, &v, &set));
-  if (set) PetscCall(LmSizeFieldSetCurvature(sf, v));
-  PetscReal lo = sf->hmin, hi = sf->hmax;
-  PetscCall(PetscOptionsReal("-size_min", "smallest size (0 = none)", "LmSizeFieldSetClamp", lo, &lo, NULL));
-  PetscCall(PetscOptionsReal("-size_max", "largest size (0 = none)", "LmSizeFieldSetClamp", hi, &hi, NULL));
-  PetscCall(LmSizeFieldSetClamp(sf, lo, hi));
-  v = sf->gradation;
-  PetscCall(PetscOptionsReal("-gradation", "size ratio bound between neighbours (>= 1, 0 = off)", "LmSizeFieldSetGradation", v, &v, &set));
-  if (set) PetscCall(LmSizeFieldSetGradation(sf, v));
-  PetscOptionsEnd();
-  (void)name;
-  PetscFunctionReturn(0);
-}
-
-extern "C" PetscBool LmSizeFieldIsUniform(LmSizeField sf) { return sf->grid ? PETSC_FALSE : PETSC_TRUE; }
-
-extern "C" PetscErrorCode LmSizeFieldScale(LmSizeField sf, double s)
-{
-  PetscFunctionBegin;
-  PetscCheck(s > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "size field: scale %g must be positive", s);
-  sf->scale *= s;
-  PetscFunctionReturn(0);
-}
-
-static double clampv(const _p_LmSizeField *sf, double h)
-{
-  if (sf->hmin > 0) h = std::max(h, sf->hmin);
-  if (sf->hmax > 0) h = std::min(h, sf->hmax);
-  return h;
-}
-
-extern "C" double LmSizeFieldEvaluate(LmSizeField sf, const double x[3])
-{
-  if (!sf->grid) return sf->scale * clampv(sf, sf->h);
-  openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> s(*sf->grid);
-  double h = s.wsSample(openvdb::Vec3d(x[0], x[1], x[2]));
-  if (!(h > 0)) h = sf->hfar;
-  return sf->scale * h;
-}
-
-extern "C" PetscErrorCode LmSizeFieldBuild(LmSizeField sf, LmSurface s)
-{
-  PetscFunctionBegin;
-  sf->grid.reset();
-  if (sf->radius <= 0 && sf->curvature <= 0 && sf->gradation <= 0) PetscFunctionReturn(0);
-  PetscCheck(s->np > 0 && s->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: size field of an empty surface", s->name);
   openvdb::initialize();
-  double bb[6], diag;
-  PetscCall(LmSurfaceBoundingBox(s, bb, &diag));
+  double lo[3] = {PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[3] = {-PETSC_MAX_REAL, -PETSC_MAX_REAL, -PETSC_MAX_REAL}, diag;
+  for (LmInt i = 0; i < s->np; i++)
+    for (int d = 0; d < 3; d++) {
+      lo[d] = std::min(lo[d], s->xyz[3 * (size_t)i + d]);
+      hi[d] = std::max(hi[d], s->xyz[3 * (size_t)i + d]);
+    }
+  diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
   // vertex normals (area weighted) and vertex neighbours through triangles
-  std::vector<double> nrm(3 * (size_t)s->np, 0.0), hv((size_t)s->np, clampv(sf, sf->h));
+  std::vector<double> nrm(3 * (size_t)s->np, 0.0), hv((size_t)s->np, LmSizeFieldClampValue(sf, sf->h));
   double              elen = 0;
   for (LmInt t = 0; t < s->ntri; t++) {
     const LmInt *v = s->tri + 3 * t;
@@ -215,7 +102,7 @@ extern "C" PetscErrorCode LmSizeFieldBuild(LmSizeField sf, LmSurface s)
       if (kmax > 0) hv[v] = std::min(hv[v], 2 * PETSC_PI / (sf->curvature * kmax));
     }
   }
-  for (LmInt v = 0; v < s->np; v++) hv[v] = clampv(sf, hv[v]);
+  for (LmInt v = 0; v < s->np; v++) hv[v] = LmSizeFieldClampValue(sf, hv[v]);
   if (sf->gradation >= 1) {
     double g = sf->gradation - 1;
     for (int sweep = 0; sweep < 100; sweep++) {
@@ -235,9 +122,9 @@ extern "C" PetscErrorCode LmSizeFieldBuild(LmSizeField sf, LmSurface s)
     }
   }
   // stamp into the grid: each vertex's value into the voxels within 2 of it (minimum kept)
-  sf->grid = openvdb::FloatGrid::create(0.0f);
-  sf->grid->setTransform(xform);
-  auto   acc = sf->grid->getAccessor();
+  openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(0.0f);
+  grid->setTransform(xform);
+  auto   acc = grid->getAccessor();
   double hs  = 0;
   for (LmInt v = 0; v < s->np; v++) {
     openvdb::Coord c = xform->worldToIndexCellCentered(openvdb::Vec3d(s->xyz[3 * v], s->xyz[3 * v + 1], s->xyz[3 * v + 2]));
@@ -251,25 +138,9 @@ extern "C" PetscErrorCode LmSizeFieldBuild(LmSizeField sf, LmSurface s)
         }
     hs += hv[v];
   }
-  sf->hfar = s->np ? hs / s->np : sf->h;
-  PetscFunctionReturn(0);
-}
-
-extern "C" PetscErrorCode LmSizeFieldIntegrate(LmSizeField sf, LmSurface s, double *ntri)
-{
-  double n = 0;
-
-  PetscFunctionBegin;
-  for (LmInt t = 0; t < s->ntri; t++) {
-    const LmInt *v = s->tri + 3 * t;
-    double       e1[3], e2[3], c[3], x[3];
-    LmSub3(s->xyz + 3 * v[1], s->xyz + 3 * v[0], e1);
-    LmSub3(s->xyz + 3 * v[2], s->xyz + 3 * v[0], e2);
-    LmCross3(e1, e2, c);
-    for (int i = 0; i < 3; i++) x[i] = (s->xyz[3 * v[0] + i] + s->xyz[3 * v[1] + i] + s->xyz[3 * v[2] + i]) / 3;
-    double h = LmSizeFieldEvaluate(sf, x);
-    n += 0.5 * LmNorm3(c) / (std::sqrt(3.0) / 4 * h * h);
-  }
-  *ntri = n;
+  sf->hfar     = s->np ? hs / s->np : sf->h;
+  sf->grid     = new openvdb::FloatGrid::Ptr(grid);
+  sf->sample   = grid_sample;
+  sf->gridfree = grid_free;
   PetscFunctionReturn(0);
 }
