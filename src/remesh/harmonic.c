@@ -24,6 +24,13 @@ PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd)
   PetscCall(PCSetType(pc, spd ? PCCHOLESKY : PCLU));
 #if defined(PETSC_HAVE_SUITESPARSE)
   PetscCall(PCFactorSetMatSolverType(pc, spd ? MATSOLVERCHOLMOD : MATSOLVERUMFPACK));
+  { /* CHOLMOD's simplicial factorisation by default: the patches' planar-graph factors have small
+       supernodes, and the supernodal one through the reference BLAS costs 1.5x more (arch phantom,
+       57 patches: maps 0.42 -> 0.27 s CPU); -remesh_mat_cholmod_factor AUTO|SUPERNODAL overrides */
+    PetscBool set;
+    PetscCall(PetscOptionsHasName(NULL, "remesh_", "-mat_cholmod_factor", &set));
+    if (!set) PetscCall(PetscOptionsSetValue(NULL, "-remesh_mat_cholmod_factor", "SIMPLICIAL"));
+  }
 #endif
   PetscCall(KSPSetTolerances(ksp, 1e-10, 1e-14, PETSC_DEFAULT, 2000));
   PetscCall(KSPSetFromOptions(ksp));

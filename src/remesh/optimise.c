@@ -27,6 +27,13 @@ PetscErrorCode LmProjectorCreate(LmSurface in, LmProjector *pr)
   PetscCall(PetscArraycpy(fill, pr->vtstart, in->np));
   for (LmInt k = 0; k < 3 * in->ntri; k++) pr->vt[fill[in->tri[k]]++] = k / 3;
   PetscCall(PetscFree(fill));
+  PetscCall(PetscMalloc1(4 * (size_t)in->ntri + 1, &pr->sph));
+  for (LmInt t = 0; t < in->ntri; t++) {
+    double *c = pr->sph + 4 * t, r2 = 0;
+    for (int i = 0; i < 3; i++) c[i] = (in->xyz[3 * in->tri[3 * t] + i] + in->xyz[3 * in->tri[3 * t + 1] + i] + in->xyz[3 * in->tri[3 * t + 2] + i]) / 3;
+    for (int k = 0; k < 3; k++) r2 = PetscMax(r2, LmDist3(c, in->xyz + 3 * in->tri[3 * t + k]));
+    c[3] = r2 * (1 + 1e-12) + 1e-300; /* rounded up: the cull stays conservative */
+  }
   PetscFunctionReturn(0);
 }
 
@@ -35,6 +42,7 @@ PetscErrorCode LmProjectorFree(LmProjector *pr)
   PetscFunctionBegin;
   PetscCall(PetscFree(pr->vtstart));
   PetscCall(PetscFree(pr->vt));
+  PetscCall(PetscFree(pr->sph));
   PetscFunctionReturn(0);
 }
 
@@ -116,6 +124,11 @@ void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, d
           skip = (k > 0 && w == tv[0]) || (k > 1 && w == tv[1]) || w == prev[0] || w == prev[1] || w == prev[2];
         }
         if (skip) continue;
+        { /* no point of u's bounding sphere is closer than best: u cannot be */
+          const double *c = pr->sph + 4 * u;
+          double        ex = q[0] - c[0], ey = q[1] - c[1], ez = q[2] - c[2], rb = best + c[3];
+          if (ex * ex + ey * ey + ez * ez > rb * rb * (1 + 1e-12)) continue;
+        }
         closest_on_tri(q, xyz + 3 * uv[0], xyz + 3 * uv[1], xyz + 3 * uv[2], x);
         double dx = q[0] - x[0], dy = q[1] - x[1], dz = q[2] - x[2], d2 = dx * dx + dy * dy + dz * dz;
         if (!(d2 < best2)) continue;
