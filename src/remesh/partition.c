@@ -59,6 +59,37 @@ static LmInt csr_find(const Part *P, LmInt a, LmInt b)
   return -1;
 }
 
+/* area (when weights is false) or the weights: w_ab = (cot alpha + cot beta)/2, clamped at 0.01
+   (maximum principle) -- added to a part built without them, so that a split does not rebuild it */
+static PetscErrorCode part_area_weights(Part *P, PetscBool weights)
+{
+  PetscFunctionBegin;
+  if (weights) PetscCall(PetscCalloc1((size_t)P->rs[P->nv] + 1, &P->w));
+  else P->area = 0;
+  for (LmInt i = 0; i < P->nt; i++) {
+    const LmInt *v = P->lt + 3 * i;
+    double       e[3][3], c[3], a2;
+    for (int k = 0; k < 3; k++) LmSub3(P->xyz + 3 * v[(k + 2) % 3], P->xyz + 3 * v[(k + 1) % 3], e[k]); /* opposite k */
+    LmCross3(e[1], e[2], c);
+    a2 = sqrt(LmDot3(c, c));
+    if (!weights) {
+      P->area += 0.5 * a2;
+      continue;
+    }
+    if (!(a2 > 0)) continue;
+    for (int k = 0; k < 3; k++) {
+      /* angle at k between edges k->k+1 = -e[k+2] and k->k+2 = e[k+1] */
+      double cot = -LmDot3(e[(k + 2) % 3], e[(k + 1) % 3]) / a2;
+      LmInt  j   = csr_find(P, v[(k + 1) % 3], v[(k + 2) % 3]), jj = csr_find(P, v[(k + 2) % 3], v[(k + 1) % 3]);
+      if (j >= 0) P->w[j] += 0.5 * cot;
+      if (jj >= 0) P->w[jj] += 0.5 * cot;
+    }
+  }
+  if (weights)
+    for (LmInt j = 0; j < P->rs[P->nv]; j++) P->w[j] = PetscMax(P->w[j], 0.01);
+  PetscFunctionReturn(0);
+}
+
 /* Build the part of the triangles gtri (all with part[] == part[gtri[0]]).  g2l: s->np scratch, all -1
    on entry and on return.  weights: also compute the cotangent weights. */
 static PetscErrorCode part_build(LmSurface s, const LmInt *part, LmInt nt, const LmInt *gtri, LmInt *g2l, PetscBool weights, Part *P)
@@ -143,26 +174,8 @@ static PetscErrorCode part_build(LmSurface s, const LmInt *part, LmInt nt, const
     if (pinched || traced != P->nb) P->nloops = -1;
   }
   PetscCall(PetscFree(next));
-  /* area and weights: w_ab = (cot alpha + cot beta)/2, clamped at 0.01 (maximum principle) */
-  if (weights) PetscCall(PetscCalloc1((size_t)P->rs[P->nv] + 1, &P->w));
-  for (LmInt i = 0; i < nt; i++) {
-    const LmInt *v = P->lt + 3 * i;
-    double       e[3][3], c[3], a2;
-    for (int k = 0; k < 3; k++) LmSub3(P->xyz + 3 * v[(k + 2) % 3], P->xyz + 3 * v[(k + 1) % 3], e[k]); /* opposite k */
-    LmCross3(e[1], e[2], c);
-    a2 = sqrt(LmDot3(c, c));
-    P->area += 0.5 * a2;
-    if (!weights || !(a2 > 0)) continue;
-    for (int k = 0; k < 3; k++) {
-      /* angle at k between edges k->k+1 = -e[k+2] and k->k+2 = e[k+1] */
-      double cot = -LmDot3(e[(k + 2) % 3], e[(k + 1) % 3]) / a2;
-      LmInt  j   = csr_find(P, v[(k + 1) % 3], v[(k + 2) % 3]), jj = csr_find(P, v[(k + 2) % 3], v[(k + 1) % 3]);
-      if (j >= 0) P->w[j] += 0.5 * cot;
-      if (jj >= 0) P->w[jj] += 0.5 * cot;
-    }
-  }
-  if (weights)
-    for (LmInt j = 0; j < P->rs[P->nv]; j++) P->w[j] = PetscMax(P->w[j], 0.01);
+  PetscCall(part_area_weights(P, PETSC_FALSE));
+  if (weights) PetscCall(part_area_weights(P, PETSC_TRUE));
   for (LmInt v = 0; v < P->nv; v++) g2l[P->gv[v]] = -1;
   PetscFunctionReturn(0);
 }
@@ -173,8 +186,15 @@ static PetscBool part_is_disc(const Part *P)
   return P->nloops == 1 && chi == 1 ? PETSC_TRUE : PETSC_FALSE; /* genus (2 - chi - loops)/2 = 0 */
 }
 
-/* Dijkstra over edge lengths from src; d: nv output; heap, pos: nv scratch; returns the farthest vertex */
-static LmInt dijkstra(const Part *P, LmInt src, double *d, LmInt *heap, LmInt *pos)
+/* Dijkstra over edge lengths from src; d: nv output; heap, pos: nv scratch; returns the farthest vertex.
+   The binary heap keeps each entry's key beside its vertex (no indirection through d[] while sifting);
+   comparisons and so the pop order are those of a heap keyed by d[]. */
+typedef struct {
+  double d;
+  LmInt  v;
+} HeapEntry;
+
+static LmInt dijkstra(const Part *P, LmInt src, double *d, HeapEntry *heap, LmInt *pos)
 {
   LmInt n = 1, far = src;
 
@@ -183,26 +203,30 @@ static LmInt dijkstra(const Part *P, LmInt src, double *d, LmInt *heap, LmInt *p
     pos[v] = -1;
   }
   d[src]   = 0;
-  heap[0]  = src;
+  heap[0].d = 0;
+  heap[0].v = src;
   pos[src] = 0;
   while (n > 0) {
-    LmInt u = heap[0];
+    LmInt u = heap[0].v;
     heap[0] = heap[--n];
-    pos[heap[0]] = 0;
-    pos[u]       = -2; /* done */
-    {                  /* sift down */
-      LmInt i = 0;
+    pos[heap[0].v] = 0;
+    pos[u]         = -2; /* done */
+    {                    /* sift down */
+      LmInt     i = 0;
+      HeapEntry e = heap[0];
       for (;;) {
-        LmInt l = 2 * i + 1, r = l + 1, m = i;
-        if (l < n && d[heap[l]] < d[heap[m]]) m = l;
-        if (r < n && d[heap[r]] < d[heap[m]]) m = r;
+        LmInt  l = 2 * i + 1, r = l + 1, m = i;
+        double dm = e.d;
+        if (l < n && heap[l].d < dm) m = l, dm = heap[l].d;
+        if (r < n && heap[r].d < dm) m = r;
         if (m == i) break;
-        LmInt tmp    = heap[i];
-        heap[i]      = heap[m];
-        heap[m]      = tmp;
-        pos[heap[i]] = i;
-        pos[heap[m]] = m;
-        i            = m;
+        heap[i]          = heap[m];
+        pos[heap[i].v]   = i;
+        i                = m;
+      }
+      if (n > 0) {
+        heap[i]  = e;
+        pos[e.v] = i;
       }
     }
     if (d[u] > d[far]) far = u;
@@ -214,13 +238,14 @@ static LmInt dijkstra(const Part *P, LmInt src, double *d, LmInt *heap, LmInt *p
       d[w]    = nd;
       LmInt i = pos[w];
       if (i < 0) i = n++;
-      while (i > 0 && d[heap[(i - 1) / 2]] > nd) { /* sift up */
-        heap[i]      = heap[(i - 1) / 2];
-        pos[heap[i]] = i;
-        i            = (i - 1) / 2;
+      while (i > 0 && heap[(i - 1) / 2].d > nd) { /* sift up */
+        heap[i]        = heap[(i - 1) / 2];
+        pos[heap[i].v] = i;
+        i              = (i - 1) / 2;
       }
-      heap[i] = w;
-      pos[w]  = i;
+      heap[i].d = nd;
+      heap[i].v = w;
+      pos[w]    = i;
     }
   }
   return far;
@@ -229,7 +254,8 @@ static LmInt dijkstra(const Part *P, LmInt src, double *d, LmInt *heap, LmInt *p
 /* farthest pair (two sweeps from the first vertex): A, B, D = d(A,B); dA: distances from A */
 static PetscErrorCode far_pair(const Part *P, LmInt *A, LmInt *B, double *D, double *dA)
 {
-  LmInt *heap, *pos;
+  HeapEntry *heap;
+  LmInt     *pos;
 
   PetscFunctionBegin;
   PetscCall(PetscMalloc2(P->nv, &heap, P->nv, &pos));
@@ -330,8 +356,8 @@ static PetscErrorCode laplace_cg(const Part *P, const unsigned char *fixed, doub
         continue;
       }
       double s = dg[v] * p[v];
-      for (LmInt j = P->rs[v]; j < P->rs[v + 1]; j++)
-        if (!fixed[P->ra[j]]) s -= P->w[j] * p[P->ra[j]];
+      /* p is exactly 0 at the fixed vertices (r and z are), so their columns need no test */
+      for (LmInt j = P->rs[v]; j < P->rs[v + 1]; j++) s -= P->w[j] * p[P->ra[j]];
       q[v] = s;
       pq += p[v] * s;
     }
@@ -357,7 +383,8 @@ static PetscErrorCode laplace_cg(const Part *P, const unsigned char *fixed, doub
    dA from A when known).  New part ids from *npart upwards. */
 static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *gtri, Part *P, LmInt A, LmInt B, double *dA, LmInt its, LmInt *npart, unsigned char *seen)
 {
-  LmInt          which = part[gtri[0]], newid, *heap, *pos, *idx;
+  LmInt          which = part[gtri[0]], newid, *pos, *idx;
+  HeapEntry     *heap;
   double        *dB, *f, *key, cut = 0.5;
   unsigned char *fixed, *lt;
 
@@ -546,10 +573,7 @@ static PetscErrorCode split_part(LmSurface s, LmInt *part, LmInt which, LmInt *n
   PetscFunctionBegin;
   PetscCall(PetscMalloc1(n, &list));
   PetscCall(PetscArraycpy(list, L->tri[which], n));
-  if (!P->w && its > 0) { /* rebuild with weights */
-    part_free(P);
-    PetscCall(part_build(s, part, n, list, g2l, PETSC_TRUE, P));
-  }
+  if (!P->w && its > 0) PetscCall(part_area_weights(P, PETSC_TRUE));
   if (A < 0) PetscCall(far_pair(P, &A, &B, &D, dA));
   PetscCall(bisect(s, part, n, list, P, A, B, dA, its, npart, seen));
   PetscCall(lists_update(L, part, which, np0, *npart, n, list));
