@@ -111,7 +111,7 @@ static LmInt locate(const LmMapBack *m, const double q[2], double bl[3])
   /* outside every triangle (a chord of a concave boundary): clamp into the nearest one */
   if (best < 0) {
     double s = 0;
-    if (getenv("LUMEN_DEBUG_MAPBACK")) fprintf(stderr, "mapback: (%g, %g) outside by %g\n", q[0], q[1], best);
+    (void)PetscInfo(NULL, "mapback: (%g, %g) outside every parameter-plane triangle by %g (barycentrics clamped)\n", q[0], q[1], best);
     for (int k = 0; k < 3; k++) {
       bl[k] = PetscMax(bl[k], 0);
       s += bl[k];

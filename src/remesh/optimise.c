@@ -441,7 +441,7 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
       PetscBool feature = u < 0 || s->tag[u] != s->tag[t];
       if (feature && split) continue;
       /* along a tag line (cap rim), keep at least 6 triangles of each tag: a small cap must not vanish */
-      if (feature && u >= 0 && (!Z->tagcnt || Z->tagcnt[s->tag[t]] <= 6 || Z->tagcnt[s->tag[u]] <= 6)) continue;
+      if (feature && u >= 0 && (!Z->tagcnt || Z->tagcnt[s->tag[t]] <= 2 || Z->tagcnt[s->tag[u]] <= 2)) continue;
       LmInt a = s->tri[3 * t + e], b = s->tri[3 * t + (e + 1) % 3], c = s->tri[3 * t + (e + 2) % 3];
       if (u >= 0 && u < t && (split || feature)) continue;
       int f = -1;

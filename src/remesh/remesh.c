@@ -509,10 +509,10 @@ static PetscErrorCode discretise_curves(LmSurface s, LmSizeField sf, double hsca
       C->eb[k] = b;
       C->t[k]  = tt;
     }
-    if (getenv("LUMEN_DEBUG_CURVES")) {
+    {
       double dmin = PETSC_MAX_REAL;
       for (LmInt k = 1; k < C->np; k++) dmin = PetscMin(dmin, LmDist3(o->xyz + 3 * C->gid[k], o->xyz + 3 * C->gid[k - 1]));
-      fprintf(stderr, "curve %d: patches %d|%d, %d input vertices (%d..%d), %d points, 1/h-length %g, min spacing %g\n", (int)c, (int)C->pa, (int)C->pb, (int)m, (int)w[0], (int)w[m - 1], (int)C->np, cum[m - 1], dmin);
+      PetscCall(PetscInfo(NULL, "curve %d: patches %d|%d, %d input vertices (%d..%d) from (%g, %g, %g), %d points, length %g h, min spacing %g%s\n", (int)c, (int)C->pa, (int)C->pb, (int)m, (int)w[0], (int)w[m - 1], s->xyz[3 * w[0]], s->xyz[3 * w[0] + 1], s->xyz[3 * w[0] + 2], (int)C->np, cum[m - 1], dmin, fixed ? ", fixed" : ""));
     }
     PetscCall(PetscFree(cum));
   }
@@ -543,7 +543,95 @@ static PetscErrorCode outtris_add(OutTris *o, LmInt a, LmInt b, LmInt c, LmInt t
 }
 
 /* mesh one patch in its parameter plane */
-static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap *q, LmInt nc, const Curve *cs, LmInt *g2l, LmInt *k_of_gid, OutPts *o, OutTris *ot, PetscBool *ok)
+/* Patches of every boundary point (CSR over the output ids of the curve points): the patches on both
+   sides of each curve through it (corners collect all their curves' patches). */
+typedef struct {
+  LmInt  n;
+  LmInt *start, *patch;
+} PointPatches;
+
+static PetscErrorCode point_patches_build(LmInt nc, const Curve *cs, LmInt nbpts, PointPatches *pp)
+{
+  LmInt *fill;
+
+  PetscFunctionBegin;
+  pp->n = nbpts;
+  PetscCall(PetscCalloc1((size_t)nbpts + 1, &pp->start));
+  for (LmInt c = 0; c < nc; c++)
+    for (LmInt k = 0; k < cs[c].np; k++) pp->start[cs[c].gid[k] + 1] += 2;
+  for (LmInt i = 0; i < nbpts; i++) pp->start[i + 1] += pp->start[i];
+  PetscCall(PetscMalloc1((size_t)pp->start[nbpts] + 1, &pp->patch));
+  PetscCall(PetscMalloc1((size_t)nbpts + 1, &fill));
+  PetscCall(PetscArraycpy(fill, pp->start, nbpts));
+  for (LmInt c = 0; c < nc; c++)
+    for (LmInt k = 0; k < cs[c].np; k++) {
+      LmInt g = cs[c].gid[k];
+      pp->patch[fill[g]++] = cs[c].pa;
+      pp->patch[fill[g]++] = cs[c].pb; /* -1 on an open boundary */
+    }
+  PetscCall(PetscFree(fill));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode point_patches_free(PointPatches *pp)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree(pp->start));
+  PetscCall(PetscFree(pp->patch));
+  PetscFunctionReturn(0);
+}
+
+/* do output boundary points a and b both lie on the boundary of a patch other than `which`?  Then an
+   edge (a,b) inside `which` could also be an edge of that patch: the two patches' triangles would meet
+   along it (a non-manifold edge, or a pinch of the surface) */
+static PetscBool shared_elsewhere(const PointPatches *pp, LmInt which, LmInt a, LmInt b)
+{
+  if (a < 0 || b < 0 || a >= pp->n || b >= pp->n) return PETSC_FALSE;
+  for (LmInt i = pp->start[a]; i < pp->start[a + 1]; i++) {
+    LmInt q = pp->patch[i];
+    if (q < 0 || q == which) continue;
+    for (LmInt j = pp->start[b]; j < pp->start[b + 1]; j++)
+      if (pp->patch[j] == q) return PETSC_TRUE;
+  }
+  return PETSC_FALSE;
+}
+
+/* Split every edge of the patch's triangulation that joins two boundary points shared with another
+   patch (an interior chord of `which` that the other patch may use too) by inserting its parameter-
+   plane midpoint: the midpoint lies inside the circumcircles of both triangles on the edge, so the
+   Bowyer-Watson cavity removes the edge.  Repeated until no such edge is left. */
+static PetscErrorCode split_shared_chords(LmDel2 *d, const LmMapBack *mb, const PointPatches *pp, LmInt which, LmInt *nsplit)
+{
+  PetscFunctionBegin;
+  *nsplit = 0;
+  for (int round = 0; round < 8; round++) {
+    LmInt n = 0, nt = d->nt;
+    for (LmInt t = 0; t < nt; t++) {
+      if (d->dead[t] || !d->inside[t]) continue;
+      for (int i = 0; i < 3; i++) {
+        LmInt a = d->t[3 * t + (i + 1) % 3], b = d->t[3 * t + (i + 2) % 3], id;
+        if (d->cons[3 * t + i] || a < 3 || b < 3) continue;
+        if (!shared_elsewhere(pp, which, d->gid[a], d->gid[b])) continue;
+        double uv[2] = {0.5 * (d->uv[2 * a] + d->uv[2 * b]), 0.5 * (d->uv[2 * a + 1] + d->uv[2 * b + 1])}, F[4], X[3], bq[3];
+        LmInt  hq;
+        LmMapBackEval(mb, uv, X, &hq, bq);
+        LmMapBackMetric(mb, uv, F);
+        PetscCall(LmDel2Insert(d, uv, PETSC_TRUE, F, X, 0, &id));
+        if (id >= 0) {
+          d->host[id] = hq;
+          for (int k = 0; k < 3; k++) d->bary[3 * id + k] = bq[k];
+          n++;
+        } else PetscCall(PetscInfo(NULL, "patch %d: shared chord (%d, %d) not split\n", (int)which, (int)d->gid[a], (int)d->gid[b]));
+        break; /* t was replaced by the cavity */
+      }
+    }
+    *nsplit += n;
+    if (!n) break;
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap *q, LmInt nc, const Curve *cs, const PointPatches *pp, LmInt *g2l, LmInt *k_of_gid, OutPts *o, OutTris *ot, PetscBool *ok)
 {
   LmDel2    d;
   LmMapBack mb;
@@ -603,6 +691,11 @@ static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap 
   }
   PetscCall(LmDel2Classify(&d));
   PetscCall(LmPlanarRefine(&d, &mb, r->sf, 1.0, r->mesher == LM_REMESH_MESHER_FRONTAL, 50 * q->p.ntri + 100000));
+  {
+    LmInt nsplit;
+    PetscCall(split_shared_chords(&d, &mb, pp, which, &nsplit));
+    if (nsplit) PetscCall(PetscInfo(NULL, "patch %d: %d chords between points shared with another patch split\n", (int)which, (int)nsplit));
+  }
   {
     double ain = 0, aout = 0;
     for (LmInt t = 0; t < q->p.ntri; t++) {
@@ -752,6 +845,8 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
     for (LmInt v = 0; v < s->np; v++) vgid[v] = g2l[v] = -1;
     PetscCall(discretise_curves(s, r->sf, hscale, &pr, tagpart, nc, cs, cvs, cvv, &o, vgid));
     LmInt nbpts = o.np;
+    PointPatches pp;
+    PetscCall(point_patches_build(nc, cs, nbpts, &pp));
     PetscCall(PetscMalloc1(nbpts + 1, &kog));
     for (LmInt i = 0; i < nbpts; i++) kog[i] = -1;
     {
@@ -760,7 +855,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
       for (LmInt p = 0; p < npart; p++) {
         PetscBool ok;
         if (!pm[p].valid) continue;
-        PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, g2l, kog, &o, &ot, &ok));
+        PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, &pp, g2l, kog, &o, &ot, &ok));
         if (!ok) { /* fall back to Tutte's map: a convex boundary polygon, one-to-one (Floater) */
           LmInt  nf;
           double dist;
@@ -768,7 +863,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
           PetscCall(LmHarmonicMap(&pm[p].p, PETSC_TRUE, pm[p].uv));
           PetscCall(LmMapCheck(&pm[p].p, pm[p].uv, &nf, &dist));
           r->rep.nfallback++;
-          PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, g2l, kog, &o, &ot, &ok));
+          PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, &pp, g2l, kog, &o, &ot, &ok));
           if (!ok) nfail++;
         }
       }
@@ -776,6 +871,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
     }
     for (LmInt c = 0; c < nc; c++) PetscCall(PetscFree4(cs[c].gid, cs[c].ea, cs[c].eb, cs[c].t));
     PetscCall(PetscFree(kog));
+    PetscCall(point_patches_free(&pp));
     PetscCall(PetscFree2(vgid, g2l));
     PetscCheck(!nfail, PETSC_COMM_SELF, PETSC_ERR_LIB, "%s: %d patches could not be meshed in their parameter plane (even with Tutte's map)", in->name, (int)nfail);
     PetscCall(LmSurfaceDestroy(&res));
