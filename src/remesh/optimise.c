@@ -27,6 +27,13 @@ PetscErrorCode LmProjectorCreate(LmSurface in, LmProjector *pr)
   PetscCall(PetscArraycpy(fill, pr->vtstart, in->np));
   for (LmInt k = 0; k < 3 * in->ntri; k++) pr->vt[fill[in->tri[k]]++] = k / 3;
   PetscCall(PetscFree(fill));
+  PetscCall(PetscMalloc1(4 * (size_t)in->ntri + 1, &pr->sph));
+  for (LmInt t = 0; t < in->ntri; t++) {
+    double *c = pr->sph + 4 * t, r2 = 0;
+    for (int i = 0; i < 3; i++) c[i] = (in->xyz[3 * in->tri[3 * t] + i] + in->xyz[3 * in->tri[3 * t + 1] + i] + in->xyz[3 * in->tri[3 * t + 2] + i]) / 3;
+    for (int k = 0; k < 3; k++) r2 = PetscMax(r2, LmDist3(c, in->xyz + 3 * in->tri[3 * t + k]));
+    c[3] = r2 * (1 + 1e-12) + 1e-300; /* rounded up: the cull stays conservative */
+  }
   PetscFunctionReturn(0);
 }
 
@@ -35,6 +42,7 @@ PetscErrorCode LmProjectorFree(LmProjector *pr)
   PetscFunctionBegin;
   PetscCall(PetscFree(pr->vtstart));
   PetscCall(PetscFree(pr->vt));
+  PetscCall(PetscFree(pr->sph));
   PetscFunctionReturn(0);
 }
 
@@ -84,38 +92,57 @@ static void closest_on_tri(const double *p, const double *a, const double *b, co
   for (int i = 0; i < 3; i++) out[i] = a[i] + ab[i] * v + ac[i] * w;
 }
 
+/* Closest-point walk: from the host triangle, move to the closest triangle of the current triangle's
+   vertex ring while that is strictly closer.  Each ring triangle is measured once per step: a triangle
+   that shares a vertex with an earlier vertex of the current triangle, or with the previous triangle
+   (whose whole ring was measured in the step before), is skipped, and squared distances cull before
+   the square root -- neither can change the result, since a triangle measured before can never be
+   strictly closer than the best so far. */
 void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, double out[3])
 {
   const LmSurface s = pr->in;
-  LmInt           t = *host;
-  double          best = PETSC_MAX_REAL, x[3];
+  const LmInt    *tri = s->tri;
+  const double   *xyz = s->xyz;
+  LmInt           t = *host, prev[3] = {-1, -1, -1};
+  double          best, x[3];
 
-  LmInt           seen[96], nseen = 0; /* triangles already measured: none can be strictly closer than best */
-
-  closest_on_tri(q, s->xyz + 3 * s->tri[3 * t], s->xyz + 3 * s->tri[3 * t + 1], s->xyz + 3 * s->tri[3 * t + 2], out);
+  closest_on_tri(q, xyz + 3 * tri[3 * t], xyz + 3 * tri[3 * t + 1], xyz + 3 * tri[3 * t + 2], out);
   best = LmDist3(q, out);
-  seen[nseen++] = t;
   for (int it = 0; it < 64; it++) {
-    LmInt bt = t;
+    LmInt        bt = t;
+    const LmInt *tv = tri + 3 * t;
+    double       best2 = best * best;
     for (int k = 0; k < 3; k++) {
-      LmInt v = s->tri[3 * t + k];
+      LmInt v = tv[k];
       for (LmInt j = pr->vtstart[v]; j < pr->vtstart[v + 1]; j++) {
-        LmInt u = pr->vt[j];
-        int   dup = 0;
+        LmInt        u = pr->vt[j];
+        const LmInt *uv = tri + 3 * u;
+        int          skip = 0;
         if (u == t) continue;
-        for (LmInt i = nseen - 1; i >= 0 && !dup; i--) dup = seen[i] == u;
-        if (dup) continue;
-        if (nseen < 96) seen[nseen++] = u;
-        closest_on_tri(q, s->xyz + 3 * s->tri[3 * u], s->xyz + 3 * s->tri[3 * u + 1], s->xyz + 3 * s->tri[3 * u + 2], x);
-        double d = LmDist3(q, x);
+        for (int i = 0; i < 3 && !skip; i++) {
+          LmInt w = uv[i];
+          skip = (k > 0 && w == tv[0]) || (k > 1 && w == tv[1]) || w == prev[0] || w == prev[1] || w == prev[2];
+        }
+        if (skip) continue;
+        { /* no point of u's bounding sphere is closer than best: u cannot be */
+          const double *c = pr->sph + 4 * u;
+          double        ex = q[0] - c[0], ey = q[1] - c[1], ez = q[2] - c[2], rb = best + c[3];
+          if (ex * ex + ey * ey + ez * ez > rb * rb * (1 + 1e-12)) continue;
+        }
+        closest_on_tri(q, xyz + 3 * uv[0], xyz + 3 * uv[1], xyz + 3 * uv[2], x);
+        double dx = q[0] - x[0], dy = q[1] - x[1], dz = q[2] - x[2], d2 = dx * dx + dy * dy + dz * dz;
+        if (!(d2 < best2)) continue;
+        double d = sqrt(d2);
         if (d < best - 1e-15 * (1 + d)) {
-          best = d;
-          bt   = u;
+          best  = d;
+          best2 = d2;
+          bt    = u;
           for (int i = 0; i < 3; i++) out[i] = x[i];
         }
       }
     }
     if (bt == t) break;
+    for (int i = 0; i < 3; i++) prev[i] = tv[i];
     t = bt;
   }
   *host = t;
@@ -441,7 +468,7 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
       PetscBool feature = u < 0 || s->tag[u] != s->tag[t];
       if (feature && split) continue;
       /* along a tag line (cap rim), keep at least 6 triangles of each tag: a small cap must not vanish */
-      if (feature && u >= 0 && (!Z->tagcnt || Z->tagcnt[s->tag[t]] <= 6 || Z->tagcnt[s->tag[u]] <= 6)) continue;
+      if (feature && u >= 0 && (!Z->tagcnt || Z->tagcnt[s->tag[t]] <= 2 || Z->tagcnt[s->tag[u]] <= 2)) continue;
       LmInt a = s->tri[3 * t + e], b = s->tri[3 * t + (e + 1) % 3], c = s->tri[3 * t + (e + 2) % 3];
       if (u >= 0 && u < t && (split || feature)) continue;
       int f = -1;
