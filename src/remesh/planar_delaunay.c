@@ -345,24 +345,29 @@ static void mark_constraint(LmDel2 *d, LmInt t, int j)
     }
 }
 
-/* the triangle holding edge (x,y) as the edge opposite its vertex *i */
+/* the triangle holding edge (x,y) as the edge opposite its vertex *i: turn around x one way, and the
+   other way from the start when the fan is open (x a super-triangle vertex on the hull, or the fan cut
+   by a missing neighbour) */
 static LmInt find_edge(const LmDel2 *d, LmInt x, LmInt y, int *i)
 {
   int   ix;
-  LmInt t0 = tri_of(d, x, &ix), t = t0;
-  for (int k = 0; t >= 0 && k < 100000; k++) {
-    int   j = vindex(d, t, x);
-    LmInt c = TV(d, t, (j + 1) % 3), e = TV(d, t, (j + 2) % 3);
-    if (c == y) {
-      *i = (j + 2) % 3;
-      return t;
+  LmInt t0 = tri_of(d, x, &ix);
+  for (int dir = 0; dir < 2 && t0 >= 0; dir++) {
+    LmInt t = t0;
+    for (int k = 0; t >= 0 && k < 100000; k++) {
+      int   j = vindex(d, t, x);
+      LmInt c = TV(d, t, (j + 1) % 3), e = TV(d, t, (j + 2) % 3);
+      if (c == y) {
+        *i = (j + 2) % 3;
+        return t;
+      }
+      if (e == y) {
+        *i = (j + 1) % 3;
+        return t;
+      }
+      t = d->nb[3 * t + (dir ? (j + 2) % 3 : (j + 1) % 3)];
+      if (t == t0) return -1; /* closed fan: all seen */
     }
-    if (e == y) {
-      *i = (j + 1) % 3;
-      return t;
-    }
-    t = d->nb[3 * t + (j + 1) % 3];
-    if (t == t0) break;
   }
   return -1;
 }
@@ -401,7 +406,7 @@ PetscErrorCode LmDel2Recover(LmDel2 *d, LmInt a, LmInt b, PetscBool *ok)
       t = d->nb[3 * t + (j + 1) % 3];
       if (t == t0) break;
     }
-    if (cross < 0) PetscFunctionReturn(0); /* a vertex on the segment */
+    if (cross < 0) { PetscCall(PetscInfo(NULL, "recover %d-%d: no crossing triangle around a (t0 %d)\n", (int)a, (int)b, (int)t0)); PetscFunctionReturn(0); } /* a vertex on the segment */
     PetscCall(PetscMalloc1(2 * cap, &list));
     t = cross;
     i = vindex(d, t, a);
@@ -409,7 +414,7 @@ PetscErrorCode LmDel2Recover(LmDel2 *d, LmInt a, LmInt b, PetscBool *ok)
       LmInt x = TV(d, t, (i + 1) % 3), y = TV(d, t, (i + 2) % 3), u = d->nb[3 * t + i], w = -1;
       if (d->cons[3 * t + i] || u < 0) {
         PetscCall(PetscFree(list));
-        PetscFunctionReturn(0); /* crosses another constraint */
+        PetscCall(PetscInfo(NULL, "recover %d-%d: crosses constraint %d-%d (u %d)\n", (int)a, (int)b, (int)x, (int)y, (int)u)); PetscFunctionReturn(0); /* crosses another constraint */
       }
       if (nl >= cap) {
         LmInt *nlst;
@@ -428,7 +433,7 @@ PetscErrorCode LmDel2Recover(LmDel2 *d, LmInt a, LmInt b, PetscBool *ok)
       double ow = LmOrient2d(P(d, a), P(d, b), P(d, w)), ox = LmOrient2d(P(d, a), P(d, b), P(d, x));
       if (ow == 0) {
         PetscCall(PetscFree(list));
-        PetscFunctionReturn(0); /* a vertex exactly on the segment */
+        PetscCall(PetscInfo(NULL, "recover %d-%d: vertex on segment\n", (int)a, (int)b)); PetscFunctionReturn(0); /* a vertex exactly on the segment */
       }
       LmInt s = (ow > 0) == (ox > 0) ? x : y;
       t       = u;
@@ -481,7 +486,7 @@ PetscErrorCode LmDel2Recover(LmDel2 *d, LmInt a, LmInt b, PetscBool *ok)
   if (t >= 0) {
     mark_constraint(d, t, i);
     *ok = PETSC_TRUE;
-  }
+  } else PetscCall(PetscInfo(NULL, "recover %d-%d: flips did not make the edge (head %d nl %d)\n", (int)a, (int)b, (int)head, (int)nl));
   PetscFunctionReturn(0);
 }
 

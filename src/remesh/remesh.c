@@ -716,12 +716,26 @@ static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap 
       LmCross3(e1, e2, n);
       aout += 0.5 * LmNorm3(n);
     }
-    /* the patch must be covered: every boundary point and segment in, and the same area */
-    /* chords of staircase boundaries cut corners: a loose area check; a patch with no interior point is a
-       triangulated polygon of nins - 2 triangles */
-    LmInt ntin = 0;
-    for (LmInt t = 0; t < d.nt; t++) ntin += !d.dead[t] && d.inside[t];
-    *ok = nfail_patch == 0 && ((aout > 0.6 * ain && aout < 1.5 * ain) || (d.np - 3 == nins && ntin == nins - 2));
+    /* the patch must be covered: every boundary point and segment in, and each boundary segment with
+       exactly one inside triangle (the inside region is then the polygon of the patch's boundary, so
+       the one-to-one map covers the patch).  The 3D area is only reported: chords of coarse or
+       staircase boundaries cut corners of small, strongly curved patches (phantom arch, harmonic
+       map: a 6-triangle patch covered at 0.44 of its area, a 41-triangle one at 1.68) */
+    LmInt nseg = 0, ncons_in = 0, nbad_side = 0;
+    for (LmInt c = 0; c < nc; c++)
+      if (cs[c].pa == which || cs[c].pb == which)
+        for (LmInt k = 0; k + 1 < cs[c].np; k++) nseg += cs[c].gid[k] != cs[c].gid[k + 1];
+    for (LmInt t = 0; t < d.nt; t++) {
+      if (d.dead[t] || !d.inside[t]) continue;
+      for (int i = 0; i < 3; i++) {
+        if (!d.cons[3 * t + i]) continue;
+        LmInt u = d.nb[3 * t + i];
+        ncons_in++;
+        if (u >= 0 && !d.dead[u] && d.inside[u]) nbad_side++;
+      }
+    }
+    *ok = nfail_patch == 0 && ncons_in == nseg && nbad_side == 0 && nseg > 0;
+    PetscCall(PetscInfo(NULL, "patch %d: %d boundary segments, %d on inside triangles (%d inside on both sides), %d failures, area %g of %g\n", (int)which, (int)nseg, (int)ncons_in, (int)nbad_side, (int)nfail_patch, aout, ain));
     if (!*ok && r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d: %d failures, area %g of %g\n", (int)which, (int)nfail_patch, aout, ain));
   }
   if (*ok)
