@@ -170,12 +170,8 @@ static inline void gather(LmNS ns, const PetscScalar *x, LmInt t, double X[4][3]
 static void outlet_face_residual(LmNS ns, LmInt b, double Rf[18], PetscInt nodes[6])
 {
   const LmP2Mesh *m = &ns->m;
-  const double   *A = &m->x[3 * m->bf[3 * b]], *B = &m->x[3 * m->bf[3 * b + 1]], *C = &m->x[3 * m->bf[3 * b + 2]];
-  double          e1[3], e2[3], nr[3], area;
-  LmSub3(B, A, e1);
-  LmSub3(C, A, e2);
-  LmCross3(e1, e2, nr);
-  area = 0.5 * LmNorm3(nr);
+  double          xf[6][3];
+  LmP2MeshFaceX(m, b, xf);
   for (int k = 0; k < 3; k++) {
     nodes[k]     = m->bf[3 * b + k];
     nodes[3 + k] = m->nv + m->bfe[3 * b + k];
@@ -183,10 +179,13 @@ static void outlet_face_residual(LmNS ns, LmInt b, double Rf[18], PetscInt nodes
   for (int i = 0; i < 18; i++) Rf[i] = 0;
   for (int q = 0; q < LM_TRI_NQ; q++) {
     const double *l = LmTriQ6[q];
-    double        phi[6], xq[3], h[3];
-    for (int d = 0; d < 3; d++) xq[d] = l[0] * A[d] + l[1] * B[d] + l[2] * C[d];
-    ns->traction(xq, h, ns->traction_ctx);
+    double        phi[6], xq[3] = {0, 0, 0}, h[3], nr[3], area;
     LmP2TriEval(l, phi);
+    LmP2TriIsoNormal(xf, l, nr);
+    area = 0.5 * LmNorm3(nr); /* area density: the reference triangle has area 1/2, the weights sum to 1 */
+    for (int i = 0; i < 6; i++)
+      for (int d = 0; d < 3; d++) xq[d] += phi[i] * xf[i][d];
+    ns->traction(xq, h, ns->traction_ctx);
     for (int i = 0; i < 6; i++)
       for (int c = 0; c < 3; c++) Rf[3 * i + c] -= l[3] * area * h[c] * phi[i];
   }
@@ -238,7 +237,11 @@ PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx)
     double      X4[4][3], ue[30], pe[4], R[34];
     PetscInt    idx[34];
     gather(ns, x, t, X4, ue, pe, idx, PETSC_TRUE);
-    LmP2P1Residual(X4, ue, pe, &kp, R);
+    if (m->curved && m->curved[t]) {
+      double X10[10][3];
+      LmP2MeshTetX(m, t, X10);
+      LmP2P1ResidualIso(X10, ue, pe, &kp, R);
+    } else LmP2P1Residual(X4, ue, pe, &kp, R);
     PetscCall(vec_add(F, 34, idx, R));
   }
   if (ns->traction) {
@@ -288,7 +291,11 @@ PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
     double      X4[4][3], ue[30], pe[4], K[34 * 34];
     PetscInt    idx[34];
     gather(ns, x, t, X4, ue, pe, idx, PETSC_TRUE);
-    LmP2P1Jacobian(X4, ue, &kp, K);
+    if (ns->m.curved && ns->m.curved[t]) {
+      double X10[10][3];
+      LmP2MeshTetX(&ns->m, t, X10);
+      LmP2P1JacobianIso(X10, ue, &kp, K);
+    } else LmP2P1Jacobian(X4, ue, &kp, K);
     PetscCall(MatSetValues(P, 34, idx, 34, idx, K, ADD_VALUES));
   }
   PetscCall(VecRestoreArrayRead(ns->Xall, &x));
@@ -328,7 +335,11 @@ PetscErrorCode LmNSFullVelocityResidual(LmNS ns, double *R)
     }
     for (int a = 0; a < 10; a++)
       for (int c = 0; c < 3; c++) ue[3 * a + c] = ns->u[3 * nodes[a] + c];
-    LmP2P1Residual(X4, ue, pe, &kp, Re);
+    if (m->curved && m->curved[t]) {
+      double X10[10][3];
+      LmP2MeshTetX(m, t, X10);
+      LmP2P1ResidualIso(X10, ue, pe, &kp, Re);
+    } else LmP2P1Residual(X4, ue, pe, &kp, Re);
     for (int a = 0; a < 10; a++)
       for (int c = 0; c < 3; c++) R[3 * nodes[a] + c] += Re[3 * a + c];
   }

@@ -46,6 +46,11 @@ PETSC_EXTERN PetscErrorCode LmNSSetMeshUnit(LmNS ns, double metres_per_unit);
 PETSC_EXTERN PetscErrorCode LmNSSetFlowRate(LmNS ns, double Q);
 /* LmNSSetReynolds - inflow by Re = rho U D_h / mu (U mean inlet velocity, D_h = 4 A / P of the cap). */
 PETSC_EXTERN PetscErrorCode LmNSSetReynolds(LmNS ns, double Re);
+/* LmNSSetInletProfile - inlet velocity (m/s, along the inward cap normal) given by an expression in x, y, z (mesh
+   units), r (distance to the cap's centroid) and R (the cap's radius sqrt(A/pi)), e.g. "0.2*(1-(r/R)^2)"; used
+   as given, or scaled to the flow rate / Re when one is set.  NULL or "" restores the Poisson profile.  Errors
+   name the option and the column.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmNSSetInletProfile(LmNS ns, const char *expr);
 /* Manufactured solutions / custom data (all optional; x in metres):
    body force f; velocity on every Dirichlet (non-outlet) boundary node instead of wall/inlet values;
    outlet data h in  mu du/dn - p n = h  on outlet faces. */
@@ -80,9 +85,12 @@ PETSC_EXTERN PetscErrorCode LmNSComputeErrors(LmNS ns, LmNSExactFn exact, void *
 /* LmNSFlowRate - int u.n dA over the faces with tag name (n outward from the fluid; < 0 for inflow), the area
    and the mean pressure there.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmNSFaceIntegrals(LmNS ns, const char *tag, double *flow, double *area, double *mean_p);
-/* LmNSForce - force exerted by the fluid on the faces of tag, -int sigma n_out dA (P2 gradient, P1 pressure,
-   exact face quadrature).  Not collective. */
+/* LmNSForce - force exerted by the fluid on the faces of tag, -int sigma n_out dA, by the variationally
+   consistent volume-integral form (the momentum residual of the discrete solution tested with the basis
+   functions of the tag's nodes; see forces.c) on a wall or inlet tag, by the surface integral on an outlet.
+   LmNSForceSurface - the same by the surface traction integral (P2 gradient, P1 pressure).  Not collective. */
 PETSC_EXTERN PetscErrorCode LmNSForce(LmNS ns, const char *tag, double F[3]);
+PETSC_EXTERN PetscErrorCode LmNSForceSurface(LmNS ns, const char *tag, double F[3]);
 
 /* Wall shear stress on the wall faces (every face whose tag is neither inlet* nor outlet*): quadratic
    triangles over the wall nodes.  WSS = t - (t.n) n,  t = mu (grad u + grad u^T) n with n the unit normal into
@@ -122,5 +130,14 @@ PETSC_EXTERN PetscErrorCode LmNSGetStats(LmNS ns, LmNSStats *s);
    azimuthal angle (degrees in [0,360), zero towards ref projected on the plane; ref NULL: the first point).
    Outputs (PetscMalloc'ed, caller frees): *npt, *angle, *xyz (3 per point), *wss (3 per point).  Not collective. */
 PETSC_EXTERN PetscErrorCode LmWallSection(const LmWallField *w, const double x0[3], const double n[3], const double *ref, LmInt *npt, double **angle, double **xyz, double **wss);
+
+/* Arithmetic expressions in named variables (expr.c), used by -ns_inlet_profile: + - * / ^, parentheses, unary
+   minus, numbers, pi, sqrt exp log sin cos tan abs.  LmExprParse parses src with the nvar variable names vars[];
+   its errors name `what` (e.g. the option), the column and what was expected.  LmExprEval gives the value with
+   vars[i] the value of the i-th name.  Not collective. */
+typedef struct _p_LmExpr *LmExpr;
+PETSC_EXTERN PetscErrorCode LmExprParse(const char *src, const char *what, int nvar, const char *const *vars, LmExpr *e);
+PETSC_EXTERN double         LmExprEval(LmExpr e, const double *vars);
+PETSC_EXTERN PetscErrorCode LmExprDestroy(LmExpr *e);
 
 #endif

@@ -43,6 +43,7 @@ PetscErrorCode LmNSDestroy(LmNS *ns)
   PetscCall(PetscFree(s->p));
   PetscCall(PetscFree(s->guess_u));
   PetscCall(PetscFree(s->guess_p));
+  PetscCall(LmExprDestroy(&s->inlet_expr));
   PetscCall(VecDestroy(&s->X));
   PetscCall(VecDestroy(&s->F));
   PetscCall(VecDestroy(&s->Xall));
@@ -177,6 +178,21 @@ PetscErrorCode LmNSSetOutletTraction(LmNS ns, LmNSPointFn h, void *ctx)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode LmNSSetInletProfile(LmNS ns, const char *expr)
+{
+  const char *vars[5] = {"x", "y", "z", "r", "R"};
+  char        src[512];
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrncpy(src, expr ? expr : "", sizeof(src)));
+  PetscCall(LmExprDestroy(&ns->inlet_expr));
+  ns->inlet_expr_src[0] = 0;
+  if (!src[0]) PetscFunctionReturn(0);
+  PetscCall(LmExprParse(src, "-ns_inlet_profile", 5, vars, &ns->inlet_expr));
+  PetscCall(PetscStrncpy(ns->inlet_expr_src, src, sizeof(ns->inlet_expr_src)));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmNSSetFromOptions(LmNS ns)
 {
   char      unit[16] = "";
@@ -201,6 +217,9 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
   if (set) PetscCall(LmNSSetReynolds(ns, ns->re));
   PetscCall(PetscOptionsInt("-ns_re_steps", "continuation steps in Re (inflow scaled by k/steps)", "LmNSSolve", ns->re_steps, &ns->re_steps, NULL));
   PetscCall(PetscOptionsReal("-ns_gamma", "grad-div parameter as a multiple of max(mu, rho U D_h)", "LmNSSolve", ns->gamma_factor, &ns->gamma_factor, NULL));
+  PetscCall(PetscOptionsString("-ns_inlet_profile", "inlet velocity (m/s, into the fluid) as an expression in x, y, z (mesh units), r (distance to the cap centroid), R (cap radius sqrt(A/pi)); scaled to -ns_flow_rate / -ns_re if given", "LmNSSetInletProfile", ns->inlet_expr_src, ns->inlet_expr_src, sizeof(ns->inlet_expr_src), &set));
+  if (set) PetscCall(LmNSSetInletProfile(ns, ns->inlet_expr_src));
+  PetscCall(PetscOptionsBool("-ns_curved_wall", "isoparametric P2 wall: wall mid-edge nodes on the smooth wall surface", "LmNSSolve", ns->curved_wall, &ns->curved_wall, NULL));
   PetscCall(PetscOptionsBool("-ns_direct", "MUMPS LU of the whole Newton system instead of the block preconditioner", "LmNSSolve", ns->direct, &ns->direct, NULL));
   PetscCall(PetscOptionsReal("-ns_rtol", "Newton relative tolerance", "LmNSSolve", ns->rtol, &ns->rtol, NULL));
   PetscCall(PetscOptionsReal("-ns_atol", "Newton absolute tolerance", "LmNSSolve", ns->atol, &ns->atol, NULL));
@@ -228,6 +247,11 @@ static PetscErrorCode ns_setup(LmNS ns)
   if (ns->snes) PetscFunctionReturn(0);
   if (ns->unit != 1.0)
     for (PetscInt i = 0; i < 3 * (ns->m.nv + ns->m.ne); i++) ns->m.x[i] *= ns->unit;
+  if (ns->curved_wall) {
+    LmInt nmv, nstr;
+    PetscCall(LmP2MeshCurveWall(&ns->m, &nmv, &nstr));
+    PetscCall(PetscInfo(NULL, "curved wall: %d wall mid-edge nodes moved, %d straightened again to keep elements valid\n", (int)nmv, (int)nstr));
+  }
   PetscCall(LmNSSetUpLayout(ns));
   PetscCall(LmNSSetUpInlet(ns));
   /* grad-div parameter: gamma_factor * max(mu, rho U D_h) */
@@ -406,20 +430,17 @@ PetscErrorCode LmNSComputeErrors(LmNS ns, LmNSExactFn exact, void *ctx, double *
   PetscCheck(ns->u, PETSC_COMM_SELF, PETSC_ERR_ORDER, "LmNSComputeErrors: call LmNSSolve first");
   for (LmInt t = 0; t < m->ntet; t++) {
     LmInt  nodes[10];
-    double X[4][3], g[4][3], vol;
+    double X[10][3], g[4][3], vol;
     LmP2TetNodes(m, t, nodes);
-    for (int k = 0; k < 4; k++)
-      for (int d = 0; d < 3; d++) X[k][d] = m->x[3 * nodes[k] + d];
-    vol = PetscAbsReal(LmTetGeometry(X, g)) / 6;
+    LmP2MeshTetX(m, t, X);
     for (int q = 0; q < LM_TET_NQ; q++) {
       const double *L = LmTetQ14[q];
-      double        phi[10], dphi[10][3], xq[3] = {0, 0, 0}, uh[3] = {0, 0, 0}, Gh[9] = {0}, ph = 0, ue[3], Ge[9], pe;
+      double        phi[10], dphi[10][3], xq[3], uh[3] = {0, 0, 0}, Gh[9] = {0}, ph = 0, ue[3], Ge[9], pe;
+      vol = PetscAbsReal(LmP2IsoGeometry(X, L, g)) / 6; /* exact for straight tets too */
       LmP2Eval(L, phi);
       LmP2Grad(L, g, dphi);
-      for (int k = 0; k < 4; k++) {
-        ph += L[k] * ns->p[nodes[k]];
-        for (int d = 0; d < 3; d++) xq[d] += L[k] * X[k][d];
-      }
+      LmP2IsoPoint(X, L, xq);
+      for (int k = 0; k < 4; k++) ph += L[k] * ns->p[nodes[k]];
       for (int a = 0; a < 10; a++)
         for (int c = 0; c < 3; c++) {
           uh[c] += phi[a] * ns->u[3 * nodes[a] + c];

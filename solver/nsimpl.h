@@ -38,10 +38,23 @@ typedef struct {
   char   *bfkind;/* nbf: 'w' wall, 'i' inlet, 'o' outlet */
   LmTagTable tags;
   LmInt  *n2t_off, *n2t; /* node -> tets (CSR over nv+ne nodes) */
+  char   *curved; /* ntet or NULL: 1 for a tet with a moved (curved-wall) mid-edge node */
 } LmP2Mesh;
 
 PetscErrorCode LmP2MeshBuild(LmVolume v, double unit, LmP2Mesh *m);
 PetscErrorCode LmP2MeshDestroy(LmP2Mesh *m);
+/* curved_wall.c: wall mid-edge nodes onto the smooth wall (sets m->curved); counts of moved / straightened edges */
+PetscErrorCode LmP2MeshCurveWall(LmP2Mesh *m, LmInt *nmoved, LmInt *nstraightened);
+/* isogeom.c: det J (6 x volume density) and physical barycentric gradients g of the quadratic map at L; the point
+   x(L); the normal t1 x t2 of a quadratic triangle at l (length: 2 x area density); node coordinates */
+double LmP2IsoGeometry(const double X[10][3], const double L[4], double g[4][3]);
+void   LmP2IsoPoint(const double X[10][3], const double L[4], double x[3]);
+void   LmP2TriIsoNormal(const double xf[6][3], const double l[3], double nr[3]);
+/* surface gradients of the 6 basis functions of a quadratic triangle at l, the normal t1 x t2; returns the area
+   density (|t1 x t2| / 2, so that int f dA = sum_q w_q f dA_q with weights summing to 1) */
+double LmP2TriIsoGrad(const double xf[6][3], const double l[3], double dphi[6][3], double nr[3]);
+void   LmP2MeshTetX(const LmP2Mesh *m, LmInt t, double X[10][3]);
+void   LmP2MeshFaceX(const LmP2Mesh *m, LmInt b, double xf[6][3]);
 /* the 10 P2 nodes of tet t */
 static inline void LmP2TetNodes(const LmP2Mesh *m, LmInt t, LmInt nodes[10])
 {
@@ -57,7 +70,7 @@ struct _p_LmNS {
   PetscBool   have_mesh;
   double      rho, mu, unit, gamma_factor, gamma;
   double      flow_rate, re;
-  PetscBool   set_q, set_re, direct;
+  PetscBool   set_q, set_re, direct, curved_wall;
   PetscInt    re_steps, max_it;
   double      rtol, atol;
   double      fscale;       /* residual norm at the start of the solve (Dirichlet data only): absolute floor */
@@ -81,6 +94,8 @@ struct _p_LmNS {
   SNES        snes;
   VecScatter  toall;
   Vec         Xall;
+  LmExpr      inlet_expr;         /* -ns_inlet_profile */
+  char        inlet_expr_src[512];
   /* initial guess (LmNSSetInitialGuess), node layout */
   double     *guess_u, *guess_p;
   /* gathered solution */
@@ -104,6 +119,10 @@ PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx);
 PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx);
 /* full residual (no Dirichlet elimination) of the gathered solution, 3*nnode velocity rows; serial */
 PetscErrorCode LmNSFullVelocityResidual(LmNS ns, double *R);
+/* forces.c: +1 or -1 so that the face normal (B-A)x(C-A) times it points out of the fluid; the traction
+   -p n + mu (G (+ G^T)) n (n outward unit) at face point l from the face's tet, the normal and area density */
+double         LmNSFaceOrientation(const LmP2Mesh *m, LmInt b);
+PetscErrorCode LmNSFaceTraction(LmNS ns, LmInt b, const double l[3], PetscBool symmetric, double t[3], double nrm[3], double *dA);
 /* bc_inlet.c: fills ns->g for inlet nodes (cap Poisson profile), ns->inlet_* */
 PetscErrorCode LmNSSetUpInlet(LmNS ns);
 /* precond.c */
@@ -116,5 +135,8 @@ typedef struct {
 } LmNSKernelParams;
 void LmP2P1Residual(const double X[4][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double R[34]);
 void LmP2P1Jacobian(const double X[4][3], const double ue[30], const LmNSKernelParams *k, double K[34 * 34]);
+/* p2p1_iso.c: the same on a curved (10-node) tetrahedron */
+void LmP2P1ResidualIso(const double X[10][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double R[34]);
+void LmP2P1JacobianIso(const double X[10][3], const double ue[30], const LmNSKernelParams *k, double K[34 * 34]);
 
 #endif

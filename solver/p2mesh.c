@@ -212,6 +212,7 @@ PetscErrorCode LmP2MeshDestroy(LmP2Mesh *m)
   PetscCall(PetscFree(m->bfkind));
   PetscCall(PetscFree(m->n2t_off));
   PetscCall(PetscFree(m->n2t));
+  PetscCall(PetscFree(m->curved));
   PetscCall(LmTagTableClear(&m->tags));
   PetscFunctionReturn(0);
 }

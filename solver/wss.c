@@ -46,50 +46,29 @@ PetscErrorCode LmNSComputeWSS(LmNS ns, LmWallField *w)
     if (loc[i] >= 0)
       for (int d = 0; d < 3; d++) w->xyz[3 * loc[i] + d] = m->x[3 * i + d] / ns->unit;
   for (LmInt b = 0, it = 0; b < m->nbf; b++) {
-    const LmInt t = m->bftet[b];
-    LmInt       nodes[10], fn[6], lk[3];
-    double      X[4][3], g[4][3], e1[3], e2[3], nr[3], ar, d[3];
-    int         opp = -1;
+    LmInt  fn[6];
+    double ar, e1[3], e2[3], nr[3];
     if (m->bfkind[b] != 'w') continue;
-    LmP2TetNodes(m, t, nodes);
-    for (int k = 0; k < 4; k++)
-      for (int dd = 0; dd < 3; dd++) X[k][dd] = m->x[3 * nodes[k] + dd];
-    (void)LmTetGeometry(X, g);
     for (int k = 0; k < 3; k++) {
       fn[k]     = m->bf[3 * b + k];
       fn[3 + k] = m->nv + m->bfe[3 * b + k];
-      for (int j = 0; j < 4; j++)
-        if (nodes[j] == fn[k]) lk[k] = j;
     }
-    for (int j = 0; j < 4; j++)
-      if (j != lk[0] && j != lk[1] && j != lk[2]) opp = j;
-    LmSub3(X[lk[1]], X[lk[0]], e1);
-    LmSub3(X[lk[2]], X[lk[0]], e2);
+    LmSub3(&m->x[3 * fn[1]], &m->x[3 * fn[0]], e1);
+    LmSub3(&m->x[3 * fn[2]], &m->x[3 * fn[0]], e2);
     LmCross3(e1, e2, nr);
     ar = 0.5 * LmNorm3(nr);
-    LmSub3(X[opp], X[lk[0]], d);
-    {
-      const double sc = LmDot3(d, nr) > 0 ? -2 * ar : 2 * ar; /* outward: away from the opposite vertex */
-      for (int k = 0; k < 3; k++) nr[k] /= sc;
-    }
     for (int k = 0; k < 6; k++) w->tri[6 * it + k] = (LmInt)loc[fn[k]];
     w->tag[it++] = m->bftag[b];
     for (int k = 0; k < 6; k++) {
-      double L[4] = {0, 0, 0, 0}, dphi[10][3], G[3][3] = {{0}}, tr[3], tn, *ws = &w->wss[3 * loc[fn[k]]];
-      if (k < 3) L[lk[k]] = 1;
-      else {
-        L[lk[LmTriEdge[k - 3][0]]] = 0.5;
-        L[lk[LmTriEdge[k - 3][1]]] = 0.5;
-      }
-      LmP2Grad(L, g, dphi);
-      for (int a = 0; a < 10; a++)
-        for (int c = 0; c < 3; c++)
-          for (int dd = 0; dd < 3; dd++) G[c][dd] += ns->u[3 * nodes[a] + c] * dphi[a][dd];
-      for (int c = 0; c < 3; c++) tr[c] = ns->mu * ((G[c][0] + G[0][c]) * nr[0] + (G[c][1] + G[1][c]) * nr[1] + (G[c][2] + G[2][c]) * nr[2]);
-      tn = LmDot3(tr, nr);
+      double l[3] = {0, 0, 0}, tr[3], n[3], tn, *ws = &w->wss[3 * loc[fn[k]]];
+      if (k < 3) l[k] = 1;
+      else l[LmTriEdge[k - 3][0]] = l[LmTriEdge[k - 3][1]] = 0.5;
+      /* traction with the outward normal (the isoparametric normal on a curved wall) */
+      PetscCall(LmNSFaceTraction(ns, b, l, PETSC_TRUE, tr, n, NULL));
+      tn = LmDot3(tr, n);
       /* n_out gives the shear on the fluid; the WSS vector is the shear of the fluid on the wall (along the
          near-wall flow), i.e. with the normal into the fluid: the opposite sign */
-      for (int c = 0; c < 3; c++) ws[c] -= ar * (tr[c] - tn * nr[c]);
+      for (int c = 0; c < 3; c++) ws[c] -= ar * (tr[c] - tn * n[c]);
       wt[loc[fn[k]]] += ar;
     }
   }

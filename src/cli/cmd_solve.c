@@ -4,7 +4,7 @@
 #include "lmsolver.h"
 
 const char LmCmdSolveUsage[] =
-  "usage: lumen solve MESH -o OUTDIR [-ns_flow_rate Q | -ns_re Re] [options]\n"
+  "usage: lumen solve MESH -o OUTDIR [-ns_flow_rate Q | -ns_re Re | -ns_inlet_profile EXPR] [options]\n"
   "  Steady incompressible Navier-Stokes, Taylor-Hood P2-P1, Newton from a Stokes guess.  Faces tagged inlet*\n"
   "  get a parabolic inflow (Poisson profile on the cap), outlet* are traction-free, all others no-slip walls.\n"
   "  Writes OUTDIR/flow.vtu (velocity, pressure), OUTDIR/wall.vtp (WSS, WSS_magnitude), OUTDIR/summary.json.\n"
@@ -15,7 +15,10 @@ const char LmCmdSolveUsage[] =
   "  -ns_gamma G             grad-div parameter factor (gamma = G max(mu, rho U D_h))\n"
   "  -ns_direct              MUMPS LU instead of the default: FGMRES + field-split Schur (grad-div Schur\n"
   "                          approximation, GAMG velocity block), inexact Newton (Eisenstat-Walker)\n"
-  "  -ns_forces TAG[,TAG]    forces on these tags into summary.json\n"
+  "  -ns_forces TAG[,TAG]    forces on these tags into summary.json (volume-integral form on walls/inlets)\n"
+  "  -ns_curved_wall         isoparametric P2 wall (mid-edge wall nodes on the smooth surface): accurate WSS\n"
+  "  -ns_inlet_profile EXPR  inlet velocity (m/s) in x,y,z (mesh units), r (to the cap centroid), R (cap radius),\n"
+  "                          e.g. \"0.2*(1-(r/R)^2)\"; scaled to -ns_flow_rate/-ns_re when given\n"
   "  PETSc options (-snes_monitor, -ksp_monitor, -snes_view, ...) pass through; run in parallel with mpiexec.\n";
 
 PetscErrorCode LmCmdSolve(int argc, char **argv)

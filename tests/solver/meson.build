@@ -8,3 +8,7 @@ e = executable('test_parallel', 'test_parallel.c', solver_testgen, dependencies 
 test('solver_parallel', find_program('mpiexec'), args : ['-n', '2', e], env : test_env, suite : ['solver'], timeout : 300)
 executable('solver_bench_mesh', 'solver_bench_mesh.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
 test('solver_arch_iterative', find_program('bash'), args : [files('test_arch_iterative.sh')], env : test_env, suite : ['solver'], timeout : 300)
+e = executable('test_poiseuille_volume', 'test_poiseuille_volume.c', dependencies : lumen_dep, include_directories : test_inc)
+test('solver_poiseuille_volume', e, env : test_env, suite : ['solver'], timeout : 300)
+e = executable('test_inlet_profile', 'test_inlet_profile.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
+test('solver_inlet_profile', e, env : test_env, suite : ['solver', 'asan'], timeout : 300)
