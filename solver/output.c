@@ -66,11 +66,15 @@ static PetscErrorCode write_summary(LmNS ns, const LmWallField *w, const char *p
   for (LmInt i = 0; i < w->nnode; i++) wmax = PetscMax(wmax, LmNorm3(&w->wss[3 * i]));
   for (LmInt t = 0; t < w->ntri; t++) {
     const LmInt *c = &w->tri[6 * t];
-    double       e1[3], e2[3], nr[3], ar, mean = 0;
-    LmSub3(&w->xyz[3 * c[1]], &w->xyz[3 * c[0]], e1);
-    LmSub3(&w->xyz[3 * c[2]], &w->xyz[3 * c[0]], e2);
-    LmCross3(e1, e2, nr);
-    ar = 0.5 * LmNorm3(nr) * ns->unit * ns->unit;
+    double       xf[6][3], ar = 0, mean = 0;
+    /* area of the quadratic triangle (curved with -ns_curved_wall) */
+    for (int k = 0; k < 6; k++)
+      for (int d = 0; d < 3; d++) xf[k][d] = w->xyz[3 * c[k] + d];
+    for (int q = 0; q < LM_TRI_NQ; q++) {
+      double nr[3];
+      LmP2TriIsoNormal(xf, LmTriQ6[q], nr);
+      ar += 0.5 * LmTriQ6[q][3] * LmNorm3(nr) * ns->unit * ns->unit;
+    }
     /* int of the P2 interpolant: vertices weigh 0, mid-edge nodes 1/3 */
     for (int k = 3; k < 6; k++) mean += LmNorm3(&w->wss[3 * c[k]]) / 3;
     wsum += ar * mean;
