@@ -18,6 +18,8 @@ struct _p_LmAdapt {
   void            *projctx;
   LmAdaptMetricFn  mfn;
   void            *mctx;
+  LmAdaptNormalFn  nfn;
+  void            *nctx;
   LmAdaptReport    rep;
 };
 
@@ -84,6 +86,14 @@ PetscErrorCode LmAdaptSetProjection(LmAdapt a, LmAdaptProjectFn fn, void *ctx)
   PetscFunctionBegin;
   a->proj    = fn;
   a->projctx = ctx;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptSetSurfaceNormal(LmAdapt a, LmAdaptNormalFn fn, void *ctx)
+{
+  PetscFunctionBegin;
+  a->nfn  = fn;
+  a->nctx = ctx;
   PetscFunctionReturn(0);
 }
 
@@ -253,22 +263,49 @@ static PetscErrorCode sweep_bad(LmAMesh *M, double qbad, LmInt *count)
         PetscCall(LmAdaptSplitEdge(M, t, c[fb[0]], c[fb[1]], &done));
       }
     }
-    if (!done && M->tet[4 * t] >= 0) { /* split the longest edge, then relocate the new vertex */
+    if (!done && M->tet[4 * t] >= 0) { /* split its edges longer than 1, longest first, then relocate the new vertex */
       LmInt *c = &M->tet[4 * t];
-      double lbest = 0;
-      int    ebest = 0;
-      for (int e = 0; e < 6; e++) {
-        double l = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]);
-        if (l > lbest) lbest = l, ebest = e;
-      }
-      if (lbest > 1.0) {
-        PetscCall(LmAdaptSplitEdge(M, t, c[LmAEdge[ebest][0]], c[LmAEdge[ebest][1]], &done));
-        if (done) PetscCall(LmAdaptSmoothVertex(M, M->np - 1, &done));
+      double len[6];
+      int    order[6];
+      for (int e = 0; e < 6; e++) len[e] = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]), order[e] = e;
+      for (int i = 1; i < 6; i++)
+        for (int j = i; j > 0 && len[order[j]] > len[order[j - 1]]; j--) {
+          int s = order[j];
+          order[j] = order[j - 1], order[j - 1] = s;
+        }
+      for (int i = 0; i < 6 && !done && len[order[i]] > 1.0; i++) {
+        PetscCall(LmAdaptSplitEdge(M, t, c[LmAEdge[order[i]][0]], c[LmAEdge[order[i]][1]], &done));
+        if (done) {
+          PetscBool moved;
+          PetscCall(LmAdaptSmoothVertex(M, M->np - 1, &moved));
+        }
       }
     }
   }
   M->relax = PETSC_FALSE;
   *count = M->rep->ncollapse + M->rep->nsplit - c0;
+  PetscFunctionReturn(0);
+}
+
+/* sliver removal by relocation: every vertex of a tet below qbad moves to maximise the worst quality
+   of its ball (relocate.c) */
+static PetscErrorCode sweep_relocate(LmAMesh *M, double qbad, LmInt *count)
+{
+  LmInt c0 = M->rep->nsmooth, G;
+
+  PetscFunctionBegin;
+  M->curstamp++;
+  M->vgen++;
+  G = M->vgen;
+  for (LmInt t = 0; t < M->nt; t++)
+    if (M->tet[4 * t] >= 0 && M->qual[t] < qbad)
+      for (int k = 0; k < 4; k++) M->vmark[M->tet[4 * t + k]] = -G;
+  for (LmInt v = 0; v < M->np; v++) {
+    PetscBool done;
+    if (M->vmark[v] != -G) continue;
+    PetscCall(LmAdaptRelocateVertex(M, v, &done));
+  }
+  *count = M->rep->nsmooth - c0;
   PetscFunctionReturn(0);
 }
 
@@ -291,6 +328,8 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
   M.projctx  = a->projctx;
   M.mfn      = a->mfn;
   M.mctx     = a->mctx;
+  M.nfn      = a->nfn;
+  M.nctx     = a->nctx;
   M.qfloor   = a->qfloor;
   M.lmax     = a->lmax;
   M.lmin     = a->lmin;
@@ -313,12 +352,14 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     prev = ns + nc;
     if (ns + nc == 0 || (it >= 3 && (ns + nc < 0.01 * M.nalive || stall >= 3))) break;
   }
-  for (int k = 0; k < 6; k++) { /* final improvement */
+  for (int k = 0; k < 12; k++) { /* final improvement */
     LmInt nw = 0, nm = 0, nb = 0;
+    LmInt nr = 0;
     PetscCall(sweep_bad(&M, 2 * a->qfloor, &nb));
     if (a->swap) PetscCall(sweep_swap(&M, a->qswap, &nw));
     if (a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
-    if (nw + nm + nb == 0) break;
+    if (a->smooth) PetscCall(sweep_relocate(&M, 2 * a->qfloor, &nr));
+    if (nw + nm + nb + nr == 0) break;
   }
   PetscCall(LmAMeshExport(&M, in, out, metout));
   PetscCall(PetscTime(&t1));

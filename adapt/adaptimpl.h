@@ -70,6 +70,8 @@ typedef struct {
   void            *projctx;
   LmAdaptMetricFn  mfn;
   void            *mctx;
+  LmAdaptNormalFn  nfn;
+  void            *nctx;
   double qfloor, lmax, lmin, lcollmax, cos_ridge, cos_bdy;
   PetscBool relax; /* sliver removal: collapses judged on the worst quality only */
   LmAdaptReport *rep;
@@ -107,6 +109,10 @@ PetscErrorCode LmAMeshProject(LmAMesh *M, LmInt tag, double x[3]);
 PetscBool      LmAMeshCanProject(LmAMesh *M, LmInt tag);
 /* outward normal (unnormalised) of face f of tet t */
 void           LmAMeshFaceNormal(LmAMesh *M, LmInt t, int f, double n[3]);
+/* may a boundary triangle of tag `tag` with normal n0 (unnormalised) become (p,q,r)?  Yes when it turns
+   by at most -adapt_bdy_angle, or (with a surface normal, LmAdaptSetSurfaceNormal, on a curved tag) when
+   (p,q,r) lies within that angle of the surface's tangent plane at its centroid and does not flip. */
+PetscErrorCode LmAMeshBdyTurnOK(LmAMesh *M, LmInt tag, const double n0[3], const double *p, const double *q, const double *r, PetscBool *ok);
 /* is the boundary edge with end faces (encoded 4t+f) fa, fb a ridge */
 PetscBool      LmAMeshIsRidge(LmAMesh *M, LmInt fa, LmInt fb);
 /* e^T m e (LmMetricLength2, inlined for the hot paths of the adapter) */
@@ -163,5 +169,6 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
 PetscErrorCode LmAdaptSwapEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, double qtarget, PetscBool *done);
 PetscErrorCode LmAdaptSwapFace(LmAMesh *M, LmInt t, int f, PetscBool *done);
 PetscErrorCode LmAdaptSmoothVertex(LmAMesh *M, LmInt v, PetscBool *done);
+PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done);
 
 #endif

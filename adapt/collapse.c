@@ -96,13 +96,14 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
     M->tr[nn] = M->region[ball[i]];
     /* boundary faces keep their orientation (no folds on curved walls) */
     for (int f = 0; f < 4; f++) {
-      double n0[3], n1[3], x0[3];
+      double    n0[3], x0[3];
+      PetscBool tok;
       if (f == ia || M->adj[4 * ball[i] + f] >= 0) continue;
       LmAMeshFaceNormal(M, ball[i], f, n0);
       for (int k = 0; k < 3; k++) x0[k] = M->xyz[3 * a + k], M->xyz[3 * a + k] = M->xyz[3 * b + k];
-      LmAMeshFaceNormal(M, ball[i], f, n1);
+      PetscCall(LmAMeshBdyTurnOK(M, M->ftag[4 * ball[i] + f], n0, &M->xyz[3 * c[LmAFace[f][0]]], &M->xyz[3 * c[LmAFace[f][1]]], &M->xyz[3 * c[LmAFace[f][2]]], &tok));
       for (int k = 0; k < 3; k++) M->xyz[3 * a + k] = x0[k];
-      if (LmDot3(n0, n1) < M->cos_bdy * LmNorm3(n0) * LmNorm3(n1)) goto reject;
+      if (!tok) goto reject;
     }
     nn++;
   }

@@ -106,6 +106,9 @@ typedef struct _p_LmAdapt *LmAdapt;
 /* Projection of a point x near the boundary patch with face tag `tag` onto the true surface: y.
    Return 0; may be called with x == y. */
 typedef PetscErrorCode (*LmAdaptProjectFn)(void *ctx, LmInt tag, const double x[3], double y[3]);
+/* Unit normal n (either orientation) of the true surface of face tag `tag` at the point closest to x.
+   Return 0. */
+typedef PetscErrorCode (*LmAdaptNormalFn)(void *ctx, LmInt tag, const double x[3], double n[3]);
 /* An analytic metric m at x (used for new and moved points instead of interpolation when set). */
 typedef PetscErrorCode (*LmAdaptMetricFn)(void *ctx, const double x[3], double m[6]);
 
@@ -130,6 +133,11 @@ PETSC_EXTERN PetscErrorCode LmAdaptSetFromOptions(LmAdapt ad);
 /* LmAdaptSetProjection - boundary projection onto the surface of each face tag (NULL: planar tags
    onto their plane, others kept on the discrete surface). */
 PETSC_EXTERN PetscErrorCode LmAdaptSetProjection(LmAdapt ad, LmAdaptProjectFn fn, void *ctx);
+/* LmAdaptSetSurfaceNormal - normal of the true surface.  With it, an operation may turn a boundary
+   triangle by more than -adapt_bdy_angle when the new triangle lies within that angle of the surface's
+   tangent plane at the point closest to its centroid (so wall triangles can follow an anisotropic
+   metric on a curved wall); without it, or on planar tags, the turn itself is bounded.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmAdaptSetSurfaceNormal(LmAdapt ad, LmAdaptNormalFn fn, void *ctx);
 /* LmAdaptSetMetricFunction - analytic metric for new/moved points (NULL: interpolate). */
 PETSC_EXTERN PetscErrorCode LmAdaptSetMetricFunction(LmAdapt ad, LmAdaptMetricFn fn, void *ctx);
 /* LmAdaptSetVerbose - print per-iteration progress. */

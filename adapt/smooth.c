@@ -102,14 +102,15 @@ PetscErrorCode LmAdaptSmoothVertex(LmAMesh *M, LmInt v, PetscBool *done)
       }
       if (good && bdy) { /* surface triangles do not fold */
         int lv = LmALocal(c, v);
-        for (int f = 0; f < 4; f++) {
-          double n0[3], n1[3];
+        for (int f = 0; f < 4 && good; f++) {
+          double    n0[3];
+          PetscBool tok;
           if (f == lv || M->adj[4 * ball[i] + f] >= 0) continue;
-          LmAMeshFaceNormal(M, ball[i], f, n1);
           for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x0[k];
           LmAMeshFaceNormal(M, ball[i], f, n0);
           for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
-          if (LmDot3(n0, n1) < M->cos_bdy * LmNorm3(n0) * LmNorm3(n1)) good = PETSC_FALSE;
+          PetscCall(LmAMeshBdyTurnOK(M, M->ftag[4 * ball[i] + f], n0, &M->xyz[3 * c[LmAFace[f][0]]], &M->xyz[3 * c[LmAFace[f][1]]], &M->xyz[3 * c[LmAFace[f][2]]], &tok));
+          if (!tok) good = PETSC_FALSE;
         }
       }
     }

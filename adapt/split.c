@@ -5,6 +5,37 @@
  * metric radius ratio falls below min(floor, worst of the shell). */
 #include "adaptimpl.h"
 
+/* worst metric quality of the nn children (M->tv) of a split with the new vertex m at x; -1 when one
+   is not positive or (bdycheck) a child of a boundary triangle turns by more than -adapt_bdy_angle from it */
+static PetscErrorCode children_quality(LmAMesh *M, const LmInt *sh, LmInt nn, LmInt m, const double x[3], PetscBool bdycheck, double *qmin)
+{
+  double q = 1e300;
+
+  PetscFunctionBegin;
+  for (int k = 0; k < 3; k++) M->xyz[3 * m + k] = x[k];
+  if (M->mfn) PetscCall(M->mfn(M->mctx, x, &M->met[6 * m]));
+  for (LmInt j = 0; j < nn; j++) {
+    LmInt *nv = &M->tv[4 * j], t = sh[j / 2];
+    int    im = LmALocal(nv, m);
+    if (LmAMeshOrient(M, nv) <= 0) {
+      q = -1;
+      break;
+    }
+    q = PetscMin(q, LmAMeshTetQuality(M, nv));
+    for (int f = 0; f < 4 && q > 0; f++) { /* children of a boundary face of the parent (same local face index) */
+      double    n0[3];
+      PetscBool tok;
+      if (!bdycheck || f == im || M->adj[4 * t + f] >= 0) continue;
+      LmAMeshFaceNormal(M, t, f, n0);
+      PetscCall(LmAMeshBdyTurnOK(M, M->ftag[4 * t + f], n0, &M->xyz[3 * nv[LmAFace[f][0]]], &M->xyz[3 * nv[LmAFace[f][1]]], &M->xyz[3 * nv[LmAFace[f][2]]], &tok));
+      if (!tok) q = -1;
+    }
+    if (q < 0) break;
+  }
+  *qmin = q;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool *done)
 {
   LmInt     n, sh[64], ring[66], m, flag = 0, tag = 0, nn = 0;
@@ -55,16 +86,65 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
       for (int k = 0; k < 4; k++) nv[k] = c[k], hi[k] = M->ftag[4 * sh[i] + k];
       nv[repl] = m;
       hi[keep] = -1; /* the new face (m,c,d) inside the parent */
-      if (LmAMeshOrient(M, nv) <= 0) goto reject;
-      M->tq[nn] = LmAMeshTetQuality(M, nv);
       M->tr[nn] = M->region[sh[i]];
-      newmin    = PetscMin(newmin, M->tq[nn]);
       nn++;
     }
   }
+  PetscCall(children_quality(M, sh, nn, m, M->xyz + 3 * m, PETSC_FALSE, &newmin));
+  if (newmin < (M->relax ? 0.5 * oldmin : PetscMin(M->qfloor, oldmin)) && !(flag & (LM_AV_CORNER | LM_AV_RIDGE)) && M->relax && LmAMeshEdgeLength(M, a, b) > 1.6) {
+    /* the midpoint is not always the best place: search along the edge and across it (in the
+       tangent plane for a boundary edge, then projected) for the position maximising the worst child */
+    double x0[3], xb[3], dir[3][3], nrm[3] = {0, 0, 0}, step = 0.25, best = newmin, lam[3], vec[9];
+    for (int k = 0; k < 3; k++) x0[k] = xb[k] = M->xyz[3 * m + k];
+    LmMetricEigen(met, lam, vec);
+    for (int j = 0; j < 3; j++) {
+      double hh = 1.0 / sqrt(PetscMax(lam[j], 1e-300));
+      for (int k = 0; k < 3; k++) dir[j][k] = hh * vec[3 * k + j];
+    }
+    if (open) {
+      LmInt  f0 = 4 * sh[0] + LmALocal(&M->tet[4 * sh[0]], ring[1]), f1 = 4 * sh[n - 1] + LmALocal(&M->tet[4 * sh[n - 1]], ring[n - 1]);
+      double n0[3], n1[3], l;
+      LmAMeshFaceNormal(M, f0 / 4, f0 % 4, n0);
+      LmAMeshFaceNormal(M, f1 / 4, f1 % 4, n1);
+      for (int k = 0; k < 3; k++) nrm[k] = n0[k] / LmNorm3(n0) + n1[k] / LmNorm3(n1);
+      l = LmNorm3(nrm);
+      for (int k = 0; k < 3; k++) nrm[k] /= l;
+      for (int j = 0; j < 3; j++) {
+        double p = LmDot3(dir[j], nrm);
+        for (int k = 0; k < 3; k++) dir[j][k] -= p * nrm[k];
+      }
+    }
+    for (int it = 0; it < 16 && step > 0.05; it++) {
+      double    xc[3], cand[3] = {0, 0, 0}, q;
+      PetscBool improved = PETSC_FALSE;
+      for (int j = 0; j < 3; j++)
+        for (int sg = -1; sg <= 1; sg += 2) {
+          for (int k = 0; k < 3; k++) xc[k] = xb[k] + sg * step * dir[j][k];
+          if (open) PetscCall(LmAMeshProject(M, tag, xc));
+          PetscCall(children_quality(M, sh, nn, m, xc, open, &q));
+          if (q > best * 1.001 + 1e-12) best = q, improved = PETSC_TRUE, cand[0] = xc[0], cand[1] = xc[1], cand[2] = xc[2];
+        }
+      if (improved)
+        for (int k = 0; k < 3; k++) xb[k] = cand[k];
+      else step *= 0.5;
+    }
+    if (!(best > newmin)) /* keep the midpoint */
+      for (int k = 0; k < 3; k++) xb[k] = x0[k];
+    PetscCall(children_quality(M, sh, nn, m, xb, open, &newmin));
+    for (int k = 0; k < 3; k++) M->xyz[3 * m + k] = xb[k];
+    if (M->mfn) PetscCall(M->mfn(M->mctx, xb, &M->met[6 * m]));
+  }
+  if (newmin <= 0) {
+    PetscCall(PetscInfo(NULL, "split (%d,%d) length %g%s: a new tet is not positive\n", (int)a, (int)b, LmAMeshEdgeLength(M, a, b), open ? " (boundary)" : ""));
+    goto reject;
+  }
+  for (LmInt j = 0; j < nn; j++) M->tq[j] = LmAMeshTetQuality(M, &M->tv[4 * j]);
   /* a much too long edge is split whenever valid (its tets are poor anyway); otherwise the worst
      quality may not fall below min(floor, worst of the shell) */
-  if (LmAMeshEdgeLength(M, a, b) < 2.0 * M->lmax && newmin < (M->relax ? 0.5 * oldmin : PetscMin(M->qfloor, oldmin))) goto reject;
+  if (LmAMeshEdgeLength(M, a, b) < 2.0 * M->lmax && newmin < (M->relax ? 0.5 * oldmin : PetscMin(M->qfloor, oldmin))) {
+    PetscCall(PetscInfo(NULL, "split (%d,%d) length %g%s: quality %g, shell %g\n", (int)a, (int)b, LmAMeshEdgeLength(M, a, b), open ? " (boundary)" : "", newmin, oldmin));
+    goto reject;
+  }
   if (newmin < 1e-3) goto reject;
   PetscCall(LmAMeshReplace(M, n, sh, nn, M->tv, M->th, M->tr, M->tq, &ok));
   if (!ok) goto reject;

@@ -42,7 +42,17 @@ PetscErrorCode LmAdaptSwapEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, double qta
     if ((M->vflag[a] & M->vflag[b] & (LM_AV_RIDGE | LM_AV_CORNER)) && LmAMeshIsRidge(M, f0, f1)) PetscFunctionReturn(0);
     LmAMeshFaceNormal(M, f0 / 4, f0 % 4, n0);
     LmAMeshFaceNormal(M, f1 / 4, f1 % 4, n1);
-    if (LmDot3(n0, n1) < M->cos_bdy * LmNorm3(n0) * LmNorm3(n1)) PetscFunctionReturn(0);
+    if (LmDot3(n0, n1) < M->cos_bdy * LmNorm3(n0) * LmNorm3(n1)) {
+      /* the flip turns the triangles by more than the bound: allowed when both new boundary triangles
+         (r_0,b,r_n), (r_0,r_n,a) fit the true surface (LmAMeshBdyTurnOK) */
+      double    nm[3];
+      PetscBool ok1, ok2;
+      if (!M->nfn) PetscFunctionReturn(0);
+      for (int k = 0; k < 3; k++) nm[k] = n0[k] / LmNorm3(n0) + n1[k] / LmNorm3(n1);
+      PetscCall(LmAMeshBdyTurnOK(M, M->ftag[f0], nm, &M->xyz[3 * ring[0]], &M->xyz[3 * b], &M->xyz[3 * ring[n]], &ok1));
+      PetscCall(LmAMeshBdyTurnOK(M, M->ftag[f0], nm, &M->xyz[3 * ring[0]], &M->xyz[3 * ring[n]], &M->xyz[3 * a], &ok2));
+      if (!ok1 || !ok2) PetscFunctionReturn(0);
+    }
     tag = M->ftag[f0];
   }
   /* Klincsek's dynamic programme with the triangle qualities evaluated lazily: a triangle (i,k,j) is

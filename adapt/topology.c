@@ -112,6 +112,32 @@ void LmAMeshFaceNormal(LmAMesh *M, LmInt t, int f, double n[3])
   LmCross3(u, w, n);
 }
 
+PetscErrorCode LmAMeshBdyTurnOK(LmAMesh *M, LmInt tag, const double n0[3], const double *p, const double *q, const double *r, PetscBool *ok)
+{
+  double u[3], w[3], n1[3], l0, l1, c[3], nr[3], lr;
+  LmInt  i;
+
+  PetscFunctionBegin;
+  LmSub3(q, p, u);
+  LmSub3(r, p, w);
+  LmCross3(u, w, n1);
+  l0  = LmNorm3(n0), l1 = LmNorm3(n1);
+  *ok = PETSC_FALSE;
+  if (!(l0 > 0 && l1 > 0)) PetscFunctionReturn(0);
+  if (LmDot3(n0, n1) >= M->cos_bdy * l0 * l1) {
+    *ok = PETSC_TRUE;
+    PetscFunctionReturn(0);
+  }
+  if (!M->nfn || LmDot3(n0, n1) <= 0) PetscFunctionReturn(0);
+  for (i = 0; i < M->nplane; i++)
+    if (M->plane_tag[i] == tag && M->plane_ok[i]) PetscFunctionReturn(0); /* planar: the turn bound only */
+  for (int k = 0; k < 3; k++) c[k] = (p[k] + q[k] + r[k]) / 3.0;
+  PetscCall(M->nfn(M->nctx, tag, c, nr));
+  lr = LmNorm3(nr);
+  if (lr > 0 && PetscAbsReal(LmDot3(nr, n1)) >= M->cos_bdy * lr * l1) *ok = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
 PetscBool LmAMeshIsRidge(LmAMesh *M, LmInt fa, LmInt fb)
 {
   double na[3], nb[3], la, lb;

@@ -4,19 +4,25 @@
 # CYCLES cycles, each restarting Newton from the transferred field (LmNSSetInitialGuess), writing the WSS along a
 # section of the descending aorta per cycle; and a reference solve on a fine isotropic mesh with >= 10x the
 # adapted meshes' tetrahedra.  Prints per cycle: tetrahedra, Newton iterations, times, and the relative L2
-# difference of the WSS-magnitude section profile (against azimuthal angle) from the fine one.
+# difference of the WSS-magnitude section profile from the fine one (same plane, same angle about the
+# section's centre from the same reference point, both interpolated onto 720 common angles), PASS/FAIL
+# against 5 %.
+# The fine reference: Newton at full Re from the start mesh's converged solution interpolated onto the fine
+# mesh (`lumen adapt start.msh -adapt_cycles 0 -adapt_reference fine.msh`); from a Stokes guess Newton at
+# Re 450 stagnates on the fine mesh (residual 9.1e-5 -> 7.8e-5 in 4 steps), and continuation in Re
+# (-ns_re_steps) costs a factorisation per step more than this machine has time for.
 #   bench/adapt_loop.sh [WORKDIR] [CYCLES]      (long: many minutes on 2 cores; not in the default suite)
-# Sizes (env): FINE_TRI (wall triangles of the fine surface, 12000), COARSE_TRI (start mesh, 3000),
-# COMPLEXITY (target metric complexity of the adapted meshes, 550), SOLVER (-ns_direct).  Steps whose outputs
-# exist in WORKDIR are not redone.
+# Sizes (env): FINE_TRI (wall triangles of the fine surface, 9000: 47.7k tets), COARSE_TRI (start mesh,
+# 3000), COMPLEXITY (target metric complexity of the adapted meshes, 320: about 4.4k tets), SOLVER
+# (-ns_direct), LOOP_OPTS (extra options of the loop).  Steps whose outputs exist in WORKDIR are not redone.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 lumen=${LUMEN_EXE:-$here/build/lumen}
 work=${1:-/tmp/lumen_adapt_loop}
 cycles=${2:-4}
-fine_tri=${FINE_TRI:-12000}
+fine_tri=${FINE_TRI:-9000}
 coarse_tri=${COARSE_TRI:-3000}
-complexity=${COMPLEXITY:-550}
+complexity=${COMPLEXITY:-320}
 solver=${SOLVER:--ns_direct}
 plane=13,28,30,0,0,1     # across the descending aorta, 20 mm below the arch's centre
 ref=30,28,30             # angle 0 towards +x (patient left)
@@ -30,16 +36,17 @@ t() { /usr/bin/time -f "%U+%S s cpu %e s wall %M KB" -o "$1.time" "${@:2}"; }
 [ -s surf_coarse.vtp ] || t remesh_coarse "$lumen" remesh rep.vtp -o surf_coarse.vtp -remesh_map conformal -remesh_triangles "$coarse_tri" > remesh_coarse.log 2>&1
 [ -s fine.msh ] || t volume_fine "$lumen" volume surf_fine.vtp -o fine.msh -volume_no_layers > volume_fine.log 2>&1
 [ -s start.msh ] || t volume_coarse "$lumen" volume surf_coarse.vtp -o start.msh -volume_no_layers > volume_coarse.log 2>&1
-# the fine isotropic reference
-if [ ! -s fine_out/wall.vtp ] && [ -z "${SKIP_FINE:-}" ]; then
-  t fine_solve "$lumen" solve fine.msh -o fine_out "${flow[@]}" -snes_monitor > fine_solve.log 2>&1
+# the fine isotropic reference, Newton restarted from the start mesh's solution
+if [ ! -s ref_reference_section.csv ] && [ -z "${SKIP_FINE:-}" ]; then
+  t fine_solve "$lumen" adapt start.msh -o ref.mesh -adapt_cycles 0 -adapt_reference fine.msh -adapt_surface surf_fine.vtp \
+    -adapt_section "$plane" -adapt_section_ref "$ref" "${flow[@]}" -snes_monitor > fine_solve.log 2>&1
 fi
-[ -s fine_out/wall.vtp ] && "$lumen" section fine_out -plane "$plane" -ref "$ref" -o fine_section.csv > /dev/null
+[ -s ref_reference_section.csv ] && cp ref_reference_section.csv fine_section.csv
 # the loop: boundary points projected onto the fine surface (the reference geometry)
 if [ ! -s "adapt_cycle${cycles}_section.csv" ]; then
   t loop "$lumen" adapt start.msh -o adapt.mesh -adapt_cycles "$cycles" -adapt_complexity "$complexity" \
     -adapt_surface surf_fine.vtp -adapt_bl -adapt_bl_first 0.5 -adapt_bl_thickness 4 -adapt_hmin 0.2 -adapt_hmax 10 -adapt_amax 20 \
-    -adapt_section "$plane" -adapt_section_ref "$ref" "${flow[@]}" -snes_monitor > loop.log 2>&1
+    -adapt_section "$plane" -adapt_section_ref "$ref" "${flow[@]}" ${LOOP_OPTS:-} -snes_monitor > loop.log 2>&1
 fi
 fine_tets=$(grep -o '[0-9]* core tets' volume_fine.log | grep -o '[0-9]*')
 /usr/bin/python3 - "$cycles" "$fine_tets" <<'PY'
@@ -65,7 +72,7 @@ import os
 fine = profile("fine_section.csv") if os.path.exists("fine_section.csv") else None
 log = open("loop.log").read()
 fs = open("fine_solve.log").read() if os.path.exists("fine_solve.log") else ""
-m = re.search(r"(\d+) unknowns, (\d+) Newton iterations.*?, ([0-9.e+]+) s,", fs)
+m = re.search(r"adapt reference -1: \d+ points, \d+ tets, (\d+) unknowns, (\d+) Newton its, \d+ Krylov its, solve ([0-9.e+]+) s wall", fs)
 ft = open("fine_solve.time").read().strip() if __import__("os").path.exists("fine_solve.time") else "?"
 if fine:
     print("adapt_loop: fine isotropic reference: %d tets, %s unknowns, %s Newton its, solve %s s wall (%s); section %d points, mean WSS %.4g Pa"
@@ -81,6 +88,8 @@ for c, pts, tets, newton, solve, cpu in re.findall(r"adapt cycle (\d+): (\d+) po
     d = "%.2f%%" % (100 * l2(cur, fine)) if fine else "n/a"
     dp = "%.2f%%" % (100 * l2(cur, prev)) if prev else "-"
     prev = cur
-    print("%5d %8s %8.1f %7s %9s %9s %9s %12s %12s" % (c, tets, fine_tets / int(tets), newton, solve, "%.2f" % adapt_s.get(c, 0.0), cpu, d, dp))
+    verdict = ""
+    if fine: verdict = "PASS" if l2(cur, fine) <= 0.05 and fine_tets >= 10 * int(tets) else "FAIL"
+    print("%5d %8s %8.1f %7s %9s %9s %9s %12s %12s %s" % (c, tets, fine_tets / int(tets), newton, solve, "%.2f" % adapt_s.get(c, 0.0), cpu, d, dp, verdict))
 print("adapt_loop: target: WSS section L2 difference <= 5% at cycle 4 with the fine mesh >= 10x the adapted one")
 PY

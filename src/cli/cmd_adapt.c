@@ -43,6 +43,26 @@ static PetscErrorCode project_closest(void *ctx, LmInt tag, const double x[3], d
   PetscFunctionReturn(0);
 }
 
+/* normal of the closest triangle of the same tag (any tag if none) */
+static PetscErrorCode normal_closest(void *ctx, LmInt tag, const double x[3], double n[3])
+{
+  ProjCtx *p = (ProjCtx *)ctx;
+  LmAABBHit hit;
+
+  PetscFunctionBegin;
+  PetscCall(LmAABBTreeClosestPoint(p->tree, x, tag, 0, &hit));
+  if (hit.tri < 0) PetscCall(LmAABBTreeClosestPoint(p->tree, x, LM_AABB_ANY_TAG, 0, &hit));
+  n[0] = n[1] = n[2] = 0;
+  if (hit.tri >= 0) {
+    const LmInt *c = &p->s->tri[3 * hit.tri];
+    double       u[3], w[3];
+    LmSub3(&p->s->xyz[3 * c[1]], &p->s->xyz[3 * c[0]], u);
+    LmSub3(&p->s->xyz[3 * c[2]], &p->s->xyz[3 * c[0]], w);
+    LmCross3(u, w, n);
+  }
+  PetscFunctionReturn(0);
+}
+
 typedef struct {
   LmInt a, b, id;
 } EdgeKey;
@@ -161,7 +181,7 @@ static PetscErrorCode loop_summary(void *ctx, LmInt cycle, LmVolume mesh, LmInt 
     PetscCall(PetscFree(wss));
   }
   PetscCall(LmWallFieldDestroy(&w));
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, cycle < 0 ? "adapt reference %d: %d points" : "adapt cycle %d: %d points, %d tets, %d unknowns, %d Newton its, %d Krylov its, solve %.3g s wall; max |u| %.4g m/s, wall WSS mean %.4g max %.4g Pa; %d section points; loop %.1f s cpu so far\n", (int)cycle, (int)mesh->np, (int)mesh->ntet, (int)c->st.ndofs, (int)c->st.newton_its, (int)c->st.krylov_its, c->st.time_solve, umax, wmean, wmax, (int)nsec, (double)(clock() - c->c0) / CLOCKS_PER_SEC));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "adapt %s %d: %d points, %d tets, %d unknowns, %d Newton its, %d Krylov its, solve %.3g s wall; max |u| %.4g m/s, wall WSS mean %.4g max %.4g Pa; %d section points; loop %.1f s cpu so far\n", cycle < 0 ? "reference" : "cycle", (int)cycle, (int)mesh->np, (int)mesh->ntet, (int)c->st.ndofs, (int)c->st.newton_its, (int)c->st.krylov_its, c->st.time_solve, umax, wmean, wmax, (int)nsec, (double)(clock() - c->c0) / CLOCKS_PER_SEC));
   if (cycle >= 0) {
     PetscCall(PetscSNPrintf(path, sizeof(path), "%s_cycle%d.mesh", base, (int)cycle));
     PetscCall(LmVolumeWrite(mesh, path));
@@ -213,6 +233,7 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
   if (pc.s->ntri) {
     PetscCall(LmAABBTreeCreate(pc.s, &pc.tree));
     PetscCall(LmAdaptSetProjection(ad, project_closest, &pc));
+    PetscCall(LmAdaptSetSurfaceNormal(ad, normal_closest, &pc));
   }
   if (!(hasmet && metpath[0])) { /* the solve -> metric -> adapt loop */
     LmAdaptLoopParams lp;
