@@ -33,7 +33,7 @@ PetscErrorCode LmAdaptCreate(LmAdapt *ad)
   a->qfloor      = 0.1;
   a->lmax        = PetscSqrtReal(2.0);
   a->lmin        = 1.0 / PetscSqrtReal(2.0);
-  a->lcollmax    = 1.4;
+  a->lcollmax    = 1.48;
   a->ridge_angle = 45;
   a->bdy_angle   = 10;
   a->qswap       = 0.45;
@@ -297,13 +297,21 @@ static PetscErrorCode sweep_relocate(LmAMesh *M, double qbad, LmInt *count)
   M->curstamp++;
   M->vgen++;
   G = M->vgen;
-  for (LmInt t = 0; t < M->nt; t++)
-    if (M->tet[4 * t] >= 0 && M->qual[t] < qbad)
-      for (int k = 0; k < 4; k++) M->vmark[M->tet[4 * t + k]] = -G;
-  for (LmInt v = 0; v < M->np; v++) {
-    PetscBool done;
-    if (M->vmark[v] != -G) continue;
-    PetscCall(LmAdaptRelocateVertex(M, v, &done));
+  {
+    LmInt n = 0, *list;
+    for (LmInt t = 0; t < M->nt; t++)
+      if (M->tet[4 * t] >= 0 && M->qual[t] < qbad)
+        for (int k = 0; k < 4; k++)
+          if (M->vmark[M->tet[4 * t + k]] != -G) M->vmark[M->tet[4 * t + k]] = -G, n++;
+    PetscCall(PetscMalloc1((size_t)n + 1, &list));
+    n = 0;
+    for (LmInt v = 0; v < M->np; v++)
+      if (M->vmark[v] == -G) list[n++] = v;
+    for (LmInt i = 0; i < n; i++) { /* relocate.c uses vmark itself */
+      PetscBool done;
+      PetscCall(LmAdaptRelocateVertex(M, list[i], &done));
+    }
+    PetscCall(PetscFree(list));
   }
   *count = M->rep->nsmooth - c0;
   PetscFunctionReturn(0);

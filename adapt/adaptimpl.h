@@ -111,7 +111,8 @@ PetscBool      LmAMeshCanProject(LmAMesh *M, LmInt tag);
 void           LmAMeshFaceNormal(LmAMesh *M, LmInt t, int f, double n[3]);
 /* may a boundary triangle of tag `tag` with normal n0 (unnormalised) become (p,q,r)?  Yes when it turns
    by at most -adapt_bdy_angle, or (with a surface normal, LmAdaptSetSurfaceNormal, on a curved tag) when
-   (p,q,r) lies within that angle of the surface's tangent plane at its centroid and does not flip. */
+   (p,q,r) lies within that angle of the surface's tangent plane at its centroid and turns by at most three
+   times the bound. */
 PetscErrorCode LmAMeshBdyTurnOK(LmAMesh *M, LmInt tag, const double n0[3], const double *p, const double *q, const double *r, PetscBool *ok);
 /* is the boundary edge with end faces (encoded 4t+f) fa, fb a ridge */
 PetscBool      LmAMeshIsRidge(LmAMesh *M, LmInt fa, LmInt fb);

@@ -10,7 +10,7 @@
  * only to the few vertices of tets below the quality floor, so its cost does not matter. */
 #include "adaptimpl.h"
 
-#define LM_RELOC_MAXDIR 24
+#define LM_RELOC_MAXDIR 40
 
 /* worst quality of the ball with v at x (metric at x from the analytic function when there is one);
    -1 when a tet is not positive or a boundary triangle turns too much */
@@ -104,6 +104,22 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
     for (int k = 0; k < 3; k++) dir[nd][k] = h * fn[k];
     nd++;
   }
+  /* and the edges from v (towards or away from each neighbour) */
+  M->vgen++;
+  for (LmInt i = 0; i < n && nd < LM_RELOC_MAXDIR; i++) {
+    LmInt *c = &M->tet[4 * ball[i]];
+    for (int k = 0; k < 4 && nd < LM_RELOC_MAXDIR; k++) {
+      LmInt  w = c[k];
+      double e[3], l;
+      if (w == v || M->vmark[w] == M->vgen) continue;
+      M->vmark[w] = M->vgen;
+      LmSub3(&M->xyz[3 * w], x0, e);
+      l = sqrt(LmALength2(m0, e));
+      if (!(l > 0)) continue;
+      for (int j = 0; j < 3; j++) dir[nd][j] = e[j] / l;
+      nd++;
+    }
+  }
   if (bdy) /* tangent plane */
     for (int d = 0; d < nd; d++) {
       double p = LmDot3(dir[d], nrm);
@@ -112,7 +128,7 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
   best = oldmin;
   step = 0.4;
   for (int k = 0; k < 3; k++) xb[k] = x0[k];
-  for (int it = 0; it < 40 && step > 0.02; it++) {
+  for (int it = 0; it < 60 && step > 0.01; it++) {
     double    xc[3], q, cand[3] = {0, 0, 0};
     PetscBool improved = PETSC_FALSE;
     for (int d = 0; d < nd; d++)

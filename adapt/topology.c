@@ -128,7 +128,10 @@ PetscErrorCode LmAMeshBdyTurnOK(LmAMesh *M, LmInt tag, const double n0[3], const
     *ok = PETSC_TRUE;
     PetscFunctionReturn(0);
   }
-  if (!M->nfn || LmDot3(n0, n1) <= 0) PetscFunctionReturn(0);
+  { /* even so, no turn beyond three times the bound (cos 3t = 4 cos^3 t - 3 cos t) */
+    double c = M->cos_bdy, c3 = 4 * c * c * c - 3 * c;
+    if (!M->nfn || LmDot3(n0, n1) < PetscMax(c3, 0.0) * l0 * l1) PetscFunctionReturn(0);
+  }
   for (i = 0; i < M->nplane; i++)
     if (M->plane_tag[i] == tag && M->plane_ok[i]) PetscFunctionReturn(0); /* planar: the turn bound only */
   for (int k = 0; k < 3; k++) c[k] = (p[k] + q[k] + r[k]) / 3.0;

@@ -8,9 +8,10 @@
  * all volumes positive, every boundary point within 1e-3 h (h its smallest metric size) of the input
  * surface of its tag, cap points on their planes, the boundary closed with all and only the input
  * tags, the wall area and the enclosed volume within 3% of the input's.
- * Known gap: the shock layer on the curved wall reaches ~89% unit edges with a few boundary slivers
- * (radius ratio ~0.03) after 4 passes, so its bounds are 88% and 0.01 (a regression guard, below the
- * acceptance figures; see adapt/README.md). */
+ * The shock layer crosses the curved wall, so wall triangles must become anisotropic there: the adapter
+ * gets the input wall's normals (LmAdaptSetSurfaceNormal) so a wall triangle may turn by more than
+ * -adapt_bdy_angle when it fits the surface, and its slivers are removed by max-min vertex relocation
+ * (see adapt/README.md). */
 #include "adapt_testmesh.h"
 #include "aabb.h"
 #include "lmio.h"
@@ -197,7 +198,7 @@ int main(int argc, char **argv)
   ArchProj   proj = {NULL, NULL};
   LmInt      tags[6] = {1, 2, 3, 4, 5, 6}, ntags = 6;
   TmCheck    c0;
-  ArchMetric iso = {0, 2, 6, 0, 0, 0.9, 0.1}, shock = {1, 0.2, 4.4, 3, 0, 0.88, 0.01}, shell = {2, 0.3, 3, 2, 8, 0.9, 0.1};
+  ArchMetric iso = {0, 2, 6, 0, 0, 0.9, 0.1}, shock = {1, 0.2, 4.4, 3, 0, 0.9, 0.1}, shell = {2, 0.3, 3, 2, 8, 0.9, 0.1};
 
   LM_TEST_BEGIN(argc, argv);
   LM_EXPECT(argc >= 2, "usage: test_adapt_arch ARCH.mesh (made by test_adapt_arch.sh)");
