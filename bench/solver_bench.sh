@@ -7,7 +7,11 @@
 # the ratio (lumen: max over all wall nodes of the middle third; FreeFEM: max over the wall vertices there, against
 # 4 mu Q_h / (pi R_h^3) of its own inflow).  Meshes come from lumen's test generator
 # (build/tests/solver/solver_bench_mesh: graded rings, prisms split into tets).  Time is wall time (report CPU
-# separately on a shared machine).  Env: RE (450), STEPS (1: Re continuation steps).
+# separately on a shared machine: both are printed, and the FreeFEM ratio is given for both).  "krylov/newton" is the
+# outer FGMRES count per Newton step (Newton steps at full Re, not the Stokes guess); "vel/outer" the mean number
+# of inner velocity-block GMRES iterations per outer iteration.  Env: RE (450), STEPS (1: Re continuation steps),
+# LEVELS (default "0 1 2"; e.g. "0 1" skips the fine level), EXTRA (more lumen options, e.g. "-ns_schur pcd"),
+# FREEFEM (1; 0 skips the comparison).
 # Usage: bench/solver_bench.sh [BUILD_DIR]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -20,14 +24,19 @@ RE=${RE:-450}
 STEPS=${STEPS:-1}
 levels=("3 24 3" "6 48 6" "12 96 12")   # rings, points per ring, layers: 8x cells per level
 names=(coarse medium fine)
-printf "%-7s %8s %9s %7s %14s %12s %8s %9s %10s %8s\n" level tets unknowns newton "krylov/newton" "jac tets/s" time_s mem_MB "unk/s" wss_err%
-for i in 0 1 2; do
+LEVELS=${LEVELS:-0 1 2}
+EXTRA=${EXTRA:-}
+printf "%-7s %8s %9s %7s %14s %10s %12s %8s %8s %8s %9s %8s\n" level tets unknowns newton "krylov/newton" "vel/outer" "jac tets/s" wall_s cpu_s mem_MB "unk/s" wss_err%
+for i in $LEVELS; do
   set -- ${levels[$i]}
   "$gen" "$work/${names[$i]}.msh" 1.5 15 "$1" "$2" "$3" > /dev/null
-  /usr/bin/time -f "%M" -o "$work/mem$i" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$i" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" > "$work/log$i" 2>&1 || { echo "${names[$i]}: lumen solve failed:"; tail -5 "$work/log$i"; exit 1; }
-  python3 - "$work/out$i/summary.json" "$work/out$i/wall.vtp" "${names[$i]}" "$(cat "$work/mem$i")" <<'PY'
+  /usr/bin/time -f "%M %U %S" -o "$work/mem$i" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$i" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" -fieldsplit_0_ksp_converged_reason $EXTRA > "$work/log$i" 2>&1 || { echo "${names[$i]}: lumen solve failed:"; grep -v fieldsplit_0_ "$work/log$i" | tail -5; exit 1; }
+  read -r mem ucpu scpu < "$work/mem$i"
+  inner=$(grep "fieldsplit_0_ solve" "$work/log$i" | awk '{s += $NF} END {print s + 0}')
+  python3 - "$work/out$i/summary.json" "$work/out$i/wall.vtp" "${names[$i]}" "$mem" "$ucpu" "$scpu" "$inner" <<'PY'
 import json, sys, math, re
 s = json.load(open(sys.argv[1])); name = sys.argv[3]; mem = int(sys.argv[4]) / 1024
+cpu = float(sys.argv[5]) + float(sys.argv[6]); inner = int(sys.argv[7])
 q = -s["flow_rates"]["inlet"]; a = s["areas"]["inlet"]; mu = s["fluid"]["mu"]; Rh = math.sqrt(a / math.pi)
 tau = 4 * mu * q / (math.pi * Rh ** 3)
 txt = open(sys.argv[2]).read()
@@ -37,18 +46,20 @@ pts = arr("Points"); w = arr("WSS_magnitude")
 L = 15.0; errs = [abs(w[i] - tau) / tau for i in range(len(w)) if L / 3 <= pts[3 * i + 2] <= 2 * L / 3]
 sv = s["solver"]; newton = sv["newton_its"]; steps = [h for h in s["history"] if h["step"] == "newton"]
 kpn = sum(h["krylov_its"] for h in steps) / max(1, sum(h["newton_its"] for h in steps))
-print("%-7s %8d %9d %7d %14.1f %12.0f %8.1f %9.0f %10.0f %8.3f" % (name, s["mesh"]["tetrahedra"], s["mesh"]["unknowns"], newton, kpn, sv["jacobian_tets_per_s"], sv["time_s"], mem, s["mesh"]["unknowns"] / sv["time_s"], 100 * max(errs)))
-open(sys.argv[1] + ".tau", "w").write("%.12g %.12g" % (tau, max(errs)))
+vpo = inner / max(1, sv["krylov_its"])
+print("%-7s %8d %9d %7d %14.1f %10.1f %12.0f %8.1f %8.1f %8.1f %9.0f %8.3f" % (name, s["mesh"]["tetrahedra"], s["mesh"]["unknowns"], newton, kpn, vpo, sv["jacobian_tets_per_s"], sv["time_s"], cpu, mem, s["mesh"]["unknowns"] / cpu, 100 * max(errs)))
+open(sys.argv[1] + ".tau", "w").write("%.12g %.12g %.6g" % (tau, max(errs), cpu))
 PY
 done
 # FreeFEM++ on the medium mesh
+[ "${FREEFEM:-1}" = 1 ] && [ -f "$work/out1/summary.json" ] || exit 0
 if ! command -v FreeFem++ > /dev/null; then
   echo "FreeFem++ missing: installing freefem++ (apt-get)"
   (apt-get install -y -q freefem++ libfreefem++-dev > /dev/null 2>&1) || { echo "FreeFem++ not available; skipping the comparison"; exit 0; }
 fi
 export FF_LOADPATH=${FF_LOADPATH:-/usr/lib/freefem++}
 "$gen" "$work/medium.mesh" 1.5 15 6 48 6 > /dev/null
-read -r tau lerr < "$work/out1/summary.json.tau"
+read -r tau lerr lcpu < "$work/out1/summary.json.tau"
 Q=$(python3 -c "import json; print(-json.load(open('$work/out1/summary.json'))['flow_rates']['inlet'])")
 A=$(python3 -c "import json; print(json.load(open('$work/out1/summary.json'))['areas']['inlet'])")
 cat > "$work/ns.edp" <<EOF2
@@ -97,12 +108,13 @@ for (int i = 0; i < Th.nv; i++) {
 }
 cout << "FFWSSERR " << err << endl;
 EOF2
-/usr/bin/time -f "%e %M" -o "$work/fftime" FreeFem++ -nw "$work/ns.edp" > "$work/fflog" 2>&1 || { echo "FreeFem++ failed:"; tail -5 "$work/fflog"; exit 0; }
-read -r fft ffmem < "$work/fftime"
+/usr/bin/time -f "%e %M %U %S" -o "$work/fftime" FreeFem++ -nw "$work/ns.edp" > "$work/fflog" 2>&1 || { echo "FreeFem++ failed:"; tail -5 "$work/fflog"; exit 0; }
+read -r fft ffmem ffu ffs < "$work/fftime"
 fferr=$(grep FFWSSERR "$work/fflog" | awk '{print $2}')
 lt=$(python3 -c "import json; print(json.load(open('$work/out1/summary.json'))['solver']['time_s'])")
-python3 - "$lt" "$lerr" "$fft" "$fferr" "$ffmem" <<'PY'
+python3 - "$lt" "$lerr" "$fft" "$fferr" "$ffmem" "$lcpu" "$ffu" "$ffs" <<'PY'
 import sys
 lt, le, ft, fe, fm = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5]) / 1024
-print("medium mesh: lumen %.2f s (WSS error %.3f %%), FreeFEM++ %.2f s, %.0f MB (WSS error %.3f %%): lumen %.1fx faster" % (lt, 100 * le, ft, fm, 100 * fe, ft / lt))
+lc, fc = float(sys.argv[6]), float(sys.argv[7]) + float(sys.argv[8])
+print("medium mesh: lumen %.2f s wall, %.2f s CPU (WSS error %.3f %%); FreeFEM++ %.2f s wall, %.2f s CPU, %.0f MB (WSS error %.3f %%): lumen %.1fx faster (wall), %.1fx (CPU)" % (lt, lc, 100 * le, ft, fc, fm, 100 * fe, ft / lt, fc / lc))
 PY

@@ -1,2 +1,2 @@
 # sources of solver/ (append to lumen_sources)
-lumen_sources += files('p2p1_basis.c', 'p2mesh.c', 'p2p1_kernels.c', 'assemble.c', 'bc_inlet.c', 'ns.c', 'forces.c', 'precond.c', 'wss.c', 'output.c', 'section.c')
+lumen_sources += files('p2p1_basis.c', 'p2mesh.c', 'p2p1_kernels.c', 'assemble.c', 'bc_inlet.c', 'ns.c', 'forces.c', 'precond.c', 'pcd.c', 'wss.c', 'output.c', 'section.c')

@@ -284,6 +284,7 @@ static PetscErrorCode solve_step(LmNS ns, const char *what)
     PetscCall(KSPGetTolerances(ksp, &krtol, NULL, &kdtol, &kmax));
     PetscCall(KSPSetTolerances(ksp, krtol, 0.1 * floor_, kdtol, kmax));
   }
+  PetscCall(LmNSSolverSetStep(ns, ns->conv_scale == 0 && ns->rho > 0 && !ns->guess_u));
   PetscCall(SNESSolve(ns->snes, NULL, ns->X));
   PetscCall(SNESGetConvergedReason(ns->snes, &reason));
   PetscCall(SNESGetIterationNumber(ns->snes, &its));

@@ -95,6 +95,8 @@ struct _p_LmNS {
   int         hist_reason[64];
   double      time_jac_total;
   PetscInt    njac;
+  PetscBool   ew_user, ew_known; /* precond.c: the user's Eisenstat-Walker choice and Krylov rtol for Newton */
+  double      krtol_user, guess_rtol;
 };
 
 /* assemble.c */
@@ -108,6 +110,10 @@ PetscErrorCode LmNSFullVelocityResidual(LmNS ns, double *R);
 PetscErrorCode LmNSSetUpInlet(LmNS ns);
 /* precond.c */
 PetscErrorCode LmNSSetUpSolver(LmNS ns);
+/* precond.c: per-step solver settings; guess = a Stokes solve that is only Newton's initial guess */
+PetscErrorCode LmNSSolverSetStep(LmNS ns, PetscBool guess);
+/* pcd.c: the user Schur matrix (MATSHELL): PCD + grad-div (use_pcd) or -(mu + gamma) M_p^{-1} */
+PetscErrorCode LmNSCreateSchurPCD(LmNS ns, PetscBool use_pcd, Mat *S);
 /* p2p1_kernels.c */
 typedef struct {
   double rho, mu, gamma;

@@ -1,15 +1,23 @@
 /* Linear solver for the Newton systems.
  *
  * -ns_direct: MUMPS LU of the whole system.
- * Default: FGMRES + PCFIELDSPLIT Schur (upper factorisation) over the velocity | pressure fields, with the
- * augmented-Lagrangian (grad-div) Schur approximation of deal.II step-57 / Benzi-Olshanskii:
- *   S = -B A^{-1} B^T  ~  -(mu + gamma)^{-1} M_p        (M_p the P1 pressure mass matrix),
- * given to PETSc as the user Schur preconditioning matrix; the velocity block is solved by 5 GMRES iterations
- * preconditioned by smoothed-aggregation AMG (PCGAMG, block size 3: the three translations are the near-null
- * space of the Laplacian-form viscous operator; measured on the arch phantom it applies 2.5x faster than hypre
- * BoomerAMG at the same iteration counts).  Newton is inexact (Eisenstat-Walker forcing, -snes_ksp_ew), so the
- * early steps far from the solution take few Krylov iterations.  Defaults go into the options database only where the user set nothing, so
- * -fieldsplit_0_pc_type gamg, -ksp_monitor, ... still work. */
+ * Default: FGMRES + PCFIELDSPLIT Schur (upper factorisation) over the velocity | pressure fields, the augmented
+ * Lagrangian (grad-div) preconditioner of Benzi & Olshanskii (SIAM J. Sci. Comput. 28 (2006) 2095) / deal.II
+ * step-57: the velocity block carries gamma (div u, div v) (in the residual and the Jacobian, consistent since
+ * div u = 0; gamma = -ns_gamma x rho U D_h, i.e. gamma = 1 in inlet units), and the Schur complement is
+ * approximated by
+ *   S^{-1} ~ -(mu + gamma) M_p^{-1}                 (-ns_schur graddiv, the default), or
+ *   S^{-1} ~ -M_p^{-1} (F_p A_p^{-1} + gamma I)     (-ns_schur pcd: pressure convection-diffusion, pcd.c),
+ * given to PETSc as the user Schur matrix (a MATSHELL applied through PCMAT; M_p^{-1} by Jacobi, prefix
+ * -ns_pcd_mp_).  The velocity block is solved by 5 GMRES iterations (rtol 1e-2) preconditioned by smoothed-
+ * aggregation AMG (PCGAMG, block size 3).  Newton is inexact (Eisenstat-Walker forcing, -snes_ksp_ew).
+ * Measured (docs/solver.md): with an exact velocity solve the outer count is 4-7 per Newton step and mesh-
+ * independent (pipe, Re 450, coarse and medium), so the Schur approximation is sound; the growth of the default's
+ * count with the mesh comes from the AMG velocity solve of the grad-div block.  Accurate inner solves
+ * (-fieldsplit_0_ksp_rtol 1e-3 -fieldsplit_0_ksp_max_it 100 -fieldsplit_0_mg_levels_ksp_type richardson
+ * -fieldsplit_0_mg_levels_pc_type sor) keep the outer count mesh-independent (9.2 -> 7.0) but the inner one grows
+ * (18 -> 42) and Newton stalled on the arch phantom with them, so they are not the default.  Defaults go into the
+ * options database only where the user set nothing, so -fieldsplit_0_pc_type hypre, -ksp_monitor, ... still work. */
 #include "nsimpl.h"
 
 static PetscErrorCode default_option(const char *name, const char *value)
@@ -21,42 +29,21 @@ static PetscErrorCode default_option(const char *name, const char *value)
   PetscFunctionReturn(0);
 }
 
-/* -(mu + gamma)^{-1} M_p on the pressure unknowns (numbered by vertex) */
-static PetscErrorCode schur_pre(LmNS ns, Mat *Sp)
-{
-  LmP2Mesh *m    = &ns->m;
-  PetscInt  nloc = ns->vrange[ns->rank + 1] - ns->vrange[ns->rank];
-  double    s    = -1.0 / (ns->mu + ns->gamma);
-
-  PetscFunctionBegin;
-  PetscCall(MatCreateAIJ(ns->comm, nloc, nloc, m->nv, m->nv, 40, NULL, 40, NULL, Sp));
-  PetscCall(MatSetOption(*Sp, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
-  for (PetscInt it = ns->tstart; it < ns->tend; it++) {
-    const LmInt t = ns->tperm[it];
-    double      X[4][3], g[4][3], vol, M[16];
-    PetscInt    idx[4];
-    for (int k = 0; k < 4; k++) {
-      idx[k] = m->tv[4 * t + k];
-      for (int d = 0; d < 3; d++) X[k][d] = m->x[3 * idx[k] + d];
-    }
-    vol = PetscAbsReal(LmTetGeometry(X, g)) / 6;
-    for (int i = 0; i < 4; i++)
-      for (int j = 0; j < 4; j++) M[4 * i + j] = s * vol / 20 * (i == j ? 2 : 1);
-    PetscCall(MatSetValues(*Sp, 4, idx, 4, idx, M, ADD_VALUES));
-  }
-  PetscCall(MatAssemblyBegin(*Sp, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(*Sp, MAT_FINAL_ASSEMBLY));
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode LmNSSetUpSolver(LmNS ns)
 {
-  KSP ksp;
-  PC  pc;
-  IS  isu, isp;
-  Mat Sp;
+  KSP         ksp;
+  PC          pc;
+  IS          isu, isp;
+  Mat         Sp;
+  const char *schurs[] = {"graddiv", "pcd"};
+  PetscInt    schur    = 0;
 
   PetscFunctionBegin;
+  PetscOptionsBegin(ns->comm, NULL, "lumen Navier-Stokes linear solver", "LmNS");
+  PetscCall(PetscOptionsEList("-ns_schur", "Schur complement approximation: graddiv (-(mu+gamma) M_p^-1) or pcd (pressure convection-diffusion + grad-div)", "LmNSSolve", schurs, 2, schurs[schur], &schur, NULL));
+  ns->guess_rtol = 0;
+  PetscCall(PetscOptionsReal("-ns_guess_rtol", "relative accuracy of the Stokes solve that is Newton's initial guess (0: like a Newton step)", "LmNSSolve", ns->guess_rtol, &ns->guess_rtol, NULL));
+  PetscOptionsEnd();
   PetscCall(SNESGetKSP(ns->snes, &ksp));
   PetscCall(KSPGetPC(ksp, &pc));
   if (ns->direct) {
@@ -79,7 +66,7 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
   PetscCall(PCFieldSplitSetIS(pc, "1", isp));
   PetscCall(PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR));
   PetscCall(PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_UPPER));
-  PetscCall(schur_pre(ns, &Sp));
+  PetscCall(LmNSCreateSchurPCD(ns, schur == 1, &Sp));
   PetscCall(PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_USER, Sp));
   PetscCall(MatDestroy(&Sp));
   PetscCall(ISDestroy(&isu));
@@ -90,6 +77,35 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
   PetscCall(default_option("-fieldsplit_0_pc_type", "gamg"));
   PetscCall(default_option("-snes_ksp_ew", "1"));
   PetscCall(default_option("-fieldsplit_1_ksp_type", "preonly"));
-  PetscCall(default_option("-fieldsplit_1_pc_type", "jacobi"));
+  PetscCall(default_option("-fieldsplit_1_pc_type", "mat"));
+  PetscFunctionReturn(0);
+}
+
+/* The Stokes solve that only gives Newton its initial guess needs no inexact-Newton sequence (it is linear) nor
+   full accuracy: one Krylov solve to a tenth of -ns_guess_rtol (default 0: solve it like a Newton step; 1e-6 saves the Stokes forcing sequence).
+   Later steps: the Eisenstat-Walker forcing the user chose (default on) and the user's Krylov tolerance. */
+PetscErrorCode LmNSSolverSetStep(LmNS ns, PetscBool guess)
+{
+  KSP             ksp;
+  const PetscReal grtol = ns->guess_rtol;
+
+  PetscFunctionBegin;
+  if (ns->direct) PetscFunctionReturn(0);
+  PetscCall(SNESGetKSP(ns->snes, &ksp));
+  if (!ns->ew_known) {
+    PetscCall(SNESKSPGetUseEW(ns->snes, &ns->ew_user));
+    PetscCall(KSPGetTolerances(ksp, &ns->krtol_user, NULL, NULL, NULL));
+    ns->ew_known = PETSC_TRUE;
+  }
+  if (guess && grtol > 0) {
+    PetscReal atol;
+    PetscCall(SNESKSPSetUseEW(ns->snes, PETSC_FALSE));
+    PetscCall(SNESGetTolerances(ns->snes, &atol, NULL, NULL, NULL, NULL));
+    PetscCall(SNESSetTolerances(ns->snes, atol, grtol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
+    PetscCall(KSPSetTolerances(ksp, 0.1 * grtol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
+  } else {
+    PetscCall(SNESKSPSetUseEW(ns->snes, ns->ew_user));
+    if (!ns->ew_user) PetscCall(KSPSetTolerances(ksp, ns->krtol_user, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
+  }
   PetscFunctionReturn(0);
 }
