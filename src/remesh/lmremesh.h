@@ -42,6 +42,7 @@ typedef struct {
   LmInt  nswaps;
   double t_partition, t_map, t_mesh, t_optimise, t_total; /* seconds (wall) */
   double c_partition, c_map, c_mesh, c_optimise, c_total; /* seconds (CPU time of the process) */
+  double t_sizefield, c_sizefield; /* of which the size field build (wall, CPU); not in t/c_partition */
 } LmRemeshReport;
 
 typedef struct _p_LmRemesh *LmRemesh;

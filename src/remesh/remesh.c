@@ -148,8 +148,8 @@ PetscErrorCode LmRemeshView(LmRemesh r, PetscViewer v)
   if (r->smooth) PetscCall(PetscViewerASCIIPrintf(v, "  Taubin denoising moved the surface by at most %g\n", p->smooth_move));
   PetscCall(PetscViewerASCIIPrintf(v, "  triangles %d -> %d (%d points), swaps %d\n", (int)p->ntri_in, (int)p->ntri_out, (int)p->np_out, (int)p->nswaps));
   PetscCall(PetscViewerASCIIPrintf(v, "  kappa min %.3f mean %.3f; chord distance to the input <= %.3g\n", p->kappa_min, p->kappa_mean, p->dist_max));
-  PetscCall(PetscViewerASCIIPrintf(v, "  time: partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->t_partition, p->t_map, p->t_mesh, p->t_optimise, p->t_total));
-  PetscCall(PetscViewerASCIIPrintf(v, "  CPU time: partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->c_partition, p->c_map, p->c_mesh, p->c_optimise, p->c_total));
+  PetscCall(PetscViewerASCIIPrintf(v, "  time: size field %.2f s, partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->t_sizefield, p->t_partition, p->t_map, p->t_mesh, p->t_optimise, p->t_total));
+  PetscCall(PetscViewerASCIIPrintf(v, "  CPU time: size field %.2f s, partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->c_sizefield, p->c_partition, p->c_map, p->c_mesh, p->c_optimise, p->c_total));
   PetscFunctionReturn(0);
 }
 
@@ -684,6 +684,9 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   {
     double h = r->h;
     if (!(h > 0)) h = sqrt(4 * topo.area / (sqrt(3.0) * r->ntarget));
+    PetscLogDouble ts0, ts1;
+    double         cs0 = cpu_now();
+    PetscCall(PetscTime(&ts0));
     PetscCall(LmSizeFieldSetUniform(r->sf, h));
     PetscCall(LmSizeFieldBuild(r->sf, s));
     r->rep.h = h;
@@ -692,6 +695,9 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
       PetscCall(LmSizeFieldIntegrate(r->sf, s, &n));
       hscale = sqrt(n / r->ntarget);
     }
+    PetscCall(PetscTime(&ts1));
+    r->rep.t_sizefield = ts1 - ts0;
+    r->rep.c_sizefield = cpu_now() - cs0;
   }
   /* partition and maps */
   PetscCall(PetscMalloc1((size_t)s->ntri + 1, &part));
@@ -699,9 +705,9 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   r->minarea = 8 * r->rep.h * r->rep.h * hscale * hscale; /* about 18 output triangles */
   PetscCall(LmPartitionSurface(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, part, &npart, &L));
   PetscCall(PetscTime(&t1));
-  r->rep.t_partition = t1 - t0;
+  r->rep.t_partition = t1 - t0 - r->rep.t_sizefield;
   c1                 = cpu_now();
-  r->rep.c_partition = c1 - c0;
+  r->rep.c_partition = c1 - c0 - r->rep.c_sizefield;
   PetscCall(map_patches(r, s, part, &npart, &L, &pm, &pmcap));
   PetscCall(LmPartListsFree(&L));
   {

@@ -134,6 +134,11 @@ PetscErrorCode LmSizeFieldBuild(LmSizeField sf, LmSurface s)
   grid_reset(sf);
   if (sf->radius <= 0 && sf->curvature <= 0 && sf->gradation <= 0) PetscFunctionReturn(0);
   PetscCheck(s->np > 0 && s->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: size field of an empty surface", s->name);
+  {
+    LmSurfaceTopology topo;
+    PetscCall(LmSurfaceComputeTopology(s, &topo));
+    sf->closed = topo.nboundary_edges == 0 && topo.nnonmanifold_edges == 0 && topo.ninconsistent_edges == 0 ? PETSC_TRUE : PETSC_FALSE;
+  }
   PetscCall(LmModuleSymbol("vdb", "LmSizeFieldVdbBuild", (void **)&build));
   PetscCall(build(sf, s));
   PetscFunctionReturn(0);

@@ -12,6 +12,7 @@ extern "C" {
 struct _p_LmSizeField {
   double h, radius, curvature, hmin, hmax, gradation, scale, voxel;
   double hfar;                                     /* value off the stamped band */
+  PetscBool closed;                                /* LmSizeFieldBuild's surface is closed and manifold */
   void  *grid;                                     /* the module's grid, NULL for a uniform field */
   double (*sample)(void *grid, const double x[3]); /* trilinear sample of grid (module code) */
   void (*gridfree)(void *grid);
