@@ -117,17 +117,19 @@ void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, d
       for (LmInt j = pr->vtstart[v]; j < pr->vtstart[v + 1]; j++) {
         LmInt        u = pr->vt[j];
         const LmInt *uv = tri + 3 * u;
-        int          skip = 0;
         if (u == t) continue;
-        for (int i = 0; i < 3 && !skip; i++) {
-          LmInt w = uv[i];
-          skip = (k > 0 && w == tv[0]) || (k > 1 && w == tv[1]) || w == prev[0] || w == prev[1] || w == prev[2];
-        }
-        if (skip) continue;
         { /* no point of u's bounding sphere is closer than best: u cannot be */
           const double *c = pr->sph + 4 * u;
           double        ex = q[0] - c[0], ey = q[1] - c[1], ez = q[2] - c[2], rb = best + c[3];
           if (ex * ex + ey * ey + ez * ez > rb * rb * (1 + 1e-12)) continue;
+        }
+        {
+          int skip = 0;
+          for (int i = 0; i < 3 && !skip; i++) {
+            LmInt w = uv[i];
+            skip = (k > 0 && w == tv[0]) || (k > 1 && w == tv[1]) || w == prev[0] || w == prev[1] || w == prev[2];
+          }
+          if (skip) continue;
         }
         closest_on_tri(q, xyz + 3 * uv[0], xyz + 3 * uv[1], xyz + 3 * uv[2], x);
         double dx = q[0] - x[0], dy = q[1] - x[1], dz = q[2] - x[2], d2 = dx * dx + dy * dy + dz * dz;
