@@ -254,12 +254,13 @@ static PetscErrorCode outpts_add(OutPts *o, const double x[3], LmInt host, unsig
 }
 
 /* map every part; split parts that are not discs or whose map folds.  pm grows with *npart. */
-static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *npart, LmPartLists *L, PatchMap **pm_out, LmInt *pmcap)
+static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *npart, LmPartLists *L, const unsigned char *only, LmInt nonly, PatchMap **pm_out, LmInt *pmcap)
 {
   PatchMap *pm = *pm_out;
 
   PetscFunctionBegin;
   for (LmInt which = 0; which < *npart; which++) {
+    if (only && which < nonly && !only[which]) continue; /* kept as mapped */
     if (*npart > *pmcap) {
       PatchMap *n;
       LmInt     cap = 2 * *npart + 16;
@@ -763,6 +764,125 @@ static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap 
   PetscFunctionReturn(0);
 }
 
+/* Short contacts with a fixed line (an open boundary or a tag line such as a cap rim): a patch that
+   touches the line along a curve shorter than h/2 leaves two fixed corners that close together, so the
+   output keeps an edge far below h there (coronary tree outlets: a 0.09 edge, kappa 0.19; phantom arch
+   inlet: a flat triangle).  The patch's triangles on that curve are given to a neighbouring patch of the
+   same tag across one of their other edges, when both patches stay discs (genus 0, one boundary loop).
+   redo[p] marks the patches whose map must be recomputed.  L is kept in step with part. */
+static PetscErrorCode absorb_short_contacts(LmRemesh r, LmSurface s, LmInt *part, LmInt npart, LmPartLists *L, double hscale, unsigned char *redo, LmInt *nmoved)
+{
+  LmInt  nc, *cvs, *cvv, *vs, *vt, *fill;
+  Curve *cs;
+  unsigned char *touched;
+
+  PetscFunctionBegin;
+  *nmoved = 0;
+  PetscCall(trace_curves(s, part, &nc, &cs, &cvs, &cvv));
+  PetscCall(PetscCalloc1((size_t)s->np + 1, &vs));
+  for (LmInt k = 0; k < 3 * s->ntri; k++) vs[s->tri[k] + 1]++;
+  for (LmInt v = 0; v < s->np; v++) vs[v + 1] += vs[v];
+  PetscCall(PetscMalloc1(3 * (size_t)s->ntri + 1, &vt));
+  PetscCall(PetscMalloc1((size_t)s->np + 1, &fill));
+  PetscCall(PetscArraycpy(fill, vs, s->np));
+  for (LmInt k = 0; k < 3 * s->ntri; k++) vt[fill[s->tri[k]]++] = k / 3;
+  PetscCall(PetscFree(fill));
+  PetscCall(PetscCalloc1((size_t)npart + 1, &touched));
+  for (LmInt c = 0; c < nc; c++) {
+    const LmInt *w = cvv + cvs[c];
+    LmInt        m = cvs[c + 1] - cvs[c], pa = cs[c].pa, pb = cs[c].pb;
+    if (m < 2 || pa < 0 || pa >= npart || !L->cnt[pa]) continue;
+    LmInt tagA = s->tag[L->tri[pa][0]];
+    if (pb >= 0 && (pb >= npart || !L->cnt[pb] || s->tag[L->tri[pb][0]] == tagA)) continue; /* not a fixed line */
+    double len = 0;
+    for (LmInt i = 1; i < m; i++) {
+      double mid[3];
+      for (int k = 0; k < 3; k++) mid[k] = 0.5 * (s->xyz[3 * w[i - 1] + k] + s->xyz[3 * w[i] + k]);
+      len += LmDist3(s->xyz + 3 * w[i - 1], s->xyz + 3 * w[i]) / (hscale * LmSizeFieldEvaluate(r->sf, mid));
+    }
+    if (len >= 0.5 || w[0] == w[m - 1]) continue;
+    for (int side = 0; side < 6; side++) {
+      /* P = pa or pb with the triangles on the curve (side 0, 1), or with also P's fan of the curve's
+         first (2, 3) or last (4, 5) vertex X, given to the patch on the far side of that fan */
+      LmInt P = side % 2 ? pb : pa, Q = -1, nt = 0, mv[64], X = side < 2 ? -1 : (side < 4 ? w[0] : w[m - 1]);
+      if (P < 0 || touched[P]) continue;
+      PetscBool okside = PETSC_TRUE;
+      /* P's triangles on the curve's edges (and around X), and the receiving patch */
+      for (LmInt i = 0; i < m && okside; i++)
+        for (LmInt j = vs[w[i]]; j < vs[w[i] + 1]; j++) {
+          LmInt t = vt[j];
+          int   hb = 0;
+          if (part[t] != P) continue;
+          for (int k = 0; k < 3; k++) hb |= (i + 1 < m && s->tri[3 * t + k] == w[i + 1]);
+          if (!hb && w[i] != X) continue;
+          int dup = 0;
+          for (LmInt q = 0; q < nt; q++) dup |= mv[q] == t;
+          if (dup) continue;
+          if (nt >= 64) {
+            okside = PETSC_FALSE;
+            break;
+          }
+          mv[nt++] = t;
+        }
+      if (X >= 0 && nt > 0)
+        for (LmInt j = vs[X]; j < vs[X + 1] && Q < 0; j++) {
+          LmInt u = vt[j];
+          if (part[u] != P && s->tag[u] == s->tag[mv[0]] && !touched[part[u]]) Q = part[u];
+        }
+      else
+        for (LmInt q = 0; q < nt; q++)
+          for (int e = 0; e < 3; e++) {
+            LmInt u = s->nbr[3 * mv[q] + e];
+            if (u < 0 || part[u] == P || s->tag[u] != s->tag[mv[q]] || touched[part[u]]) continue;
+            if (Q < 0) Q = part[u];
+          }
+      if (!okside || Q < 0 || nt == 0 || nt >= L->cnt[P]) continue;
+      /* new lists of P and Q */
+      LmInt *lp, *lq, np_ = 0, nq = 0;
+      PetscCall(PetscMalloc1(L->cnt[P] + 1, &lp));
+      PetscCall(PetscMalloc1(L->cnt[Q] + nt + 1, &lq));
+      for (LmInt i = 0; i < L->cnt[P]; i++) {
+        int isv = 0;
+        for (LmInt q = 0; q < nt; q++) isv |= mv[q] == L->tri[P][i];
+        if (!isv) lp[np_++] = L->tri[P][i];
+      }
+      for (LmInt i = 0; i < L->cnt[Q]; i++) lq[nq++] = L->tri[Q][i];
+      for (LmInt q = 0; q < nt; q++) lq[nq++] = mv[q];
+      PetscBool good = PETSC_TRUE;
+      for (int k = 0; k < 2 && good; k++) {
+        LmPatch pt;
+        LmInt   chi, genus;
+        PetscCall(LmPatchBuild(s, k ? nq : np_, k ? lq : lp, &pt));
+        LmPatchGenus(&pt, &chi, &genus);
+        good = genus == 0 && pt.nloops == 1;
+        PetscCall(LmPatchFree(&pt));
+      }
+      if (!good) {
+        PetscCall(PetscInfo(NULL, "short contact: patch %d -> %d would not keep both discs\n", (int)P, (int)Q));
+        PetscCall(PetscFree(lp));
+        PetscCall(PetscFree(lq));
+        continue;
+      }
+      for (LmInt q = 0; q < nt; q++) part[mv[q]] = Q;
+      PetscCall(PetscFree(L->tri[P]));
+      PetscCall(PetscFree(L->tri[Q]));
+      L->tri[P] = lp, L->cnt[P] = np_;
+      L->tri[Q] = lq, L->cnt[Q] = nq;
+      redo[P] = redo[Q] = touched[P] = touched[Q] = 1;
+      *nmoved += nt;
+      PetscCall(PetscInfo(NULL, "patch %d touches a fixed line over %g h only: %d triangles given to patch %d\n", (int)P, len, (int)nt, (int)Q));
+      break;
+    }
+  }
+  PetscCall(PetscFree(touched));
+  PetscCall(PetscFree(vs));
+  PetscCall(PetscFree(vt));
+  PetscCall(PetscFree(cs));
+  PetscCall(PetscFree(cvs));
+  PetscCall(PetscFree(cvv));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
 {
   LmSurface         s;
@@ -809,7 +929,16 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   r->rep.t_partition = t1 - t0;
   c1                 = cpu_now();
   r->rep.c_partition = c1 - c0;
-  PetscCall(map_patches(r, s, part, &npart, &L, &pm, &pmcap));
+  PetscCall(map_patches(r, s, part, &npart, &L, NULL, 0, &pm, &pmcap));
+  for (int round = 0; round < 3; round++) {
+    unsigned char *redo;
+    LmInt          nmoved, np0 = npart;
+    PetscCall(PetscCalloc1((size_t)npart + 1, &redo));
+    PetscCall(absorb_short_contacts(r, s, part, npart, &L, hscale, redo, &nmoved));
+    if (nmoved) PetscCall(map_patches(r, s, part, &npart, &L, redo, np0, &pm, &pmcap));
+    PetscCall(PetscFree(redo));
+    if (!nmoved) break;
+  }
   PetscCall(LmPartListsFree(&L));
   {
     PetscLogDouble t2;
