@@ -65,6 +65,7 @@ a=$cases/aorta_vmtk_raw
 run aorta_closed "$a/aorta-surface.stl" 10000 "$a/aorta-surface.stl"
 run aorta_open "$a/aorta-surface-open-ends.stl" 10000 "$a/aorta-surface-open-ends.stl"
 run aortic_arch "$cases/aortic_arch/aorta2.stl" 20000 "$cases/aortic_arch/aorta2.stl"
+run aortic_arch_smoothed "$cases/aortic_arch/aorta2_smoothed.stl" 20000 "$cases/aortic_arch/aorta2_smoothed.stl"
 run carotid "$cases/carotid_bifurcation/bifurcation.stl" 10000 "$cases/carotid_bifurcation/bifurcation.stl"
 run aneurysm "$cases/cerebral_aneurysm/aneurysm.stl" 10000 "$cases/cerebral_aneurysm/aneurysm.stl"
 run thoracic_aorta "$cases/thoracic_aorta_raw/aorta.stl" 10000 "$cases/thoracic_aorta_raw/aorta.stl" -remesh_smooth 10
