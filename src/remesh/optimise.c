@@ -409,19 +409,9 @@ static void tri_n(const double *a, const double *b, const double *c, double n[3]
 static int iso_ring_ok(const Iso *Z, LmInt v, LmInt rem, LmInt t0, LmInt t1, const double *x, double kfloor, double lmax, double ncos)
 {
   LmSurface s = Z->s;
-  double    nring[3] = {0, 0, 0};
-  /* the ring's mean normal stands in for the normals of slivers (not reliable) */
-  for (int w = 0; w < 2; w++) {
-    LmInt z = w ? rem : v;
-    if (z < 0) continue;
-    for (LmInt j = Z->vs[z]; j < Z->vs[z + 1]; j++) {
-      LmInt t = Z->vt[j];
-      double n[3];
-      if (s->tri[3 * t] < 0) continue;
-      tri_n(s->xyz + 3 * s->tri[3 * t], s->xyz + 3 * s->tri[3 * t + 1], s->xyz + 3 * s->tri[3 * t + 2], n);
-      for (int i = 0; i < 3; i++) nring[i] += n[i];
-    }
-  }
+  /* the ring's mean normal over the triangles of the same tag stands in for the normal of a sliver (not
+     reliable); at a cap rim, mixing the cap's and the wall's normals would tilt it by ~45 degrees and
+     block the collapse of the rim's short edges */
   for (int w = 0; w < 2; w++) {
     LmInt z = w ? rem : v;
     if (z < 0) continue;
@@ -435,8 +425,21 @@ static int iso_ring_ok(const Iso *Z, LmInt v, LmInt rem, LmInt t0, LmInt t1, con
         P[k]    = s->xyz + 3 * q;
       }
       tri_n(P[0], P[1], P[2], nold);
-      if (LmTriKappa(P[0], P[1], P[2]) < 0.2)
+      if (LmTriKappa(P[0], P[1], P[2]) < 0.2) {
+        double nring[3] = {0, 0, 0};
+        for (int w2 = 0; w2 < 2; w2++) {
+          LmInt z2 = w2 ? rem : v;
+          if (z2 < 0) continue;
+          for (LmInt j2 = Z->vs[z2]; j2 < Z->vs[z2 + 1]; j2++) {
+            LmInt  t2 = Z->vt[j2];
+            double n2[3];
+            if (s->tri[3 * t2] < 0 || s->tag[t2] != s->tag[t]) continue;
+            tri_n(s->xyz + 3 * s->tri[3 * t2], s->xyz + 3 * s->tri[3 * t2 + 1], s->xyz + 3 * s->tri[3 * t2 + 2], n2);
+            for (int i = 0; i < 3; i++) nring[i] += n2[i];
+          }
+        }
         for (int i = 0; i < 3; i++) nold[i] = nring[i];
+      }
       for (int k = 0; k < 3; k++) {
         LmInt q = s->tri[3 * t + k];
         if (q == z) P[k] = x;
@@ -496,6 +499,7 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
         PetscCall(LmSurfaceAddTriangle(s, id, b, c, s->tag[t], &tn));
         s->tri[3 * u + (f + 1) % 3] = id;
         PetscCall(LmSurfaceAddTriangle(s, id, a, d, s->tag[u], &tn));
+        if (Z->tagcnt) Z->tagcnt[s->tag[t]]++, Z->tagcnt[s->tag[u]]++; /* the counts guard rim collapses */
         Z->touched[a] = Z->touched[b] = Z->touched[c] = Z->touched[d] = 1;
         (*nops)++;
         break;
