@@ -54,6 +54,7 @@ lumen_tetgen_module = shared_module('lumen_tetgen', lumen_tetgen_sources, depend
 lumen_modules = [lumen_vtk_module, lumen_vdb_module, lumen_tetgen_module]
 lumen_dep = declare_dependency(link_with : liblumen, include_directories : lumen_inc, dependencies : deps)
 
-lumen_exe = executable('lumen', lumen_cli_sources, dependencies : lumen_dep, install : true)
+# link_depends: 'ninja lumen' also builds the modules lumen loads at run time
+lumen_exe = executable('lumen', lumen_cli_sources, dependencies : lumen_dep, link_depends : lumen_modules, install : true)
 
 subdir('tests')
