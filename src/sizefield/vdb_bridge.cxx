@@ -8,7 +8,8 @@
 // maximum is the radius of the largest inscribed ball touching there; curvature-based h <= 2 pi/(n k);
 // min/max clamps; a gradation bound h(v) <= h(w) + (g - 1) |v - w| along surface edges (a discrete
 // Lipschitz envelope, Borouchaki et al. 1998).  Values computed on the surface vertices are stamped into a
-// sparse FloatGrid (each vertex sets the voxels around it, keeping the minimum) and sampled trilinearly.
+// sparse FloatGrid (each vertex sets the voxels around it, and large triangles their interior, keeping the
+// minimum) and sampled trilinearly over the stamped voxels.
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
@@ -19,11 +20,27 @@
 
 #include "sizefieldimpl.h"
 
+// Trilinear interpolation over the stamped (active) voxels only, renormalised by their weights: a plain
+// BoxSampler blends in the background 0 at the edge of the band, and so returned sizes tending to 0
+// between sparse input vertices (a cap of the smoothed aorta2, 22 input triangles of 0.05 cm^2 against
+// a 0.09 cm voxel, got 10^5 triangles; the core's inner points near the band's edge got tiny sizes).
+// No active voxel among the 8: 0 (the caller uses the far value).
 static double grid_sample(void *g, const double x[3])
 {
   const openvdb::FloatGrid &grid = **static_cast<openvdb::FloatGrid::Ptr *>(g);
-  openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> smp(grid);
-  return smp.wsSample(openvdb::Vec3d(x[0], x[1], x[2]));
+  auto                      acc  = grid.getConstAccessor();
+  openvdb::Vec3d            q    = grid.transform().worldToIndex(openvdb::Vec3d(x[0], x[1], x[2]));
+  openvdb::Coord            c0(openvdb::Coord::floor(q));
+  double                    f[3] = {q[0] - c0.x(), q[1] - c0.y(), q[2] - c0.z()}, sw = 0, sv = 0;
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++)
+      for (int k = 0; k < 2; k++) {
+        float val;
+        if (!acc.probeValue(c0.offsetBy(i, j, k), val)) continue;
+        double w = (i ? f[0] : 1 - f[0]) * (j ? f[1] : 1 - f[1]) * (k ? f[2] : 1 - f[2]);
+        sw += w, sv += w * val;
+      }
+  return sw > 1e-12 ? sv / sw : 0;
 }
 
 static void grid_free(void *g) { delete static_cast<openvdb::FloatGrid::Ptr *>(g); }
@@ -142,6 +159,30 @@ extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
           acc.setValue(q, (float)hv[v]);
         }
     hs += hv[v];
+  }
+  // triangles larger than the stamps (flat caps keep a few large input triangles): their interior is
+  // stamped too, at points spaced one voxel apart with the linearly interpolated value, so every surface
+  // point lies in the band
+  for (LmInt t = 0; t < s->ntri; t++) {
+    const LmInt *v = s->tri + 3 * t;
+    double       lmax = std::max({LmDist3(s->xyz + 3 * v[0], s->xyz + 3 * v[1]), LmDist3(s->xyz + 3 * v[1], s->xyz + 3 * v[2]), LmDist3(s->xyz + 3 * v[2], s->xyz + 3 * v[0])});
+    if (lmax <= 2 * vs) continue;
+    int m = (int)std::min(4096.0, std::ceil(lmax / vs));
+    for (int a = 0; a <= m; a++)
+      for (int b = 0; a + b <= m; b++) {
+        double wa = (double)a / m, wb = (double)b / m, wc = 1 - wa - wb, x[3];
+        for (int i = 0; i < 3; i++) x[i] = wa * s->xyz[3 * v[0] + i] + wb * s->xyz[3 * v[1] + i] + wc * s->xyz[3 * v[2] + i];
+        float          h = (float)(wa * hv[v[0]] + wb * hv[v[1]] + wc * hv[v[2]]);
+        openvdb::Coord c = xform->worldToIndexCellCentered(openvdb::Vec3d(x[0], x[1], x[2]));
+        for (int i = -1; i <= 1; i++)
+          for (int j = -1; j <= 1; j++)
+            for (int k = -1; k <= 1; k++) {
+              openvdb::Coord q(c.x() + i, c.y() + j, c.z() + k);
+              float          old;
+              if (acc.probeValue(q, old) && old <= h) continue;
+              acc.setValue(q, h);
+            }
+      }
   }
   sf->hfar     = s->np ? hs / s->np : sf->h;
   sf->grid     = new openvdb::FloatGrid::Ptr(grid);

@@ -1,5 +1,6 @@
 /* size fields (OpenVDB bridge): uniform, radius-based (h = f r with r from the unsigned distance field),
- * clamps, gradation bound, scaling and the triangle-count integral, on in-memory tubes. */
+ * clamps, gradation bound, scaling and the triangle-count integral, on in-memory tubes; sizes across
+ * large cap triangles. */
 #include "lmsizefield.h"
 #include "lmtest.h"
 #include "../remesh/synth.h"
@@ -69,6 +70,27 @@ int main(int argc, char **argv)
       }
     printf("curvature (40 per turn) + clamp 1 + gradation 1.2: largest |dh|/|dx| %.3f, largest h %.3f\n", worst, hmax);
     LM_EXPECT(worst < 0.2 * 1.5 && hmax <= 1.0 + 1e-6, "gradation %.3f, hmax %g", worst, hmax);
+  }
+  LM_TRY(LmSizeFieldDestroy(&sf));
+  LM_TRY(LmSurfaceDestroy(&s));
+  /* a capped tube whose caps are single fans (triangles 15 voxels long, as the flat caps of a smoothed
+     segmentation keep): the radius field sampled across a cap must stay near the rim's values, not blend
+     in the grid's empty background (sizes tending to 0 made 10^5 triangles per cap on aorta2_smoothed) */
+  LM_TRY(synth_capped_tube(2.0, 20.0, 48, 60, 1, &s));
+  LM_TRY(LmSizeFieldCreate(&sf));
+  LM_TRY(LmSizeFieldSetRadius(sf, 0.5));
+  LM_TRY(LmSizeFieldBuild(sf, s));
+  {
+    double hv = PETSC_MAX_REAL, hvmax = 0, hc = PETSC_MAX_REAL, hcmax = 0;
+    for (LmInt v = 0; v < s->np; v++) hv = PetscMin(hv, LmSizeFieldEvaluate(sf, s->xyz + 3 * v)), hvmax = PetscMax(hvmax, LmSizeFieldEvaluate(sf, s->xyz + 3 * v));
+    for (int i = 0; i < 400; i++)
+      for (int j = 1; j < 40; j++) {
+        double rr = 2.0 * j / 40, th = 2 * PETSC_PI * (i + 0.37 * j) / 400, x[3] = {rr * cos(th), rr * sin(th), (i % 2) ? 20.0 : 0.0};
+        double h = LmSizeFieldEvaluate(sf, x);
+        hc = PetscMin(hc, h), hcmax = PetscMax(hcmax, h);
+      }
+    printf("radius field across single-fan caps: h in [%.3f, %.3f] (at the vertices [%.3f, %.3f])\n", hc, hcmax, hv, hvmax);
+    LM_EXPECT(hc >= 0.99 * hv && hcmax <= 1.01 * hvmax, "cap sizes [%g, %g] against vertex sizes [%g, %g]", hc, hcmax, hv, hvmax);
   }
   LM_TRY(LmSizeFieldDestroy(&sf));
   LM_TRY(LmSurfaceDestroy(&s));
