@@ -4,7 +4,9 @@
 # AND ../shared/tools/meshcheck.py (bench/volume_cases_check.py combines them): positive cells,
 # conforming (interior faces on two cells, boundary exactly wall + caps), no overlap (cells' volume =
 # enclosed volume), caps planar to 1e-9, >= 99 % of the wall with the full stack, core min dihedral >= 10.
-# One table row per case; exits non-zero when any case fails.
+# One table row per case (mc_inv: meshcheck's non-positive tets + invalid prisms; core_dih: the TetGen
+# core's smallest dihedral; lay_dih: the split layer tets' smallest..largest dihedral, lumen quality);
+# exits non-zero when any case fails.
 #   bench/volume_cases.sh [NAME ...]     (default: all; names as in the table)
 # Env: LUMEN_EXE (default build/lumen), BENCH_OUT (default /tmp/lumen_volume_cases), EXTRA (more options
 #      for every run, e.g. "-volume_size_radius 0.5").
@@ -21,8 +23,10 @@ BL="-bl_layers 5 -bl_thickness_re 450"
 # name | input (a case file, or phantom:KIND[:options]) | extra options for lumen mesh.
 # thoracic_aorta_raw: binary-mask marching cubes (staircase, z x10): Taubin denoising before the maps
 # and a finer target (the default 5000 triangles leave 12-unit edges on a 445-unit aorta).
-# aorta2_smoothed.stl: already smooth and fine; the default size (from its radius) would give 426k
-# triangles, so the same 20000 as its raw sibling is asked for.
+# aorta2_smoothed.stl: the same 20000 triangles as asked for the raw sibling's sweep in session 2 (the
+# radius field only grades; -remesh_triangles sets the count).  Where the remesher folds a coarse surface
+# through itself (thoracic at 10000, airways at 5000), lumen mesh remeshes with 1.4x the triangles
+# (-mesh_retries) and says so in the log.
 # airway_tree_raw: closed (no caps), genus 10: layers everywhere, core by TetGen; the 9 spurious handles
 # shorter than 10 mm are cut first (with all 10 handles kept, the remesher fails on one patch at its default
 # size; at -remesh_triangles 20000 it succeeds, and the layers then stop with a clear error at the 1.3 mm,
@@ -47,7 +51,7 @@ table=(
 
 want=" $* "
 rc=0
-printf '%-26s %8s %6s %10s %7s %6s %8s %4s %9s %4s %8s %8s  %s\n' case tets prisms min_vol full% reduc core_dih caps cap_plan conf cpu_s wall_s result
+printf '%-26s %8s %6s %6s %10s %7s %6s %8s %13s %4s %9s %4s %8s %8s  %s\n' case tets prisms mc_inv min_vol full% reduc core_dih lay_dih caps cap_plan conf cpu_s wall_s result
 for row in "${table[@]}"; do
   IFS='|' read -r name input opts <<< "$row"
   [ $# -gt 0 ] && [[ "$want" != *" $name "* ]] && continue
@@ -80,7 +84,7 @@ import json, sys
 name, cpu, wall = sys.argv[1:4]
 d = json.loads('''$res''')
 ok = not d["fail"]
-print(f"{name:<26} {d['tets']:>8} {d['prisms']:>6} {d['min_volume']:>10.3g} {d['full_stack_pct']:>7.2f} {d['reduced_vertices']:>6} {d['core_min_dihedral']:>8.2f} {d['ncaps']:>4} {d['cap_planarity']:>9.1e} {'yes' if d['conforming'] else 'NO':>4} {cpu:>8} {wall:>8}  {'ok' if ok else 'FAIL: ' + '; '.join(d['fail'])}")
+print(f"{name:<26} {d['tets']:>8} {d['prisms']:>6} {d['meshcheck_invalid']:>6} {d['min_volume']:>10.3g} {d['full_stack_pct']:>7.2f} {d['reduced_vertices']:>6} {d['core_min_dihedral']:>8.2f} {d['layer_min_dihedral']:>6.2f}..{d['layer_max_dihedral']:<6.1f} {d['ncaps']:>4} {d['cap_planarity']:>9.1e} {'yes' if d['conforming'] else 'NO':>4} {cpu:>8} {wall:>8}  {'ok' if ok else 'FAIL: ' + '; '.join(d['fail'])}")
 sys.exit(0 if ok else 1)
 PY
 done

@@ -57,6 +57,7 @@ def main(argv):
     ntn = mc.get("tet_nonpositive_volume", 0)
     npi = mc.get("prism_invalid", 0)
     out["min_volume"] = minv
+    out["meshcheck_invalid"] = int(ntn + npi)
     if ntn or npi or q.get("tet_nonpositive_volume", 0) or (len(T) and minv <= 0):
         fail.append(f"non-positive cells: meshcheck {ntn} tets {npi} prisms, lumen quality {q.get('tet_nonpositive_volume')}, min volume {minv:.3g}")
     # conformity
@@ -104,7 +105,11 @@ def main(argv):
     out["reduced_vertices"] = int(rr.group(1)) if rr else 0
     core = [g for g in q.get("groups", []) if g.get("name") == "fluid_core"]
     out["core_min_dihedral"] = float(core[0]["dihedral_min_deg"]) if core else -1.0
-    out["meshcheck_min_dihedral"] = float(mc.get("dihedral_min_deg", -1))
+    # meshcheck's dihedral figures pair faces of mixed orientation (some angles come out as 180 - angle):
+    # the layer's extreme angles are taken from `lumen quality` (checked against numpy on ph_pipe)
+    layer = [g for g in q.get("groups", []) if g.get("name") == "fluid_layer"]
+    out["layer_min_dihedral"] = float(layer[0]["dihedral_min_deg"]) if layer else -1.0
+    out["layer_max_dihedral"] = float(layer[0]["dihedral_max_deg"]) if layer else -1.0
     if not core or out["core_min_dihedral"] < 10:
         fail.append(f"core min dihedral {out['core_min_dihedral']:.2f} deg (< 10)")
     out["fail"] = fail

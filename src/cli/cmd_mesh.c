@@ -1,6 +1,7 @@
 /* lumen mesh IN.stl -o OUT.msh: repair + remesh + volume in one step, with sensible defaults. */
 #include "cli.h"
 #include "lmio.h"
+#include "lmlayers.h"
 #include "lmremesh.h"
 #include "lmrepair.h"
 #include "lmvolume.h"
@@ -13,8 +14,13 @@ const char LmCmdMeshUsage[] =
   "  `lumen volume` (5 boundary layers of total thickness 0.1 R by default, TetGen core graded from the last\n"
   "  layer's face size to the surface's radius-relative size field: -volume_size_radius f -volume_size_match).  Options of all\n"
   "  stages apply (see `lumen repair -h`, `lumen remesh -h`, `lumen volume -h`).\n"
+  "  -remesh_triangles N sets the wall+cap triangle count (default 5000); the radius field only grades the\n"
+  "  sizes (h proportional to the local radius, scaled so that the count is N within 4 %), and the core's\n"
+  "  sizes follow the same field, matched to the surface's edges at the wall.\n"
   "  -mesh_surface FILE        also write the surface given to the volume mesher\n"
-  "  -mesh_no_remesh           skip the remeshing (the repaired surface is meshed as it is)\n";
+  "  -mesh_no_remesh           skip the remeshing (the repaired surface is meshed as it is)\n"
+  "  -mesh_retries K           when the remeshed surface self-intersects, remesh again with 1.4 x the\n"
+  "                            triangles, up to K times (default 2; 0: stop with the error)\n";
 
 PetscErrorCode LmCmdMesh(int argc, char **argv)
 {
@@ -22,7 +28,8 @@ PetscErrorCode LmCmdMesh(int argc, char **argv)
   char           out[PETSC_MAX_PATH_LEN], surf[PETSC_MAX_PATH_LEN] = "";
   LmSurface      s  = NULL, rs = NULL;
   LmRemesh       rm = NULL;
-  PetscBool      no_remesh = PETSC_FALSE;
+  PetscBool      no_remesh = PETSC_FALSE, uniform;
+  PetscInt       retries   = 2;
   LmVolume       v  = NULL;
   LmRepair       r  = NULL;
   LmVolumeMesher vm = NULL;
@@ -34,6 +41,7 @@ PetscErrorCode LmCmdMesh(int argc, char **argv)
        enough points around (the user's -remesh_size* options win) */
     PetscBool a, b, c;
     PetscCall(PetscOptionsHasName(NULL, NULL, "-remesh_size", &a));
+    uniform = a;
     PetscCall(PetscOptionsHasName(NULL, NULL, "-remesh_size_radius", &b));
     PetscCall(PetscOptionsHasName(NULL, NULL, "-remesh_size_curvature", &c));
     if (!a && !b && !c) PetscCall(PetscOptionsSetValue(NULL, "-remesh_size_radius", "0.4"));
@@ -61,7 +69,9 @@ PetscErrorCode LmCmdMesh(int argc, char **argv)
   PetscOptionsBegin(PETSC_COMM_SELF, NULL, "lumen mesh", "mesh");
   PetscCall(PetscOptionsString("-mesh_surface", "also write the surface given to the volume mesher", "LmCmdMesh", surf, surf, sizeof(surf), NULL));
   PetscCall(PetscOptionsBool("-mesh_no_remesh", "skip the remeshing", "LmCmdMesh", no_remesh, &no_remesh, NULL));
+  PetscCall(PetscOptionsInt("-mesh_retries", "remesh again with 1.4 x the triangles when the remeshed surface self-intersects, up to this many times", "LmCmdMesh", retries, &retries, NULL));
   PetscOptionsEnd();
+  PetscCheck(retries >= 0 && retries <= 10, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-mesh_retries %d: must be in [0, 10]", (int)retries);
   if (LmCliWantsHelp()) {
     PetscCall(LmRepairDestroy(&r));
     PetscCall(LmRemeshDestroy(&rm));
@@ -74,8 +84,25 @@ PetscErrorCode LmCmdMesh(int argc, char **argv)
   PetscCall(LmRepairApply(r, s));
   PetscCall(LmRepairReportView(r, NULL));
   if (!no_remesh) {
-    PetscCall(LmRemeshApply(rm, s, &rs));
-    PetscCall(LmRemeshView(rm, PETSC_VIEWER_STDOUT_SELF));
+    /* the remesher's optimiser can fold a coarse surface through itself (the staircased thoracic aorta at
+       10000 triangles, the airways at 5000): the volume mesher would stop on the crossing, so remesh finer
+       (a uniform -remesh_size has no count to raise) */
+    for (PetscInt k = 0;; k++) {
+      LmInt  t1, t2;
+      double where[3];
+      PetscCall(LmRemeshApply(rm, s, &rs));
+      PetscCall(LmRemeshView(rm, PETSC_VIEWER_STDOUT_SELF));
+      if (k >= retries || uniform) break;
+      PetscCall(LmSurfaceFindIntersection(rs, NULL, &t1, &t2, where));
+      if (t1 < 0) break;
+      {
+        LmRemeshReport rep;
+        PetscCall(LmRemeshGetReport(rm, &rep));
+        PetscCall(PetscPrintf(PETSC_COMM_SELF, "mesh: the remeshed surface (%d triangles) self-intersects near (%g %g %g): remeshing with %d triangles\n", (int)rep.ntri_out, where[0], where[1], where[2], (int)(1.4 * rep.ntri_out)));
+        PetscCall(LmRemeshSetTargetTriangles(rm, (LmInt)(1.4 * rep.ntri_out)));
+      }
+      PetscCall(LmSurfaceDestroy(&rs));
+    }
     PetscCall(LmSurfaceDestroy(&s));
     s = rs;
   }

@@ -4,3 +4,4 @@ e = executable('test_volume_cases', 'test_volume_cases.c', dependencies : lumen_
 test('volume_cases', e, env : test_env, suite : ['volume'], timeout : 300)
 e = executable('test_volume_crotch', 'test_volume_crotch.c', dependencies : lumen_dep, include_directories : test_inc)
 test('volume_crotch_gap', e, env : test_env, suite : ['volume'], timeout : 300)
+test('volume_mesh_cli', find_program('bash'), args : [files('test_mesh_cli.sh')], env : test_env, suite : ['volume'], timeout : 300)
