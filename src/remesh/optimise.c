@@ -46,52 +46,6 @@ PetscErrorCode LmProjectorFree(LmProjector *pr)
   PetscFunctionReturn(0);
 }
 
-/* closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5) */
-static void closest_on_tri(const double *p, const double *a, const double *b, const double *c, double *out)
-{
-  double ab[3], ac[3], ap[3], bp[3], cp[3];
-  LmSub3(b, a, ab);
-  LmSub3(c, a, ac);
-  LmSub3(p, a, ap);
-  double d1 = LmDot3(ab, ap), d2 = LmDot3(ac, ap);
-  if (d1 <= 0 && d2 <= 0) {
-    for (int i = 0; i < 3; i++) out[i] = a[i];
-    return;
-  }
-  LmSub3(p, b, bp);
-  double d3 = LmDot3(ab, bp), d4 = LmDot3(ac, bp);
-  if (d3 >= 0 && d4 <= d3) {
-    for (int i = 0; i < 3; i++) out[i] = b[i];
-    return;
-  }
-  double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    double v = d1 / (d1 - d3);
-    for (int i = 0; i < 3; i++) out[i] = a[i] + v * ab[i];
-    return;
-  }
-  LmSub3(p, c, cp);
-  double d5 = LmDot3(ab, cp), d6 = LmDot3(ac, cp);
-  if (d6 >= 0 && d5 <= d6) {
-    for (int i = 0; i < 3; i++) out[i] = c[i];
-    return;
-  }
-  double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    double w = d2 / (d2 - d6);
-    for (int i = 0; i < 3; i++) out[i] = a[i] + w * ac[i];
-    return;
-  }
-  double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    for (int i = 0; i < 3; i++) out[i] = b[i] + w * (c[i] - b[i]);
-    return;
-  }
-  double den = 1 / (va + vb + vc), v = vb * den, w = vc * den;
-  for (int i = 0; i < 3; i++) out[i] = a[i] + ab[i] * v + ac[i] * w;
-}
-
 /* Closest-point walk: from the host triangle, move to the closest triangle of the current triangle's
    vertex ring while that is strictly closer.  Each ring triangle is measured once per step: a triangle
    that shares a vertex with an earlier vertex of the current triangle, or with the previous triangle
@@ -106,8 +60,9 @@ void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, d
   LmInt           t = *host, prev[3] = {-1, -1, -1};
   double          best, x[3];
 
-  closest_on_tri(q, xyz + 3 * tri[3 * t], xyz + 3 * tri[3 * t + 1], xyz + 3 * tri[3 * t + 2], out);
-  best = LmDist3(q, out);
+  double          bq[3];
+
+  best = sqrt(LmClosestPointTriangle(q, xyz + 3 * tri[3 * t], xyz + 3 * tri[3 * t + 1], xyz + 3 * tri[3 * t + 2], out, bq));
   for (int it = 0; it < 64; it++) {
     LmInt        bt = t;
     const LmInt *tv = tri + 3 * t;
@@ -131,8 +86,7 @@ void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, d
           }
           if (skip) continue;
         }
-        closest_on_tri(q, xyz + 3 * uv[0], xyz + 3 * uv[1], xyz + 3 * uv[2], x);
-        double dx = q[0] - x[0], dy = q[1] - x[1], dz = q[2] - x[2], d2 = dx * dx + dy * dy + dz * dz;
+        double d2 = LmClosestPointTriangle(q, xyz + 3 * uv[0], xyz + 3 * uv[1], xyz + 3 * uv[2], x, bq);
         if (!(d2 < best2)) continue;
         double d = sqrt(d2);
         if (d < best - 1e-15 * (1 + d)) {
@@ -187,7 +141,27 @@ static void set_back(LmSurface s, LmInt X, LmInt from, LmInt to)
     if (s->nbr[3 * X + i] == from) s->nbr[3 * X + i] = to;
 }
 
-static PetscErrorCode swap_pass(LmSurface s, LmInt *nsw)
+/* may (a,b,c),(b,a,d) -> (a,d,c),(d,b,c) be made without a self-intersection? */
+static PetscErrorCode flip_clear(LmGuard *g, LmSurface s, LmInt t, LmInt u, LmInt a, LmInt b, LmInt c, LmInt d, PetscBool *clear)
+{
+  LmInt         tv[6] = {a, d, c, d, b, c}, ex[2] = {t, u};
+  const double *P[6];
+
+  PetscFunctionBegin;
+  for (int k = 0; k < 6; k++) P[k] = s->xyz + 3 * tv[k];
+  PetscCall(LmGuardClear(g, s, 2, tv, P, 2, ex, clear));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode flip_done(LmGuard *g, LmSurface s, LmInt t, LmInt u)
+{
+  PetscFunctionBegin;
+  PetscCall(LmGuardTouch(g, s, t));
+  PetscCall(LmGuardTouch(g, s, u));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode swap_pass(LmSurface s, LmGuard *g, LmInt *nsw)
 {
   PetscFunctionBegin;
   *nsw = 0;
@@ -220,6 +194,11 @@ static PetscErrorCode swap_pass(LmSurface s, LmInt *nsw)
       if (dnew < 0.5 || dnew < dold - 0.03) continue; /* the swap would fold or crease the surface */
       if (LmDot3(m0, n0) < 0.5 || LmDot3(m1, n1) < 0.5) continue;
       if (has_edge(s, t, c, d)) continue;
+      {
+        PetscBool clear;
+        PetscCall(flip_clear(g, s, t, u, a, b, c, d, &clear));
+        if (!clear) continue;
+      }
       LmInt Nbc = s->nbr[3 * t + (e + 1) % 3], Nca = s->nbr[3 * t + (e + 2) % 3];
       LmInt Nad = s->nbr[3 * u + (f + 1) % 3], Ndb = s->nbr[3 * u + (f + 2) % 3];
       /* t' = (a, d, c), u' = (d, b, c) */
@@ -229,6 +208,7 @@ static PetscErrorCode swap_pass(LmSurface s, LmInt *nsw)
       s->nbr[3 * u] = Ndb, s->nbr[3 * u + 1] = Nbc, s->nbr[3 * u + 2] = t;
       set_back(s, Nad, u, t);
       set_back(s, Nbc, t, u);
+      PetscCall(flip_done(g, s, t, u));
       (*nsw)++;
       break; /* t changed: go to the next triangle */
     }
@@ -257,7 +237,7 @@ static int ring_quality(LmSurface s, const LmInt *ring, LmInt n, const double *n
 }
 
 /* remove free vertices of valence 3 (their three triangles become one); the vertex stays unused */
-static PetscErrorCode remove_valence3(LmSurface s, const unsigned char *fixed, LmInt *vs, LmInt *vt, LmInt *fill, LmInt *nrem)
+static PetscErrorCode remove_valence3(LmSurface s, LmGuard *g, const unsigned char *fixed, LmInt *vs, LmInt *vt, LmInt *fill, LmInt *nrem)
 {
   LmInt nt = 0;
 
@@ -299,10 +279,18 @@ static PetscErrorCode remove_valence3(LmSurface s, const unsigned char *fixed, L
       dup = hb && hc;
     }
     if (dup) continue;
+    {
+      LmInt         tv[3] = {a, b, c};
+      const double *P[3]  = {s->xyz + 3 * a, s->xyz + 3 * b, s->xyz + 3 * c};
+      PetscBool     clear;
+      PetscCall(LmGuardClear(g, s, 1, tv, P, 3, t, &clear));
+      if (!clear) continue;
+    }
     /* (v, a, b) counter-clockwise means (a, b, ...) around: the new triangle is (a, b, c) */
     s->tri[3 * t[0]] = a, s->tri[3 * t[0] + 1] = b, s->tri[3 * t[0] + 2] = c;
     s->tri[3 * t[1]] = s->tri[3 * t[1] + 1] = s->tri[3 * t[1] + 2] = -1;
     s->tri[3 * t[2]] = s->tri[3 * t[2] + 1] = s->tri[3 * t[2] + 2] = -1;
+    PetscCall(LmGuardTouch(g, s, t[0]));
     (*nrem)++;
   }
   if (!*nrem) PetscFunctionReturn(0);
@@ -314,6 +302,7 @@ static PetscErrorCode remove_valence3(LmSurface s, const unsigned char *fixed, L
   s->ntri = nt;
   PetscCall(LmSurfaceInvalidate(s));
   PetscCall(LmSurfaceBuildAdjacency(s));
+  PetscCall(LmGuardRebuild(g, s)); /* triangle ids changed */
   PetscFunctionReturn(0);
 }
 
@@ -331,6 +320,7 @@ typedef struct {
   unsigned char *fixed, *open, *touched;
   LmInt         *vs, *vt, *val, *nfeat; /* nfeat: open boundary and tag-line edges at a vertex */
   LmInt         *tagcnt;                /* triangles per tag (NULL if the tags are too large) */
+  LmGuard       *g;                     /* no self-intersection from any change */
 } Iso;
 
 static double iso_h(const Iso *Z, const double *a, const double *b)
@@ -454,6 +444,54 @@ static int iso_ring_ok(const Iso *Z, LmInt v, LmInt rem, LmInt t0, LmInt t1, con
   return 1;
 }
 
+/* the same change (v to x, rem renamed v, t0 and t1 dropped): would the new ring meet another part of
+   the surface?  (guard.c; a ring of more than 64 triangles is refused) */
+static PetscErrorCode iso_ring_clear(const Iso *Z, LmInt v, LmInt rem, LmInt t0, LmInt t1, const double *x, PetscBool *clear)
+{
+  LmSurface     s = Z->s;
+  LmInt         tv[3 * 64], ex[2 * 64 + 2], n = 0, nex = 0;
+  const double *P[3 * 64];
+
+  PetscFunctionBegin;
+  *clear = PETSC_FALSE;
+  for (int w = 0; w < 2; w++) {
+    LmInt z = w ? rem : v;
+    if (z < 0) continue;
+    for (LmInt j = Z->vs[z]; j < Z->vs[z + 1]; j++) {
+      LmInt t = Z->vt[j];
+      if (s->tri[3 * t] < 0) continue;
+      if (nex >= 2 * 64 + 2 || n >= 64) PetscFunctionReturn(0);
+      ex[nex++] = t;
+      if (t == t0 || t == t1) continue;
+      for (int k = 0; k < 3; k++) {
+        LmInt q = s->tri[3 * t + k];
+        if (q == rem) q = v;
+        tv[3 * n + k] = q;
+        P[3 * n + k]  = q == v ? x : s->xyz + 3 * q;
+      }
+      n++;
+    }
+  }
+  PetscCall(LmGuardClear(Z->g, s, n, tv, P, nex, ex, clear));
+  PetscFunctionReturn(0);
+}
+
+/* after that change: triangles renamed, v moved */
+static PetscErrorCode iso_ring_done(const Iso *Z, LmInt v, LmInt rem, const double *x)
+{
+  LmSurface s = Z->s;
+
+  PetscFunctionBegin;
+  (void)x;
+  PetscCall(LmGuardPoint(Z->g, s, v));
+  for (int w = 0; w < 2; w++) {
+    LmInt z = w ? rem : v;
+    if (z < 0) continue;
+    for (LmInt j = Z->vs[z]; j < Z->vs[z + 1]; j++) PetscCall(LmGuardTouch(Z->g, s, Z->vt[j]));
+  }
+  PetscFunctionReturn(0);
+}
+
 /* the edge of t opposite... : t's edge e runs tri[e] -> tri[e+1] */
 static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
 {
@@ -491,6 +529,14 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
         for (int i = 0; i < 3; i++) m[i] = 0.5 * (s->xyz[3 * a + i] + s->xyz[3 * b + i]);
         LmInt hh = Z->host[a], id, tn;
         LmProjectorProject(Z->pr, m, &hh, x);
+        {
+          LmInt         q = s->np, tv[12] = {a, q, c, q, b, c, b, q, d, q, a, d}, ex[2] = {t, u};
+          const double *P[12];
+          PetscBool     clear;
+          for (int k = 0; k < 12; k++) P[k] = tv[k] == q ? x : s->xyz + 3 * tv[k];
+          PetscCall(LmGuardClear(Z->g, s, 4, tv, P, 2, ex, &clear));
+          if (!clear) continue;
+        }
         PetscCall(LmSurfaceAddPoint(s, x, &id));
         PetscCall(iso_grow(Z, s->np));
         Z->host[id] = hh, Z->fixed[id] = 0, Z->open[id] = 0, Z->touched[id] = 1;
@@ -499,6 +545,11 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
         PetscCall(LmSurfaceAddTriangle(s, id, b, c, s->tag[t], &tn));
         s->tri[3 * u + (f + 1) % 3] = id;
         PetscCall(LmSurfaceAddTriangle(s, id, a, d, s->tag[u], &tn));
+        PetscCall(LmGuardPoint(Z->g, s, id));
+        PetscCall(LmGuardTouch(Z->g, s, t));
+        PetscCall(LmGuardTouch(Z->g, s, u));
+        PetscCall(LmGuardTouch(Z->g, s, tn - 1));
+        PetscCall(LmGuardTouch(Z->g, s, tn));
         if (Z->tagcnt) Z->tagcnt[s->tag[t]]++, Z->tagcnt[s->tag[u]]++; /* the counts guard rim collapses */
         Z->touched[a] = Z->touched[b] = Z->touched[c] = Z->touched[d] = 1;
         (*nops)++;
@@ -551,16 +602,22 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
           hh = Z->host[keep];
           if (!iso_ring_ok(Z, keep, rem, t, u, x, 0.2, 4.0 / 3.0 * h, 0.7)) continue;
         }
+        {
+          PetscBool clear;
+          PetscCall(iso_ring_clear(Z, keep, rem, t, u, x, &clear));
+          if (!clear) continue;
+        }
         /* do it */
         for (LmInt j = Z->vs[rem]; j < Z->vs[rem + 1]; j++) {
           LmInt tr = Z->vt[j];
           for (int k = 0; k < 3; k++)
             if (s->tri[3 * tr + k] == rem) s->tri[3 * tr + k] = keep;
         }
-        for (int i = 0; i < 3; i++) s->xyz[3 * keep + i] = x[i];
-        Z->host[keep] = hh;
         s->tri[3 * t] = s->tri[3 * t + 1] = s->tri[3 * t + 2] = -1;
         if (u >= 0) s->tri[3 * u] = s->tri[3 * u + 1] = s->tri[3 * u + 2] = -1;
+        for (int i = 0; i < 3; i++) s->xyz[3 * keep + i] = x[i];
+        Z->host[keep] = hh;
+        PetscCall(iso_ring_done(Z, keep, rem, x));
         if (Z->tagcnt) {
           Z->tagcnt[s->tag[t]]--;
           if (u >= 0) Z->tagcnt[s->tag[u]]--;
@@ -592,6 +649,7 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
   if (*nops) {
     PetscCall(LmSurfaceInvalidate(s));
     PetscCall(LmSurfaceBuildAdjacency(s));
+    if (!split) PetscCall(LmGuardRebuild(Z->g, s)); /* triangle ids changed */
   }
   PetscFunctionReturn(0);
 }
@@ -633,6 +691,11 @@ static PetscErrorCode iso_valence_flips(Iso *Z, LmInt *nflips)
       if (dnew < 0.5 || dnew < dold - 0.03) continue;
       if (LmDot3(m0, n0) < 0.5 || LmDot3(m1, n1) < 0.5) continue;
       if (has_edge(s, t, c, d)) continue;
+      {
+        PetscBool clear;
+        PetscCall(flip_clear(Z->g, s, t, u, a, b, c, d, &clear));
+        if (!clear) continue;
+      }
       LmInt Nbc = s->nbr[3 * t + (e + 1) % 3], Nca = s->nbr[3 * t + (e + 2) % 3];
       LmInt Nad = s->nbr[3 * u + (f + 1) % 3], Ndb = s->nbr[3 * u + (f + 2) % 3];
       s->tri[3 * t] = a, s->tri[3 * t + 1] = d, s->tri[3 * t + 2] = c;
@@ -642,6 +705,7 @@ static PetscErrorCode iso_valence_flips(Iso *Z, LmInt *nflips)
       set_back(s, Nad, u, t);
       set_back(s, Nbc, t, u);
       Z->val[a]--, Z->val[b]--, Z->val[c]++, Z->val[d]++;
+      PetscCall(flip_done(Z->g, s, t, u));
       (*nflips)++;
       break;
     }
@@ -682,8 +746,14 @@ static PetscErrorCode iso_smooth(Iso *Z, double lambda)
     LmInt hh = Z->host[v];
     LmProjectorProject(Z->pr, q, &hh, x);
     if (!iso_ring_ok(Z, v, -1, -1, -1, x, 0.05, 0, 0.7)) continue;
+    {
+      PetscBool clear;
+      PetscCall(iso_ring_clear(Z, v, -1, -1, -1, x, &clear));
+      if (!clear) continue;
+    }
     for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x[i];
     Z->host[v] = hh;
+    PetscCall(iso_ring_done(Z, v, -1, x));
   }
   PetscFunctionReturn(0);
 }
@@ -749,11 +819,17 @@ static PetscErrorCode iso_fix_worst(Iso *Z, LmInt *nfix)
           LmProjectorProject(Z->pr, m, &hh, x);
         }
         if (!iso_ring_ok(Z, keep, rem, t, u, x, PetscMin(kt + 0.1, 0.5), 1.6 * h, 0.3)) continue;
+        {
+          PetscBool clear;
+          PetscCall(iso_ring_clear(Z, keep, rem, t, u, x, &clear));
+          if (!clear) continue;
+        }
         for (LmInt j = Z->vs[rem]; j < Z->vs[rem + 1]; j++)
           for (int k = 0; k < 3; k++)
             if (s->tri[3 * Z->vt[j] + k] == rem) s->tri[3 * Z->vt[j] + k] = keep;
         for (int i = 0; i < 3; i++) s->xyz[3 * keep + i] = x[i];
         Z->host[keep] = hh;
+        PetscCall(iso_ring_done(Z, keep, rem, x));
         for (int w = 0; w < 2; w++) {
           LmInt z = w ? rem : keep;
           for (LmInt j = Z->vs[z]; j < Z->vs[z + 1]; j++)
@@ -781,9 +857,15 @@ static PetscErrorCode iso_fix_worst(Iso *Z, LmInt *nfix)
         double lq = LmNorm3(nq);
         if (!(lq > 0) || LmDot3(m0, m1) < 0.3 || LmDot3(m0, nq) < 0.3 * lq || LmDot3(m1, nq) < 0.3 * lq) continue;
         if (has_edge(s, t, c, d)) continue;
+        {
+          PetscBool clear;
+          PetscCall(flip_clear(Z->g, s, t, u, a, b, c, d, &clear));
+          if (!clear) continue;
+        }
         /* rewrite both triangles; adjacency is rebuilt after the pass */
         s->tri[3 * t] = a, s->tri[3 * t + 1] = d, s->tri[3 * t + 2] = c;
         s->tri[3 * u] = d, s->tri[3 * u + 1] = b, s->tri[3 * u + 2] = c;
+        PetscCall(flip_done(Z->g, s, t, u));
         Z->touched[a] = Z->touched[b] = Z->touched[c] = Z->touched[d] = 1;
         (*nfix)++;
         break;
@@ -800,6 +882,7 @@ static PetscErrorCode iso_fix_worst(Iso *Z, LmInt *nfix)
     s->ntri = nt;
     PetscCall(LmSurfaceInvalidate(s));
     PetscCall(LmSurfaceBuildAdjacency(s));
+    PetscCall(LmGuardRebuild(Z->g, s)); /* triangle ids changed */
   }
   PetscFunctionReturn(0);
 }
@@ -821,33 +904,36 @@ static PetscErrorCode iso_improve(Iso *Z, LmInt rounds)
     PetscCall(iso_smooth(Z, 0.5));
     PetscCall(iso_smooth(Z, 0.5));
     nops = ns + nc;
-    if (getenv("LUMEN_DEBUG_OPTIMISE")) {
+    { /* (a linear sweep: cheap next to a round) */
       double kmin, kmean;
       PetscCall(LmSurfaceKappa(Z->s, &kmin, &kmean));
-      fprintf(stderr, "iso round %d: %d splits, %d collapses, %d flips; %d triangles, kappa min %.3f mean %.4f\n", (int)r, (int)ns, (int)nc, (int)nft, (int)Z->s->ntri, kmin, kmean);
+      PetscCall(PetscInfo(NULL, "iso round %d: %d splits, %d collapses, %d flips; %d triangles, kappa min %.3f mean %.4f\n", (int)r, (int)ns, (int)nc, (int)nft, (int)Z->s->ntri, kmin, kmean));
     }
   }
   for (int k = 0; k < 4; k++) {
     LmInt nfix;
     PetscCall(iso_fix_worst(Z, &nfix));
-    if (getenv("LUMEN_DEBUG_OPTIMISE")) fprintf(stderr, "worst-triangle repairs: %d\n", (int)nfix);
+    PetscCall(PetscInfo(NULL, "worst-triangle repairs: %d\n", (int)nfix));
     if (!nfix) break;
     PetscCall(iso_smooth(Z, 0.5));
   }
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmSizeField sf, double hscale, LmInt **host_io, unsigned char **fixed_io, LmInt niter, LmInt *nswaps)
+static PetscErrorCode optimise_run(LmSurface s, const LmProjector *pr, LmSizeField sf, double hscale, LmInt **host_io, unsigned char **fixed_io, LmInt niter, PetscBool guard, LmInt *nswaps)
 {
   LmInt *vs, *vt, *fill, *host;
   unsigned char *fixed;
+  LmGuard        G = {0};
 
   PetscFunctionBegin;
   *nswaps = 0;
   PetscCall(LmSurfaceBuildAdjacency(s));
+  G.off = !guard;
+  PetscCall(LmGuardRebuild(&G, s));
   if (sf && niter > 0) {
     Iso Z = {0};
-    Z.s = s, Z.pr = pr, Z.sf = sf, Z.hscale = hscale, Z.vcap = s->np;
+    Z.s = s, Z.pr = pr, Z.sf = sf, Z.hscale = hscale, Z.vcap = s->np, Z.g = &G;
     Z.host = *host_io, Z.fixed = *fixed_io;
     PetscCall(PetscCalloc1(Z.vcap + 1, &Z.open));
     PetscCall(PetscCalloc1(Z.vcap + 1, &Z.touched));
@@ -873,9 +959,9 @@ PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmSizeField sf, do
   PetscCall(PetscMalloc3((size_t)s->np + 1, &vs, 3 * (size_t)s->ntri + 1, &vt, (size_t)s->np + 1, &fill));
   for (LmInt it = 0; it < niter; it++) {
     LmInt nsw, nmoved = 0, nrem;
-    PetscCall(remove_valence3(s, fixed, vs, vt, fill, &nrem));
+    PetscCall(remove_valence3(s, &G, fixed, vs, vt, fill, &nrem));
     for (int k = 0; k < 3; k++) {
-      PetscCall(swap_pass(s, &nsw));
+      PetscCall(swap_pass(s, &G, &nsw));
       *nswaps += nsw;
       if (!nsw) break;
     }
@@ -943,9 +1029,25 @@ PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmSizeField sf, do
           for (int i = 0; i < 3; i++) best[i] = x1[i];
         }
       }
+      PetscBool clear = PETSC_FALSE;
       if (kbest >= 0 && (kbest > kold + 1e-9 || (sbest > ksum_old + 1e-9 && kbest >= PetscMin(kold, 0.6)))) {
+        LmInt         tv[3 * 64], nr = vs[v + 1] - vs[v];
+        const double *P[3 * 64];
+        for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x0[i];
+        if (nr <= 64) {
+          for (LmInt j = 0; j < nr; j++)
+            for (int k = 0; k < 3; k++) {
+              tv[3 * j + k] = s->tri[3 * vt[vs[v] + j] + k];
+              P[3 * j + k]  = tv[3 * j + k] == v ? best : s->xyz + 3 * tv[3 * j + k];
+            }
+          PetscCall(LmGuardClear(&G, s, nr, tv, P, nr, vt + vs[v], &clear));
+        }
+      }
+      if (clear) {
         for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = best[i];
         host[v] = hbest;
+        PetscCall(LmGuardPoint(&G, s, v));
+        for (LmInt j = vs[v]; j < vs[v + 1]; j++) PetscCall(LmGuardTouch(&G, s, vt[j]));
         nmoved++;
       } else
         for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x0[i];
@@ -953,5 +1055,44 @@ PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmSizeField sf, do
     if (!nmoved && it > 0) break;
   }
   PetscCall(PetscFree3(vs, vt, fill));
+  if (guard) PetscCall(PetscInfo(NULL, "optimise: self-intersection guard: %d changes refused, %d snapshots, %lld queries, %lld candidate triangles\n", (int)G.nreject, (int)G.nrebuild, (long long)G.nquery, (long long)G.ntest));
+  PetscCall(LmGuardFree(&G));
+  PetscFunctionReturn(0);
+}
+
+/* The improvement runs without the self-intersection guard first (it costs several times the
+   improvement itself); when the result intersects itself (two sheets of the surface closer than about
+   the triangle size: the crotch of two branches, a coarse size on a thin vessel), it is redone from
+   the same start with the guard (guard.c), which then admits no change that makes an intersection. */
+PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmSizeField sf, double hscale, LmInt **host_io, unsigned char **fixed_io, LmInt niter, LmInt *nswaps)
+{
+  LmSurface      s0;
+  LmInt         *host0, np0, nx = 0;
+  unsigned char *fixed0;
+
+  PetscFunctionBegin;
+  PetscCall(LmSurfaceDuplicate(s, &s0));
+  np0 = s->np;
+  PetscCall(PetscMalloc2((size_t)np0 + 1, &host0, (size_t)np0 + 1, &fixed0));
+  PetscCall(PetscArraycpy(host0, *host_io, np0));
+  PetscCall(PetscArraycpy(fixed0, *fixed_io, np0));
+  PetscCall(optimise_run(s, pr, sf, hscale, host_io, fixed_io, niter, PETSC_FALSE, nswaps));
+  PetscCall(LmSurfaceFindSelfIntersections(s, 0, &nx, NULL, NULL));
+  if (nx) {
+    LmInt nx0 = 0, nx1 = nx;
+    PetscCall(LmSurfaceSetSize(s, s0->np, s0->ntri));
+    PetscCall(PetscArraycpy(s->xyz, s0->xyz, 3 * (size_t)s0->np));
+    PetscCall(PetscArraycpy(s->tri, s0->tri, 3 * (size_t)s0->ntri));
+    PetscCall(PetscArraycpy(s->tag, s0->tag, s0->ntri));
+    PetscCall(LmSurfaceInvalidate(s));
+    PetscCall(PetscArraycpy(*host_io, host0, np0));
+    PetscCall(PetscArraycpy(*fixed_io, fixed0, np0));
+    PetscCall(LmSurfaceFindSelfIntersections(s, 0, &nx0, NULL, NULL));
+    PetscCall(optimise_run(s, pr, sf, hscale, host_io, fixed_io, niter, PETSC_TRUE, nswaps));
+    PetscCall(LmSurfaceFindSelfIntersections(s, 0, &nx, NULL, NULL));
+    PetscCall(PetscInfo(NULL, "optimise: %d self-intersecting triangle pairs without the guard: redone with it (%d pairs before the improvement, %d after)\n", (int)nx1, (int)nx0, (int)nx));
+  }
+  PetscCall(PetscFree2(host0, fixed0));
+  PetscCall(LmSurfaceDestroy(&s0));
   PetscFunctionReturn(0);
 }

@@ -635,12 +635,12 @@ static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea,
          maps with exponential area distortion (half of a closed vessel: 1e7 on the aorta) and would be
          split after its map anyway: split it before solving the map */
       split = aspect_of(&P, D) > maxaspect || bag > 2.5;
-      if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, aspect %g, isoperimetric ratio %g: split\n", (int)which, (int)nl, aspect_of(&P, D), bag);
-    } else if (getenv("LUMEN_DEBUG_PARTITION") && split) fprintf(stderr, "partition: part %d, %d triangles, chi %d, loops %d: split\n", (int)which, (int)nl, (int)(P.nv - P.ne + P.nt), (int)P.nloops);
+      if (split) PetscCall(PetscInfo(NULL, "partition: part %d, %d triangles, aspect %g, isoperimetric ratio %g: split\n", (int)which, (int)nl, aspect_of(&P, D), bag));
+    } else if (split) PetscCall(PetscInfo(NULL, "partition: part %d, %d triangles, chi %d, loops %d: split\n", (int)which, (int)nl, (int)(P.nv - P.ne + P.nt), (int)P.nloops));
     if (!split && nl > maxtri) { /* the map's sparse Cholesky costs O(n^1.5) in the patch size, and big
                                     patches of a fine input distort more */
       split = PETSC_TRUE;
-      if (getenv("LUMEN_DEBUG_PARTITION")) fprintf(stderr, "partition: part %d, %d triangles: split for its size\n", (int)which, (int)nl);
+      PetscCall(PetscInfo(NULL, "partition: part %d, %d triangles: split for its size\n", (int)which, (int)nl));
     }
     if (split) {
       PetscCall(split_part(s, part, which, npart, L, &P, A, B, dA, its, g2l, seen));

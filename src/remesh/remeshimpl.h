@@ -5,6 +5,7 @@
 
 #include "lmremesh.h"
 #include "lmsizefield.h"
+#include "aabb.h"
 #include <petscksp.h>
 #include <petscviewer.h>
 
@@ -136,6 +137,34 @@ PetscErrorCode LmProjectorCreate(LmSurface in, LmProjector *pr);
 PetscErrorCode LmProjectorFree(LmProjector *pr);
 /* Closest point of `in` to q found by a local walk from triangle *host (updated). */
 void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, double out[3]);
+
+/* ---- guard.c: no self-intersection from a local change ------------------------------------- */
+typedef struct {
+  LmSurface      sh;           /* snapshot of the live triangles (kept up to date, see guard.c) */
+  LmAABBTree     tree;         /* over sh; boxes only grow between snapshots */
+  LmInt         *sid;          /* snapshot triangle -> surface triangle */
+  LmInt         *inv, ninv;    /* surface triangle -> snapshot triangle or -1 */
+  LmInt         *pos, *leaf, *parent; /* tree position of a snapshot triangle, leaf of a position, parents */
+  unsigned char *dirty;        /* per surface triangle: new since the snapshot (in dl) */
+  LmInt          dcap, *dl, ndl, dlcap;
+  LmInt         *cand, ncand, ccap; /* scratch */
+  uint64_t       planar;       /* bit t: tag t (< 64) is planar (a cap) */
+  PetscBool      off;          /* no guard */
+  LmInt          nrebuild, nreject;
+  PetscInt64     nquery, ntest;
+} LmGuard;
+/* (Re)take the snapshot of s (dead triangles, tri[0] < 0, skipped) and build its tree.  Needed again
+   whenever triangle ids change.  g may be NULL (no guard) in all these functions. */
+PetscErrorCode LmGuardRebuild(LmGuard *g, LmSurface s);
+PetscErrorCode LmGuardFree(LmGuard *g);
+/* Point v of s was moved or added (call before LmGuardTouch on its triangles). */
+PetscErrorCode LmGuardPoint(LmGuard *g, LmSurface s, LmInt v);
+/* Triangle t of s changed (vertices renamed or moved) or is new. */
+PetscErrorCode LmGuardTouch(LmGuard *g, LmSurface s, LmInt t);
+/* Would the n triangles tv[3k..3k+2] with corners P[3k..3k+2], replacing the triangles excl[0..nex) of
+   s, meet each other or any other triangle of s other than through shared vertices or edges (exact
+   predicates)?  *clear = PETSC_TRUE when not (always with g NULL or before the first snapshot). */
+PetscErrorCode LmGuardClear(LmGuard *g, LmSurface s, LmInt n, const LmInt *tv, const double *const *P, LmInt nex, const LmInt *excl, PetscBool *clear);
 
 /* Edge swaps and tangential smoothing of `out` (vertices projected onto pr->in); fixed[v] vertices
    stay, constrained edges (tag or open boundaries) are never swapped.  With a size field sf, first
