@@ -26,7 +26,10 @@ tetgen = declare_dependency(dependencies : cxx.find_library('tet'), compile_args
 # VTK, OpenVDB and TetGen are used only through the bridge modules below, loaded with dlopen on first
 # use (src/io/module.c): linking them into lumen cost every process ~0.12 s CPU of start-up.
 dl = dependency('dl')
-deps = [petsc, mpi, m, dl]
+# CHOLMOD (already linked by PETSc) called directly by the remesher's map solves in worker threads;
+# pthreads for those threads (src/remesh/remesh.c, -remesh_threads)
+cholmod = declare_dependency(dependencies : cc.find_library('cholmod'), include_directories : include_directories('/usr/include/suitesparse', is_system : true))
+deps = [petsc, mpi, m, dl, cholmod, dependency('threads')]
 lumen_vtk_sources = []
 lumen_vdb_sources = []
 lumen_tetgen_sources = []

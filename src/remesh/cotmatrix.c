@@ -147,40 +147,40 @@ PetscErrorCode LmPatchFree(LmPatch *p)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, const double *fixedval, Mat *A, Vec *rhs)
+PetscErrorCode LmTripletsFree(LmTriplets *T)
 {
-  LmInt     *cnt, bs = lscm ? 2 : 1;
-  PetscInt  *nnz;
-  PetscScalar *r = NULL;
+  PetscFunctionBegin;
+  PetscCall(PetscFree3(T->i, T->j, T->v));
+  PetscCall(PetscMemzero(T, sizeof(*T)));
+  PetscFunctionReturn(0);
+}
+
+/* Element loop shared by the PETSc and the direct assembly: entries in the order the old MatSetValues
+   calls made them (per triangle, per row k, per column j; LSCM 2x2 blocks row-major), so that PETSc's
+   ADD_VALUES sums them in the same order.  Plain C and PetscMalloc only: safe in a worker thread. */
+PetscErrorCode LmCotmatrixTriplets(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, LmTriplets *T, double *rhs)
+{
+  LmInt  bs = lscm ? 2 : 1, n = ndof * bs;
+  size_t cap = (size_t)p->ntri * 9 * bs * bs + 1, nz = 0;
 
   PetscFunctionBegin;
-  PetscCall(PetscCalloc1((size_t)p->nv + 1, &cnt));
-  for (LmInt t = 0; t < p->ntri; t++)
-    for (int k = 0; k < 3; k++) cnt[p->tri[3 * t + k]]++;
-  PetscCall(PetscMalloc1((size_t)ndof * bs + 1, &nnz));
-  for (LmInt v = 0; v < p->nv; v++)
-    if (dof[v] >= 0)
-      for (LmInt c = 0; c < bs; c++) nnz[bs * dof[v] + c] = PetscMin((cnt[v] + 2) * bs, ndof * bs);
-  PetscCall(PetscFree(cnt));
-  PetscCall(MatCreateSeqAIJ(PETSC_COMM_SELF, ndof * bs, ndof * bs, 0, nnz, A));
-  PetscCall(PetscFree(nnz));
-  PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
-  if (rhs) {
-    PetscCall(VecCreateSeq(PETSC_COMM_SELF, ndof * bs, rhs));
-    PetscCall(VecSet(*rhs, 0));
-    PetscCall(VecGetArray(*rhs, &r));
-  }
+  PetscCheck(!lscm || nrhs == 1, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "conformal map matrix: one right-hand side (u, v interleaved), not %d", (int)nrhs);
+  PetscCall(PetscMemzero(T, sizeof(*T)));
+  T->n = n;
+  PetscCall(PetscMalloc3(cap, &T->i, cap, &T->j, cap, &T->v));
+  if (rhs)
+    for (LmInt k = 0; k < n * nrhs; k++) rhs[k] = 0;
   for (LmInt t = 0; t < p->ntri; t++) {
     const LmInt *tv = p->tri + 3 * t;
-    double       g[3][3], area, n[3], K[3][3], C[3][3] = {{0}};
-    if (!LmP1Gradients(p->xyz + 3 * tv[0], p->xyz + 3 * tv[1], p->xyz + 3 * tv[2], g, &area, n)) continue;
+    double       g[3][3], area, nrm[3], K[3][3], C[3][3] = {{0}};
+    if (!LmP1Gradients(p->xyz + 3 * tv[0], p->xyz + 3 * tv[1], p->xyz + 3 * tv[2], g, &area, nrm)) continue;
     for (int k = 0; k < 3; k++)
       for (int j = 0; j < 3; j++) {
         K[k][j] = area * LmDot3(g[k], g[j]);
         if (lscm) {
           double c[3];
           LmCross3(g[k], g[j], c);
-          C[k][j] = area * LmDot3(n, c);
+          C[k][j] = area * LmDot3(nrm, c);
         }
       }
     if (uniform || positive) {
@@ -201,25 +201,56 @@ PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndo
       for (int j = 0; j < 3; j++) {
         LmInt cj = dof[tv[j]];
         if (!lscm) {
-          if (cj >= 0) PetscCall(MatSetValue(*A, rk, cj, K[k][j], ADD_VALUES));
-          else if (r) r[rk] -= K[k][j] * fixedval[tv[j]];
+          if (cj >= 0) {
+            T->i[nz] = rk, T->j[nz] = cj, T->v[nz++] = K[k][j];
+          } else if (rhs)
+            for (LmInt c = 0; c < nrhs; c++) rhs[c * n + rk] -= K[k][j] * fixedval[nrhs * tv[j] + c];
         } else {
           /* rows (u_k, v_k), columns (u_j, v_j): [A -C; C A] (eq. 5) */
           double blk[2][2] = {{K[k][j], -C[k][j]}, {C[k][j], K[k][j]}};
           if (cj >= 0) {
-            PetscInt    rows[2] = {2 * rk, 2 * rk + 1}, cols[2] = {2 * cj, 2 * cj + 1};
-            PetscScalar vals[4] = {blk[0][0], blk[0][1], blk[1][0], blk[1][1]};
-            PetscCall(MatSetValues(*A, 2, rows, 2, cols, vals, ADD_VALUES));
-          } else if (r) {
+            for (int a = 0; a < 2; a++)
+              for (int b = 0; b < 2; b++) T->i[nz] = 2 * rk + a, T->j[nz] = 2 * cj + b, T->v[nz++] = blk[a][b];
+          } else if (rhs) {
             const double *fv = fixedval + 2 * tv[j];
-            r[2 * rk] -= blk[0][0] * fv[0] + blk[0][1] * fv[1];
-            r[2 * rk + 1] -= blk[1][0] * fv[0] + blk[1][1] * fv[1];
+            rhs[2 * rk] -= blk[0][0] * fv[0] + blk[0][1] * fv[1];
+            rhs[2 * rk + 1] -= blk[1][0] * fv[0] + blk[1][1] * fv[1];
           }
         }
       }
     }
   }
+  T->nz = (LmInt)nz;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, const double *fixedval, Mat *A, Vec *rhs)
+{
+  LmInt       *cnt, bs = lscm ? 2 : 1;
+  PetscInt    *nnz;
+  PetscScalar *r = NULL;
+  LmTriplets   T;
+
+  PetscFunctionBegin;
+  PetscCall(PetscCalloc1((size_t)p->nv + 1, &cnt));
+  for (LmInt t = 0; t < p->ntri; t++)
+    for (int k = 0; k < 3; k++) cnt[p->tri[3 * t + k]]++;
+  PetscCall(PetscMalloc1((size_t)ndof * bs + 1, &nnz));
+  for (LmInt v = 0; v < p->nv; v++)
+    if (dof[v] >= 0)
+      for (LmInt c = 0; c < bs; c++) nnz[bs * dof[v] + c] = PetscMin((cnt[v] + 2) * bs, ndof * bs);
+  PetscCall(PetscFree(cnt));
+  PetscCall(MatCreateSeqAIJ(PETSC_COMM_SELF, ndof * bs, ndof * bs, 0, nnz, A));
+  PetscCall(PetscFree(nnz));
+  PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
+  if (rhs) {
+    PetscCall(VecCreateSeq(PETSC_COMM_SELF, ndof * bs, rhs));
+    PetscCall(VecGetArray(*rhs, &r));
+  }
+  PetscCall(LmCotmatrixTriplets(p, dof, ndof, lscm, positive, uniform, 1, fixedval, &T, r));
   if (rhs) PetscCall(VecRestoreArray(*rhs, &r));
+  for (LmInt k = 0; k < T.nz; k++) PetscCall(MatSetValue(*A, T.i[k], T.j[k], T.v[k], ADD_VALUES));
+  PetscCall(LmTripletsFree(&T));
   /* rows with no entry (a vertex only in degenerate triangles): identity keeps the system regular */
   PetscCall(MatAssemblyBegin(*A, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(*A, MAT_FINAL_ASSEMBLY));

@@ -41,7 +41,7 @@ PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, double *uv)
+PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver solver, double *uv)
 {
   LmInt   *dof, ndof = 0, outer = -1;
   double   best = -1, *fix;
@@ -77,7 +77,18 @@ PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, double *uv)
   }
   for (LmInt v = 0; v < p->nv; v++)
     if (dof[v] == 0) dof[v] = ndof++;
-  if (ndof > 0) {
+  if (ndof > 0 && solver == LM_MAP_SOLVER_CHOLMOD) { /* one factorisation, both coordinates */
+    LmTriplets T;
+    double    *rhs, *xs;
+    PetscCall(PetscMalloc2(2 * (size_t)ndof, &rhs, 2 * (size_t)ndof, &xs));
+    PetscCall(LmCotmatrixTriplets(p, dof, ndof, PETSC_FALSE, PETSC_FALSE, uniform, 2, fix, &T, rhs));
+    PetscCall(LmSparseCholeskySolve(&T, 2, rhs, xs));
+    PetscCall(LmTripletsFree(&T));
+    for (LmInt v = 0; v < p->nv; v++)
+      if (dof[v] >= 0)
+        for (int c = 0; c < 2; c++) fix[2 * v + c] = xs[c * ndof + dof[v]];
+    PetscCall(PetscFree2(rhs, xs));
+  } else if (ndof > 0) {
     double *fu, *fv;
     PetscCall(PetscMalloc2(p->nv, &fu, p->nv, &fv));
     for (LmInt v = 0; v < p->nv; v++) {

@@ -6,7 +6,7 @@
 #include "remeshimpl.h"
 #include <math.h>
 
-PetscErrorCode LmLSCMMap(const LmPatch *p, double *uv)
+PetscErrorCode LmLSCMMap(const LmPatch *p, LmMapSolver solver, double *uv)
 {
   LmInt  *dof, ndof = 0, pa, pb, nb;
   double *fix, d = 0;
@@ -38,6 +38,24 @@ PetscErrorCode LmLSCMMap(const LmPatch *p, double *uv)
   PetscCall(PetscCalloc1(2 * (size_t)p->nv + 2, &fix));
   for (LmInt v = 0; v < p->nv; v++) dof[v] = (v == pa || v == pb) ? -1 : ndof++;
   fix[2 * pb] = d; /* pa at (0,0), pb at (d,0): uv in the units of the surface */
+  if (solver == LM_MAP_SOLVER_CHOLMOD) {
+    LmTriplets T;
+    double    *rhs, *xs;
+    PetscCall(PetscMalloc2(2 * (size_t)ndof + 1, &rhs, 2 * (size_t)ndof + 1, &xs));
+    PetscCall(LmCotmatrixTriplets(p, dof, ndof, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, 1, fix, &T, rhs));
+    PetscCall(LmSparseCholeskySolve(&T, 1, rhs, xs));
+    PetscCall(LmTripletsFree(&T));
+    for (LmInt v = 0; v < p->nv; v++)
+      if (dof[v] >= 0) {
+        fix[2 * v]     = xs[2 * dof[v]];
+        fix[2 * v + 1] = xs[2 * dof[v] + 1];
+      }
+    PetscCall(PetscArraycpy(uv, fix, 2 * p->nv));
+    PetscCall(PetscFree2(rhs, xs));
+    PetscCall(PetscFree(fix));
+    PetscCall(PetscFree(dof));
+    PetscFunctionReturn(0);
+  }
   PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, fix, &A, &b));
   PetscCall(VecDuplicate(b, &x));
   PetscCall(LmRemeshSolve(A, b, x, PETSC_TRUE));

@@ -7,7 +7,10 @@
  *   the triangle count misses the -remesh_triangles target by more than 4 %. */
 #include "remeshimpl.h"
 #include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <time.h>
+#include <unistd.h>
 
 /* CPU time of the process (seconds), next to PetscTime's wall clock: the machine may be shared */
 static double cpu_now(void)
@@ -32,7 +35,73 @@ struct _p_LmRemesh {
   LmSizeField    sf;
   LmRemeshReport rep;
   PetscBool      verbose;
+  LmMapSolver    solver;     /* map systems: CHOLMOD directly (thread-safe) or PETSc KSP */
+  LmInt          nthreads;   /* -remesh_threads: patches mapped and meshed on this many threads */
+  LmInt          nthreads_used; /* after the checks of LmRemeshApply */
 };
+
+/* ---- a minimal task pool: tasks 0..n-1 handed out in order by an atomic counter; each task writes
+   only its own results, so the outcome does not depend on the thread count or the schedule ---------- */
+typedef PetscErrorCode (*TaskFn)(void *ctx, LmInt task, LmInt thread);
+typedef struct {
+  TaskFn          fn;
+  void           *ctx;
+  LmInt           ntask;
+  atomic_int      next, failed;
+  PetscErrorCode *err;
+} TaskPool;
+typedef struct {
+  TaskPool *pool;
+  LmInt     thread;
+} TaskArg;
+
+static void *task_worker(void *arg)
+{
+  TaskArg  *a = (TaskArg *)arg;
+  TaskPool *P = a->pool;
+  for (;;) {
+    int k = atomic_fetch_add(&P->next, 1);
+    if (k >= P->ntask || atomic_load(&P->failed)) break;
+    P->err[k] = P->fn(P->ctx, (LmInt)k, a->thread);
+    if (P->err[k]) atomic_store(&P->failed, 1);
+  }
+  return NULL;
+}
+
+/* run fn(ctx, k, thread) for k in [0, ntask) on nthreads threads (the caller is thread 0); the error of
+   the first failing task (in task order) is returned */
+static PetscErrorCode run_tasks(LmInt nthreads, LmInt ntask, TaskFn fn, void *ctx)
+{
+  TaskPool  P;
+  TaskArg   args[16];
+  pthread_t th[16];
+  LmInt     nt = PetscMin(PetscMin(nthreads, ntask), 16), started = 1;
+
+  PetscFunctionBegin;
+  if (ntask <= 0) PetscFunctionReturn(0);
+  if (nt <= 1) {
+    for (LmInt k = 0; k < ntask; k++) PetscCall(fn(ctx, k, 0));
+    PetscFunctionReturn(0);
+  }
+  P.fn    = fn;
+  P.ctx   = ctx;
+  P.ntask = ntask;
+  atomic_init(&P.next, 0);
+  atomic_init(&P.failed, 0);
+  PetscCall(PetscCalloc1(ntask, &P.err));
+  for (LmInt t = 0; t < nt; t++) args[t].pool = &P, args[t].thread = t;
+  for (LmInt t = 1; t < nt; t++) {
+    if (pthread_create(&th[t], NULL, task_worker, &args[t])) break; /* fewer threads: still correct */
+    started++;
+  }
+  (void)task_worker(&args[0]);
+  for (LmInt t = 1; t < started; t++) pthread_join(th[t], NULL);
+  PetscErrorCode e = 0;
+  for (LmInt k = 0; k < ntask && !e; k++) e = P.err[k];
+  PetscCall(PetscFree(P.err));
+  PetscCall(e);
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
 {
@@ -46,6 +115,11 @@ PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
   (*r)->optimise  = 8;
   (*r)->laplace_its = 40;
   (*r)->maxtri      = 20000;
+  (*r)->solver      = LM_MAP_SOLVER_CHOLMOD;
+  {
+    long nc = sysconf(_SC_NPROCESSORS_ONLN);
+    (*r)->nthreads = (LmInt)PetscMax(1, PetscMin(nc, 4));
+  }
   PetscCall(LmSizeFieldCreate(&(*r)->sf));
   PetscFunctionReturn(0);
 }
@@ -112,6 +186,15 @@ PetscErrorCode LmRemeshSetFromOptions(LmRemesh r)
   PetscCheck(r->maxtri >= 64, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_partition_max_triangles %d: must be >= 64", (int)r->maxtri);
   PetscCheck(op >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_optimise %d: must be >= 0", (int)op);
   PetscCall(PetscOptionsBool("-verbose", "print per-patch details", "", r->verbose, &r->verbose, NULL));
+  {
+    const char *solvers[] = {"cholmod", "ksp"};
+    PetscInt    so = r->solver, nth = r->nthreads;
+    PetscCall(PetscOptionsEList("-map_solver", "map systems: CHOLMOD called directly (thread-safe) or PETSc KSP (-remesh_ksp_type, -remesh_pc_type; one thread)", "", solvers, 2, solvers[so], &so, NULL));
+    r->solver = (LmMapSolver)so;
+    PetscCall(PetscOptionsInt("-threads", "threads mapping and meshing patches (default: cores, at most 4; the result does not depend on it)", "", nth, &nth, NULL));
+    PetscCheck(nth >= 1 && nth <= 16, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_threads %d: must be in [1, 16]", (int)nth);
+    r->nthreads = (LmInt)nth;
+  }
   PetscOptionsEnd();
   r->map       = (LmRemeshMap)m;
   r->mesher    = (LmRemeshMesher)me;
@@ -212,6 +295,10 @@ typedef struct {
   LmPatch p;
   double *uv;
   int     valid;
+  /* the map computed ahead (possibly in a worker thread) for the driver in map_patches */
+  int     computed, disc;
+  LmInt   nf;
+  double  dist;
 } PatchMap;
 
 typedef struct {
@@ -253,10 +340,44 @@ static PetscErrorCode outpts_add(OutPts *o, const double x[3], LmInt host, unsig
   PetscFunctionReturn(0);
 }
 
-/* map every part; split parts that are not discs or whose map folds.  pm grows with *npart. */
+/* one patch's build, genus check and map (a task: reads s and its triangle list only) */
+typedef struct {
+  LmRemesh           r;
+  LmSurface          s;
+  const LmPartLists *L;
+  PatchMap          *pm;
+  const LmInt       *ids;
+} MapCtx;
+
+static PetscErrorCode map_task(void *ctx, LmInt k, LmInt thread)
+{
+  MapCtx   *c = (MapCtx *)ctx;
+  LmInt     which = c->ids[k], chi, genus;
+  PatchMap *q     = &c->pm[which];
+
+  PetscFunctionBegin;
+  PetscCall(LmPatchBuild(c->s, c->L->cnt[which], c->L->tri[which], &q->p));
+  LmPatchGenus(&q->p, &chi, &genus);
+  q->disc     = genus == 0 && q->p.nloops == 1;
+  q->nf       = 0;
+  q->dist     = 0;
+  q->computed = 1;
+  if (!q->disc && c->L->cnt[which] > 1) PetscFunctionReturn(0); /* to be split */
+  PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &q->uv));
+  if (c->r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, c->r->solver, q->uv));
+  else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, c->r->solver, q->uv));
+  PetscCall(LmMapCheck(&q->p, q->uv, &q->nf, &q->dist));
+  PetscFunctionReturn(0);
+}
+
+/* map every part; split parts that are not discs or whose map folds.  pm grows with *npart.  The maps
+   of all parts still to be visited are computed ahead in one batch of tasks (in parallel); the driver
+   then takes the decisions in part order exactly as a serial loop would (a split only changes the
+   split part and appends new ones, which the next batch maps), so the result is the serial one. */
 static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *npart, LmPartLists *L, const unsigned char *only, LmInt nonly, PatchMap **pm_out, LmInt *pmcap)
 {
   PatchMap *pm = *pm_out;
+  LmInt    *ids = NULL, idcap = 0;
 
   PetscFunctionBegin;
   for (LmInt which = 0; which < *npart; which++) {
@@ -270,19 +391,32 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       pm     = n;
       *pmcap = cap;
     }
-    LmInt nl = L->cnt[which], *list = L->tri[which];
+    LmInt nl = L->cnt[which];
     if (!nl) continue;
     PatchMap *q = &pm[which];
-    if (q->valid) {
-      PetscCall(LmPatchFree(&q->p));
-      PetscCall(PetscFree(q->uv));
-      q->valid = 0;
+    if (!q->computed) { /* a batch: this part and every later one still to visit */
+      LmInt nid = 0;
+      if (*npart - which > idcap) {
+        PetscCall(PetscFree(ids));
+        idcap = 2 * (*npart - which) + 16;
+        PetscCall(PetscMalloc1(idcap, &ids));
+      }
+      for (LmInt w = which; w < *npart; w++) {
+        if ((only && w < nonly && !only[w]) || !L->cnt[w] || pm[w].computed) continue;
+        if (pm[w].valid) {
+          PetscCall(LmPatchFree(&pm[w].p));
+          PetscCall(PetscFree(pm[w].uv));
+          pm[w].valid = 0;
+        }
+        ids[nid++] = w;
+      }
+      MapCtx ctx = {r, s, L, pm, ids};
+      PetscCall(run_tasks(r->nthreads_used, nid, map_task, &ctx));
     }
-    PetscCall(LmPatchBuild(s, nl, list, &q->p));
-    LmInt chi, genus, nf = 0;
-    double dist = 0;
-    LmPatchGenus(&q->p, &chi, &genus);
-    if (!(genus == 0 && q->p.nloops == 1) && nl > 1) {
+    q->computed = 0;
+    LmInt  nf = q->nf;
+    double dist = q->dist;
+    if (!q->disc && nl > 1) {
       LmInt np0 = *npart;
       PetscCall(LmPatchFree(&q->p));
       PetscCall(LmPartitionSplit(s, part, which, npart, L, r->laplace_its));
@@ -290,10 +424,6 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       which--;
       continue;
     }
-    PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &q->uv));
-    if (r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, q->uv));
-    else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, q->uv));
-    PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
     /* split down to 48 triangles before Tutte's fall-back: its uniform weights make poor triangles on
        raw staircase patches (aorta, harmonic map: kappa_min 0.23 with a 200-triangle floor, 0.88 with 48) */
     if ((nf > 0 || dist > r->maxdistortion) && nl > 48) {
@@ -308,7 +438,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       continue;
     }
     if (nf > 0) { /* small patch: Tutte's map is one-to-one on the circle */
-      PetscCall(LmHarmonicMap(&q->p, PETSC_TRUE, q->uv));
+      PetscCall(LmHarmonicMap(&q->p, PETSC_TRUE, r->solver, q->uv));
       PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
       r->rep.nfallback++;
     }
@@ -316,6 +446,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
     r->rep.distortion_max = PetscMax(r->rep.distortion_max, dist);
     q->valid              = 1;
   }
+  PetscCall(PetscFree(ids));
   *pm_out = pm;
   PetscFunctionReturn(0);
 }
@@ -632,7 +763,9 @@ static PetscErrorCode split_shared_chords(LmDel2 *d, const LmMapBack *mb, const 
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap *q, LmInt nc, const Curve *cs, const PointPatches *pp, LmInt *g2l, LmInt *k_of_gid, OutPts *o, OutTris *ot, PetscBool *ok)
+/* mesh_patch's output: the new interior points (no) and the triangles (ot), whose vertex ids are the
+   output ids of boundary points (>= 0) or -3 - i for the patch's new point i; merged in patch order */
+static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap *q, LmInt nc, const Curve *cs, const PointPatches *pp, LmInt *g2l, LmInt *k_of_gid, const OutPts *o, OutPts *no, OutTris *ot, PetscBool *ok)
 {
   LmDel2    d;
   LmMapBack mb;
@@ -742,7 +875,9 @@ static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap 
   if (*ok)
     for (LmInt k = 3; k < d.np; k++) {
       if (d.gid[k] >= 0) continue;
-      PetscCall(outpts_add(o, d.xyz + 3 * k, d.host[k], 0, &d.gid[k]));
+      LmInt li;
+      PetscCall(outpts_add(no, d.xyz + 3 * k, d.host[k], 0, &li));
+      d.gid[k] = -3 - li;
     }
   if (*ok)
     for (LmInt t = 0; t < d.nt; t++) {
@@ -883,6 +1018,45 @@ static PetscErrorCode absorb_short_contacts(LmRemesh r, LmSurface s, LmInt *part
   PetscFunctionReturn(0);
 }
 
+/* one patch's planar mesh (a task): with its map, or with Tutte's map when that does not cover it */
+typedef struct {
+  OutPts    pts;
+  OutTris   tris;
+  PetscBool ok;
+  LmInt     fallback;
+} MeshResult;
+typedef struct {
+  LmRemesh            r;
+  LmSurface           s;
+  PatchMap           *pm;
+  LmInt               nc;
+  const Curve        *cs;
+  const PointPatches *pp;
+  const OutPts       *o;
+  const LmInt        *ids;
+  MeshResult         *res;
+  LmInt             **g2l, **kog; /* per thread scratch, all -1 */
+} MeshCtx;
+
+static PetscErrorCode mesh_task(void *ctx, LmInt k, LmInt thread)
+{
+  MeshCtx    *c = (MeshCtx *)ctx;
+  LmInt       p = c->ids[k];
+  MeshResult *m = &c->res[k];
+
+  PetscFunctionBegin;
+  PetscCall(mesh_patch(c->r, c->s, p, &c->pm[p], c->nc, c->cs, c->pp, c->g2l[thread], c->kog[thread], c->o, &m->pts, &m->tris, &m->ok));
+  if (!m->ok) { /* fall back to Tutte's map: a convex boundary polygon, one-to-one (Floater) */
+    LmInt  nf;
+    double dist;
+    PetscCall(LmHarmonicMap(&c->pm[p].p, PETSC_TRUE, c->r->solver, c->pm[p].uv));
+    PetscCall(LmMapCheck(&c->pm[p].p, c->pm[p].uv, &nf, &dist));
+    m->fallback = 1;
+    PetscCall(mesh_patch(c->r, c->s, p, &c->pm[p], c->nc, c->cs, c->pp, c->g2l[thread], c->kog[thread], c->o, &m->pts, &m->tris, &m->ok));
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
 {
   LmSurface         s;
@@ -897,6 +1071,17 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   PetscCall(PetscTime(&t0));
   double c0 = cpu_now(), c1;
   PetscCall(PetscMemzero(&r->rep, sizeof(r->rep)));
+  { /* worker threads only where nothing global of PETSc is touched: the direct CHOLMOD solves, and no
+       -info, -log_view, -malloc_debug or -remesh_verbose output from the patches */
+    PetscBool         info, cset, excl, locked, logging, mdebug, mdump, minit;
+    PetscInfoCommFlag cf;
+    PetscCall(PetscInfoGetInfo(&info, &cset, &excl, &locked, &cf));
+    PetscCall(PetscLogIsActive(&logging));
+    PetscCall(PetscMallocGetDebug(&mdebug, &minit, &mdump));
+    r->nthreads_used = r->nthreads;
+    if (r->solver != LM_MAP_SOLVER_CHOLMOD || info || logging || mdebug || mdump || r->verbose) r->nthreads_used = 1;
+    if (r->nthreads_used != r->nthreads) PetscCall(PetscInfo(NULL, "remesh: one thread (-remesh_map_solver ksp, -info, -log_view, -malloc_debug or -remesh_verbose)\n"));
+  }
   PetscCheck(in->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing to remesh (no triangles)", in->name);
   PetscCall(LmSurfaceCheck(in));
   PetscCall(LmSurfaceDuplicate(in, &s));
@@ -1000,22 +1185,52 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
     for (LmInt i = 0; i < nbpts; i++) kog[i] = -1;
     {
       double save = hscale;
+      LmInt  nth = r->nthreads_used, nid = 0, *ids;
       PetscCall(LmSizeFieldScale(r->sf, hscale));
-      for (LmInt p = 0; p < npart; p++) {
-        PetscBool ok;
-        if (!pm[p].valid) continue;
-        PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, &pp, g2l, kog, &o, &ot, &ok));
-        if (!ok) { /* fall back to Tutte's map: a convex boundary polygon, one-to-one (Floater) */
-          LmInt  nf;
-          double dist;
-          if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d not covered with its map: Tutte fall-back\n", (int)p));
-          PetscCall(LmHarmonicMap(&pm[p].p, PETSC_TRUE, pm[p].uv));
-          PetscCall(LmMapCheck(&pm[p].p, pm[p].uv, &nf, &dist));
-          r->rep.nfallback++;
-          PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, &pp, g2l, kog, &o, &ot, &ok));
-          if (!ok) nfail++;
-        }
+      MeshCtx ctx = {r, s, pm, nc, cs, &pp, &o, NULL, NULL, NULL, NULL};
+      PetscCall(PetscMalloc1(npart + 1, &ids));
+      for (LmInt p = 0; p < npart; p++)
+        if (pm[p].valid) ids[nid++] = p;
+      ctx.ids = ids;
+      PetscCall(PetscCalloc1(nid + 1, &ctx.res));
+      PetscCall(PetscMalloc2(nth, &ctx.g2l, nth, &ctx.kog));
+      ctx.g2l[0] = g2l;
+      ctx.kog[0] = kog;
+      for (LmInt t = 1; t < nth; t++) {
+        PetscCall(PetscMalloc1((size_t)s->np + 1, &ctx.g2l[t]));
+        PetscCall(PetscMalloc1((size_t)nbpts + 1, &ctx.kog[t]));
+        for (LmInt v = 0; v < s->np; v++) ctx.g2l[t][v] = -1;
+        for (LmInt i = 0; i < nbpts; i++) ctx.kog[t][i] = -1;
       }
+      PetscCall(run_tasks(nth, nid, mesh_task, &ctx));
+      /* merge in patch order: the output numbering of the serial loop */
+      for (LmInt k = 0; k < nid; k++) {
+        MeshResult *m = &ctx.res[k];
+        LmInt      *map;
+        if (m->fallback && r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d not covered with its map: Tutte fall-back\n", (int)ids[k]));
+        r->rep.nfallback += m->fallback;
+        nfail += !m->ok;
+        PetscCall(PetscMalloc1(m->pts.np + 1, &map));
+        for (LmInt i = 0; i < m->pts.np; i++) PetscCall(outpts_add(&o, m->pts.xyz + 3 * i, m->pts.host[i], 0, &map[i]));
+        for (LmInt t = 0; t < m->tris.n; t++) {
+          LmInt v[3];
+          for (int j = 0; j < 3; j++) {
+            LmInt g = m->tris.tri[3 * t + j];
+            v[j]    = g >= 0 ? g : map[-3 - g];
+          }
+          PetscCall(outtris_add(&ot, v[0], v[1], v[2], m->tris.tag[t]));
+        }
+        PetscCall(PetscFree(map));
+        PetscCall(PetscFree3(m->pts.xyz, m->pts.host, m->pts.fixed));
+        PetscCall(PetscFree2(m->tris.tri, m->tris.tag));
+      }
+      for (LmInt t = 1; t < nth; t++) {
+        PetscCall(PetscFree(ctx.g2l[t]));
+        PetscCall(PetscFree(ctx.kog[t]));
+      }
+      PetscCall(PetscFree2(ctx.g2l, ctx.kog));
+      PetscCall(PetscFree(ctx.res));
+      PetscCall(PetscFree(ids));
       PetscCall(LmSizeFieldScale(r->sf, 1.0 / save));
     }
     for (LmInt c = 0; c < nc; c++) PetscCall(PetscFree4(cs[c].gid, cs[c].ea, cs[c].eb, cs[c].t));

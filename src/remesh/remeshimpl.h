@@ -36,15 +36,32 @@ void LmPatchGenus(const LmPatch *p, LmInt *chi, LmInt *genus);
    optionally as 2x2 blocks for (u,v) with the LSCM coupling C (eq. 5).  rhs (may be NULL) gets
    -K_{free,fixed} * fixedval (fixedval: 1 or 2 values per vertex).  Weights clamped when `positive`. */
 PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, const double *fixedval, Mat *A, Vec *rhs);
+/* The same matrix as coordinate triplets (duplicates to be summed, in the order LmCotmatrixAssemble adds
+   them) and nrhs right-hand sides rhs[c*n + row] from fixedval[nrhs*v + c] (LSCM: nrhs 1, fixedval 2 per
+   vertex).  No PETSc object: callable from worker threads. */
+typedef struct {
+  LmInt   n, nz;
+  LmInt  *i, *j;
+  double *v;
+} LmTriplets;
+PetscErrorCode LmCotmatrixTriplets(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, LmTriplets *T, double *rhs);
+PetscErrorCode LmTripletsFree(LmTriplets *T);
+/* cholesky.c: solve T x = b (T symmetric positive definite, upper triangle used) for nrhs right-hand
+   sides (column-major, n each) by CHOLMOD's simplicial Cholesky with AMD ordering, directly (thread-safe:
+   a private cholmod_common, no PETSc object). */
+PetscErrorCode LmSparseCholeskySolve(const LmTriplets *T, LmInt nrhs, const double *b, double *x);
 
 /* ---- harmonic.c / lscm.c -------------------------------------------------------------------- */
+/* How the map systems are solved: CHOLMOD directly (default; thread-safe) or PETSc KSP (prefix remesh_,
+   -remesh_ksp_type / -remesh_pc_type; main thread only). */
+typedef enum { LM_MAP_SOLVER_CHOLMOD = 0, LM_MAP_SOLVER_KSP = 1 } LmMapSolver;
 /* Solve A x = b with the stage's KSP (prefix remesh_; default Cholesky). */
 PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd);
 /* Harmonic map of a patch (eq. 2, 6): longest loop on the unit circle by arc length, other loops free
    (Neumann).  uniform = Tutte (uniform) weights, the one-to-one fallback.  uv: 2*nv output. */
-PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, double *uv);
+PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver solver, double *uv);
 /* Least-squares conformal map (eq. 3, 5): the two farthest boundary vertices pinned, free boundary. */
-PetscErrorCode LmLSCMMap(const LmPatch *p, double *uv);
+PetscErrorCode LmLSCMMap(const LmPatch *p, LmMapSolver solver, double *uv);
 /* Number of folded (non-positive, LmOrient2d) triangles of the patch in uv, after making the total
    area positive (flipping v if needed).  Also the max/min ratio of (3D area / uv area), `distortion`. */
 PetscErrorCode LmMapCheck(const LmPatch *p, double *uv, LmInt *nfolded, double *distortion);

@@ -5,3 +5,5 @@ test('remesh_maps', e, env : test_env, suite : ['remesh', 'asan'], timeout : 300
 test('remesh_cases', find_program('test_remesh_cases.sh'), env : test_env, suite : ['remesh'], timeout : 900)
 e = executable('test_remesh_partition', 'test_partition.c', dependencies : lumen_dep, include_directories : test_inc)
 test('remesh_partition', e, env : test_env, suite : ['remesh', 'asan'], timeout : 300)
+e = executable('test_remesh_threads', 'test_threads.c', dependencies : lumen_dep, include_directories : test_inc)
+test('remesh_threads', e, env : test_env, suite : ['remesh', 'asan'], timeout : 300)

@@ -49,10 +49,10 @@ int main(int argc, char **argv)
     LM_EXPECT(genus == 0 && p.nloops == 1 && chi == 1, "strip: genus %d, loops %d, chi %d", (int)genus, (int)p.nloops, (int)chi);
   }
   LM_TRY(PetscMalloc2(2 * p.nv, &uvh, 2 * p.nv, &uvc));
-  LM_TRY(LmHarmonicMap(&p, PETSC_FALSE, uvh));
+  LM_TRY(LmHarmonicMap(&p, PETSC_FALSE, LM_MAP_SOLVER_CHOLMOD, uvh));
   LM_TRY(LmMapCheck(&p, uvh, &nf, &dh));
   LM_EXPECT(nf == 0, "harmonic map of the strip folds %d triangles", (int)nf);
-  LM_TRY(LmLSCMMap(&p, uvc));
+  LM_TRY(LmLSCMMap(&p, LM_MAP_SOLVER_CHOLMOD, uvc));
   LM_TRY(LmMapCheck(&p, uvc, &nf, &dc));
   LM_EXPECT(nf == 0, "conformal map of the strip folds %d triangles", (int)nf);
   angle_distortion(&p, uvh, &mh, &xh);
