@@ -42,20 +42,30 @@ PetscErrorCode LmSurfaceBuildAdjacency(LmSurface s)
   PetscCall(PetscFree(s->nbr));
   PetscCall(PetscMalloc1(3 * (size_t)s->ntri + 1, &s->nbr));
   PetscCall(bucket_halfedges(s, &start, &he));
-  for (LmInt v = 0; v < s->np; v++) {
-    for (LmInt i = start[v]; i < start[v + 1]; i++) {
-      LmInt hi = he[i], other = he_to(s, hi) == v ? s->tri[hi] : he_to(s, hi);
-      LmInt cnt = 0, match = -1;
-      for (LmInt j = start[v]; j < start[v + 1]; j++) {
-        LmInt hj = he[j], oj = he_to(s, hj) == v ? s->tri[hj] : he_to(s, hj);
-        if (j == i || oj != other) continue;
-        cnt++;
-        match = hj;
+  {
+    LmInt *oth; /* the other end of each bucketed half-edge, computed once (not once per pair) */
+    size_t nh = 3 * (size_t)s->ntri;
+    PetscCall(PetscMalloc1(nh + 1, &oth));
+    for (LmInt v = 0; v < s->np; v++)
+      for (LmInt i = start[v]; i < start[v + 1]; i++) {
+        LmInt hi = he[i], b = he_to(s, hi);
+        oth[i]   = b == v ? s->tri[hi] : b;
       }
-      if (cnt == 0) s->nbr[hi] = -1;
-      else if (cnt == 1) s->nbr[hi] = match / 3;
-      else s->nbr[hi] = -2;
+    for (LmInt v = 0; v < s->np; v++) {
+      for (LmInt i = start[v]; i < start[v + 1]; i++) {
+        LmInt hi = he[i], other = oth[i];
+        LmInt cnt = 0, match = -1;
+        for (LmInt j = start[v]; j < start[v + 1]; j++) {
+          if (j == i || oth[j] != other) continue;
+          cnt++;
+          match = he[j];
+        }
+        if (cnt == 0) s->nbr[hi] = -1;
+        else if (cnt == 1) s->nbr[hi] = match / 3;
+        else s->nbr[hi] = -2;
+      }
     }
+    PetscCall(PetscFree(oth));
   }
   PetscCall(PetscFree(start));
   PetscCall(PetscFree(he));

@@ -54,25 +54,24 @@ PetscErrorCode LmPatchBuild(LmSurface s, LmInt ntri, const LmInt *gtri, LmPatch 
   PetscCall(PetscMalloc1(3 * (size_t)ntri + 1, &p->tri));
   PetscCall(PetscMalloc1((size_t)ntri + 1, &p->gtri));
   PetscCall(PetscArraycpy(p->gtri, gtri, ntri));
-  PetscCall(PetscMalloc1((size_t)s->np, &g2l));
-  for (LmInt v = 0; v < s->np; v++) g2l[v] = -1;
+  /* g2l holds local index + 1 (0: not seen): a zeroed allocation of the surface size, whose untouched
+     pages cost nothing (a patch of a 2M-triangle surface touches a small part of it) */
+  PetscCall(PetscCalloc1((size_t)s->np, &g2l));
   PetscCall(PetscMalloc1(nh + 1, &l2g));
   for (LmInt t = 0; t < ntri; t++)
     for (int k = 0; k < 3; k++) {
       LmInt g = s->tri[3 * gtri[t] + k];
-      if (g2l[g] < 0) {
-        g2l[g]        = p->nv;
+      if (!g2l[g]) {
+        g2l[g]        = p->nv + 1;
         l2g[p->nv++] = g;
       }
-      p->tri[3 * t + k] = g2l[g];
+      p->tri[3 * t + k] = g2l[g] - 1;
     }
   PetscCall(PetscMalloc1((size_t)p->nv + 1, &p->gv));
   PetscCall(PetscArraycpy(p->gv, l2g, p->nv));
   PetscCall(PetscMalloc1(3 * (size_t)p->nv + 1, &p->xyz));
   for (LmInt v = 0; v < p->nv; v++)
     for (int i = 0; i < 3; i++) p->xyz[3 * v + i] = s->xyz[3 * l2g[v] + i];
-  for (LmInt t = 0; t < ntri; t++)
-    for (int k = 0; k < 3; k++) g2l[s->tri[3 * gtri[t] + k]] = -1;
   PetscCall(PetscFree(g2l));
   PetscCall(PetscFree(l2g));
   /* boundary half-edges: unmatched after sorting by undirected key */
