@@ -111,5 +111,8 @@ PETSC_EXTERN PetscErrorCode LmSurfaceFindSelfIntersections(LmSurface s, LmInt ma
    (lumen's caps), whose nearly coplanar pairs would otherwise all take the exact-arithmetic path.  Pairs
    across different tags (a cap against the wall) are still tested.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmSurfaceFindSelfIntersectionsSkip(LmSurface s, LmInt nskip, const LmInt *skip, LmInt maxpairs, LmInt *npairs, LmInt *pairs, double *locations);
+/* LmSurfaceFindSelfIntersectionsThreads - the same on up to nthreads threads (independent sub-traversals
+   of the tree, lmtasks.h); the result does not depend on nthreads. */
+PETSC_EXTERN PetscErrorCode LmSurfaceFindSelfIntersectionsThreads(LmSurface s, LmInt nskip, const LmInt *skip, LmInt nthreads, LmInt maxpairs, LmInt *npairs, LmInt *pairs, double *locations);
 
 #endif

@@ -5,6 +5,7 @@
  * shared vertices and edges).  Cost O(n + candidate pairs). */
 #include "aabb.h"
 #include "predicates.h"
+#include "lmtasks.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -109,22 +110,20 @@ PetscErrorCode LmSurfaceFindSelfIntersections(LmSurface s, LmInt maxpairs, LmInt
 
 PetscErrorCode LmSurfaceFindSelfIntersectionsSkip(LmSurface s, LmInt nskip, const LmInt *skip, LmInt maxpairs, LmInt *npairs, LmInt *pairs, double *locations)
 {
-  LmAABBTree t;
-  PairList   out = {0, 0, NULL};
-  LmInt     *stack, sp = 0, cap = 1024;
+  PetscFunctionBegin;
+  PetscCall(LmSurfaceFindSelfIntersectionsThreads(s, nskip, skip, 1, maxpairs, npairs, pairs, locations));
+  PetscFunctionReturn(0);
+}
+
+/* the tandem descent from the node pairs (x0, y0): candidate pairs into out */
+static PetscErrorCode Traverse(LmAABBTree t, LmInt x0, LmInt y0, LmInt nskip, const LmInt *skip, PairList *out)
+{
+  LmInt *stack, sp = 0, cap = 1024;
 
   PetscFunctionBegin;
-  PetscCheck(maxpairs >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "%s: maxpairs %d < 0", s->name, (int)maxpairs);
-  PetscCheck(maxpairs == 0 || (pairs && locations), PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "%s: pairs/locations needed for maxpairs %d", s->name, (int)maxpairs);
-  *npairs = 0;
-  PetscCall(LmAABBTreeCreate(s, &t));
-  if (t->nnodes == 0) {
-    PetscCall(LmAABBTreeDestroy(&t));
-    PetscFunctionReturn(0);
-  }
   PetscCall(PetscMalloc1(2 * cap, &stack));
-  stack[sp++] = 0;
-  stack[sp++] = 0;
+  stack[sp++] = x0;
+  stack[sp++] = y0;
   while (sp > 0) {
     LmInt y = stack[--sp], x = stack[--sp];
     if (sp + 6 > 2 * cap) {
@@ -139,7 +138,7 @@ PetscErrorCode LmSurfaceFindSelfIntersectionsSkip(LmSurface s, LmInt nskip, cons
       if (t->child[x] < 0) {
         LmInt f = t->first[x], e = f + t->count[x];
         for (LmInt i = f; i < e; i++)
-          for (LmInt j = i + 1; j < e; j++) PetscCall(TestPair(t, i, j, nskip, skip, &out));
+          for (LmInt j = i + 1; j < e; j++) PetscCall(TestPair(t, i, j, nskip, skip, out));
       } else {
         LmInt l = t->child[x], r = l + 1;
         stack[sp++] = l, stack[sp++] = r;
@@ -152,7 +151,7 @@ PetscErrorCode LmSurfaceFindSelfIntersectionsSkip(LmSurface s, LmInt nskip, cons
     if (t->child[x] < 0 && t->child[y] < 0) {
       LmInt fx = t->first[x], ex = fx + t->count[x], fy = t->first[y], ey = fy + t->count[y];
       for (LmInt i = fx; i < ex; i++)
-        for (LmInt j = fy; j < ey; j++) PetscCall(TestPair(t, i, j, nskip, skip, &out));
+        for (LmInt j = fy; j < ey; j++) PetscCall(TestPair(t, i, j, nskip, skip, out));
     } else if (t->child[x] < 0 || (t->child[y] >= 0 && t->count[y] > t->count[x])) {
       LmInt c = t->child[y];
       stack[sp++] = x, stack[sp++] = c + 1;
@@ -164,6 +163,95 @@ PetscErrorCode LmSurfaceFindSelfIntersectionsSkip(LmSurface s, LmInt nskip, cons
     }
   }
   PetscCall(PetscFree(stack));
+  PetscFunctionReturn(0);
+}
+
+typedef struct {
+  LmAABBTree   t;
+  LmInt        nskip;
+  const LmInt *skip;
+  const LmInt *roots; /* 2 per task */
+  PairList    *out;   /* per task */
+} TraverseCtx;
+
+static PetscErrorCode TraverseTask(void *ctx, LmInt k, LmInt thread)
+{
+  TraverseCtx *c = (TraverseCtx *)ctx;
+  PetscFunctionBegin;
+  PetscCall(Traverse(c->t, c->roots[2 * k], c->roots[2 * k + 1], c->nskip, c->skip, &c->out[k]));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmSurfaceFindSelfIntersectionsThreads(LmSurface s, LmInt nskip, const LmInt *skip, LmInt nthreads, LmInt maxpairs, LmInt *npairs, LmInt *pairs, double *locations)
+{
+  LmAABBTree t;
+  PairList   out = {0, 0, NULL};
+
+  PetscFunctionBegin;
+  PetscCheck(maxpairs >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "%s: maxpairs %d < 0", s->name, (int)maxpairs);
+  PetscCheck(maxpairs == 0 || (pairs && locations), PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "%s: pairs/locations needed for maxpairs %d", s->name, (int)maxpairs);
+  *npairs = 0;
+  PetscCall(LmAABBTreeCreate(s, &t));
+  if (t->nnodes == 0) {
+    PetscCall(LmAABBTreeDestroy(&t));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(LmTasksThreads(nthreads, &nthreads));
+  if (nthreads <= 1) PetscCall(Traverse(t, 0, 0, nskip, skip, &out));
+  else {
+    /* the top of the descent, breadth first, until there are enough independent node pairs; each is
+       then traversed as a task; every leaf pair is still visited exactly once and the pairs are sorted
+       below, so the result is that of one traversal */
+    LmInt *buf0, *buf1, *roots, *next, nr = 1, cap = 64 * nthreads + 8;
+    PetscCall(PetscMalloc2(2 * cap, &buf0, 2 * cap, &buf1));
+    roots = buf0, next = buf1;
+    roots[0] = roots[1] = 0;
+    for (int level = 0; level < 64 && nr < 8 * nthreads; level++) {
+      LmInt nn = 0, grew = 0;
+      for (LmInt k = 0; k < nr && nn + 3 <= cap; k++) {
+        LmInt x = roots[2 * k], y = roots[2 * k + 1];
+        if (x == y && t->child[x] >= 0) {
+          LmInt l = t->child[x], r = l + 1;
+          next[2 * nn] = l, next[2 * nn + 1] = l, nn++;
+          next[2 * nn] = r, next[2 * nn + 1] = r, nn++;
+          next[2 * nn] = l, next[2 * nn + 1] = r, nn++;
+          grew = 1;
+        } else if (x != y && !FBoxOverlap(&t->box[6 * (size_t)x], &t->box[6 * (size_t)y])) {
+          grew = 1; /* dropped */
+        } else if (x != y && !(t->child[x] < 0 && t->child[y] < 0)) {
+          LmInt c;
+          if (t->child[x] < 0 || (t->child[y] >= 0 && t->count[y] > t->count[x])) {
+            c            = t->child[y];
+            next[2 * nn] = x, next[2 * nn + 1] = c, nn++;
+            next[2 * nn] = x, next[2 * nn + 1] = c + 1, nn++;
+          } else {
+            c            = t->child[x];
+            next[2 * nn] = c, next[2 * nn + 1] = y, nn++;
+            next[2 * nn] = c + 1, next[2 * nn + 1] = y, nn++;
+          }
+          grew = 1;
+        } else next[2 * nn] = x, next[2 * nn + 1] = y, nn++; /* a leaf pair */
+        if (nn + 3 > cap) { /* keep the rest as they are */
+          for (LmInt q = k + 1; q < nr; q++) next[2 * nn] = roots[2 * q], next[2 * nn + 1] = roots[2 * q + 1], nn++;
+          break;
+        }
+      }
+      LmInt *tmp = roots;
+      roots      = next;
+      next       = tmp;
+      nr         = nn;
+      if (!grew) break;
+    }
+    TraverseCtx ctx = {t, nskip, skip, roots, NULL};
+    PetscCall(PetscCalloc1(nr + 1, &ctx.out));
+    PetscCall(LmTasksRun(nthreads, nr, TraverseTask, &ctx));
+    for (LmInt k = 0; k < nr; k++) {
+      for (LmInt i = 0; i < ctx.out[k].n; i++) PetscCall(PairListPush(&out, ctx.out[k].p[i].a, ctx.out[k].p[i].b));
+      PetscCall(PetscFree(ctx.out[k].p));
+    }
+    PetscCall(PetscFree(ctx.out));
+    PetscCall(PetscFree2(buf0, buf1));
+  }
   if (out.n > 1) qsort(out.p, (size_t)out.n, sizeof(Pair), PairCmp);
   *npairs = out.n;
   for (LmInt k = 0; k < PetscMin(out.n, maxpairs); k++) {

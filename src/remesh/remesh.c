@@ -6,11 +6,9 @@
  *   the input surface (optimise.c) -> report.  The whole meshing is redone with a corrected size when
  *   the triangle count misses the -remesh_triangles target by more than 4 %. */
 #include "remeshimpl.h"
+#include "lmtasks.h"
 #include <math.h>
-#include <pthread.h>
-#include <stdatomic.h>
 #include <time.h>
-#include <unistd.h>
 
 /* CPU time of the process (seconds), next to PetscTime's wall clock: the machine may be shared */
 static double cpu_now(void)
@@ -40,69 +38,6 @@ struct _p_LmRemesh {
   LmInt          nthreads_used; /* after the checks of LmRemeshApply */
 };
 
-/* ---- a minimal task pool: tasks 0..n-1 handed out in order by an atomic counter; each task writes
-   only its own results, so the outcome does not depend on the thread count or the schedule ---------- */
-typedef PetscErrorCode (*TaskFn)(void *ctx, LmInt task, LmInt thread);
-typedef struct {
-  TaskFn          fn;
-  void           *ctx;
-  LmInt           ntask;
-  atomic_int      next, failed;
-  PetscErrorCode *err;
-} TaskPool;
-typedef struct {
-  TaskPool *pool;
-  LmInt     thread;
-} TaskArg;
-
-static void *task_worker(void *arg)
-{
-  TaskArg  *a = (TaskArg *)arg;
-  TaskPool *P = a->pool;
-  for (;;) {
-    int k = atomic_fetch_add(&P->next, 1);
-    if (k >= P->ntask || atomic_load(&P->failed)) break;
-    P->err[k] = P->fn(P->ctx, (LmInt)k, a->thread);
-    if (P->err[k]) atomic_store(&P->failed, 1);
-  }
-  return NULL;
-}
-
-/* run fn(ctx, k, thread) for k in [0, ntask) on nthreads threads (the caller is thread 0); the error of
-   the first failing task (in task order) is returned */
-static PetscErrorCode run_tasks(LmInt nthreads, LmInt ntask, TaskFn fn, void *ctx)
-{
-  TaskPool  P;
-  TaskArg   args[16];
-  pthread_t th[16];
-  LmInt     nt = PetscMin(PetscMin(nthreads, ntask), 16), started = 1;
-
-  PetscFunctionBegin;
-  if (ntask <= 0) PetscFunctionReturn(0);
-  if (nt <= 1) {
-    for (LmInt k = 0; k < ntask; k++) PetscCall(fn(ctx, k, 0));
-    PetscFunctionReturn(0);
-  }
-  P.fn    = fn;
-  P.ctx   = ctx;
-  P.ntask = ntask;
-  atomic_init(&P.next, 0);
-  atomic_init(&P.failed, 0);
-  PetscCall(PetscCalloc1(ntask, &P.err));
-  for (LmInt t = 0; t < nt; t++) args[t].pool = &P, args[t].thread = t;
-  for (LmInt t = 1; t < nt; t++) {
-    if (pthread_create(&th[t], NULL, task_worker, &args[t])) break; /* fewer threads: still correct */
-    started++;
-  }
-  (void)task_worker(&args[0]);
-  for (LmInt t = 1; t < started; t++) pthread_join(th[t], NULL);
-  PetscErrorCode e = 0;
-  for (LmInt k = 0; k < ntask && !e; k++) e = P.err[k];
-  PetscCall(PetscFree(P.err));
-  PetscCall(e);
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
 {
   PetscFunctionBegin;
@@ -116,10 +51,7 @@ PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
   (*r)->laplace_its = 40;
   (*r)->maxtri      = 20000;
   (*r)->solver      = LM_MAP_SOLVER_CHOLMOD;
-  {
-    long nc = sysconf(_SC_NPROCESSORS_ONLN);
-    (*r)->nthreads = (LmInt)PetscMax(1, PetscMin(nc, 4));
-  }
+  (*r)->nthreads    = LmTasksDefaultThreads();
   PetscCall(LmSizeFieldCreate(&(*r)->sf));
   PetscFunctionReturn(0);
 }
@@ -411,7 +343,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
         ids[nid++] = w;
       }
       MapCtx ctx = {r, s, L, pm, ids};
-      PetscCall(run_tasks(r->nthreads_used, nid, map_task, &ctx));
+      PetscCall(LmTasksRun(r->nthreads_used, nid, map_task, &ctx));
     }
     q->computed = 0;
     LmInt  nf = q->nf;
@@ -1018,6 +950,24 @@ static PetscErrorCode absorb_short_contacts(LmRemesh r, LmSurface s, LmInt *part
   PetscFunctionReturn(0);
 }
 
+/* one patch's aspect ratio for the report (a task) */
+typedef struct {
+  LmSurface       s;
+  const PatchMap *pm;
+  const LmInt    *ids;
+  double         *aspect;
+} AspectCtx;
+
+static PetscErrorCode aspect_task(void *ctx, LmInt k, LmInt thread)
+{
+  AspectCtx *c = (AspectCtx *)ctx;
+  LmInt      p = c->ids[k];
+
+  PetscFunctionBegin;
+  PetscCall(LmPartitionAspect(c->s, c->pm[p].p.ntri, c->pm[p].p.gtri, &c->aspect[p]));
+  PetscFunctionReturn(0);
+}
+
 /* one patch's planar mesh (a task): with its map, or with Tutte's map when that does not cover it */
 typedef struct {
   OutPts    pts;
@@ -1071,17 +1021,9 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   PetscCall(PetscTime(&t0));
   double c0 = cpu_now(), c1;
   PetscCall(PetscMemzero(&r->rep, sizeof(r->rep)));
-  { /* worker threads only where nothing global of PETSc is touched: the direct CHOLMOD solves, and no
-       -info, -log_view, -malloc_debug or -remesh_verbose output from the patches */
-    PetscBool         info, cset, excl, locked, logging, mdebug, mdump, minit;
-    PetscInfoCommFlag cf;
-    PetscCall(PetscInfoGetInfo(&info, &cset, &excl, &locked, &cf));
-    PetscCall(PetscLogIsActive(&logging));
-    PetscCall(PetscMallocGetDebug(&mdebug, &minit, &mdump));
-    r->nthreads_used = r->nthreads;
-    if (r->solver != LM_MAP_SOLVER_CHOLMOD || info || logging || mdebug || mdump || r->verbose) r->nthreads_used = 1;
-    if (r->nthreads_used != r->nthreads) PetscCall(PetscInfo(NULL, "remesh: one thread (-remesh_map_solver ksp, -info, -log_view, -malloc_debug or -remesh_verbose)\n"));
-  }
+  /* worker threads only where nothing global of PETSc is touched: the direct CHOLMOD solves, and no
+     -info, -log_view, -malloc_debug or -remesh_verbose output from the patches */
+  PetscCall(LmTasksThreads(r->solver == LM_MAP_SOLVER_CHOLMOD && !r->verbose ? r->nthreads : 1, &r->nthreads_used));
   PetscCheck(in->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing to remesh (no triangles)", in->name);
   PetscCall(LmSurfaceCheck(in));
   PetscCall(LmSurfaceDuplicate(in, &s));
@@ -1139,14 +1081,25 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
     c1           = cpu_now();
     t1           = t2;
   }
+  double *aspects; /* the patches' aspect ratios for the report, as tasks */
+  PetscCall(PetscCalloc1(npart + 1, &aspects));
+  {
+    AspectCtx ctx = {s, pm, NULL, aspects};
+    LmInt    *ids, nid = 0;
+    PetscCall(PetscMalloc1(npart + 1, &ids));
+    for (LmInt p = 0; p < npart; p++)
+      if (pm[p].valid) ids[nid++] = p;
+    ctx.ids = ids;
+    PetscCall(LmTasksRun(r->nthreads_used, nid, aspect_task, &ctx));
+    PetscCall(PetscFree(ids));
+  }
   for (LmInt p = 0; p < npart; p++)
     if (pm[p].valid) {
       LmInt  chi, genus;
-      double asp;
+      double asp = aspects[p];
       r->rep.npatches++;
       LmPatchGenus(&pm[p].p, &chi, &genus);
       if (genus == 0 && pm[p].p.nloops == 1) r->rep.npatches_genus0++;
-      PetscCall(LmPartitionAspect(s, pm[p].p.ntri, pm[p].p.gtri, &asp));
       r->rep.aspect_max = PetscMax(r->rep.aspect_max, asp);
       if (asp > r->maxaspect) { /* kept whole only when too small to split (see LmPartitionSurface) */
         double area = 0;
@@ -1163,6 +1116,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
         if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d: aspect ratio %.2f above %g, %d input triangles, area %.3g h^2\n", (int)p, asp, r->maxaspect, (int)pm[p].p.ntri, area / (r->rep.h * r->rep.h * hscale * hscale)));
       }
     }
+  PetscCall(PetscFree(aspects));
   /* curves, meshing, optimisation; again with a corrected size if the count misses the target */
   PetscCall(LmProjectorCreate(s, &pr));
   LmInt  nc, *cvs, *cvv, *tagpart;
@@ -1202,7 +1156,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
         for (LmInt v = 0; v < s->np; v++) ctx.g2l[t][v] = -1;
         for (LmInt i = 0; i < nbpts; i++) ctx.kog[t][i] = -1;
       }
-      PetscCall(run_tasks(nth, nid, mesh_task, &ctx));
+      PetscCall(LmTasksRun(nth, nid, mesh_task, &ctx));
       /* merge in patch order: the output numbering of the serial loop */
       for (LmInt k = 0; k < nid; k++) {
         MeshResult *m = &ctx.res[k];

@@ -4,7 +4,7 @@
 #include "repair_impl.h"
 #include "aabb.h"
 
-PetscErrorCode LmRepairFindSelfIntersections(LmSurface s, LmInt nskip, const LmInt *skip, LmInt maxlist, LmInt *count, LmRepairIntersection *list)
+PetscErrorCode LmRepairFindSelfIntersections(LmSurface s, LmInt nskip, const LmInt *skip, LmInt nthreads, LmInt maxlist, LmInt *count, LmRepairIntersection *list)
 {
   LmInt  *pairs = NULL, n = 0;
   double *loc   = NULL;
@@ -12,7 +12,7 @@ PetscErrorCode LmRepairFindSelfIntersections(LmSurface s, LmInt nskip, const LmI
   PetscFunctionBegin;
   if (maxlist < 0 || !list) maxlist = 0;
   if (maxlist) PetscCall(PetscMalloc2(2 * (size_t)maxlist, &pairs, 3 * (size_t)maxlist, &loc));
-  PetscCall(LmSurfaceFindSelfIntersectionsSkip(s, nskip, skip, maxlist, &n, pairs, loc));
+  PetscCall(LmSurfaceFindSelfIntersectionsThreads(s, nskip, skip, nthreads, maxlist, &n, pairs, loc));
   for (LmInt k = 0; k < PetscMin(n, maxlist); k++) {
     list[k].ta = pairs[2 * k];
     list[k].tb = pairs[2 * k + 1];

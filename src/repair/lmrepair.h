@@ -34,6 +34,7 @@ typedef struct {
   PetscBool flat_caps;       /* [-repair_flat_caps] on closed input, tag planar end faces as caps (true) */
   double    flat_angle;      /* [-repair_flat_angle] degrees: sharp-edge angle bounding flat end faces (60) */
   PetscBool selfint;         /* [-repair_selfintersections] detect self-intersections (true) */
+  LmInt     threads;         /* [-repair_threads N] threads of the self-intersection search (cores, at most 4) */
 } LmRepairOptions;
 
 typedef struct {
@@ -148,6 +149,7 @@ PETSC_EXTERN PetscErrorCode LmRepairRemoveHandles(LmSurface s, double maxlen, Lm
    maxlist entries in list (may be NULL). */
 /* nskip/skip: tags of planar caps made by repair itself; pairs inside one of them are not tested (they are
    a planar triangulation built with exact predicates), pairs across tags are. */
-PETSC_EXTERN PetscErrorCode LmRepairFindSelfIntersections(LmSurface s, LmInt nskip, const LmInt *skip, LmInt maxlist, LmInt *count, LmRepairIntersection *list);
+/* nthreads: threads of the search (the result does not depend on it). */
+PETSC_EXTERN PetscErrorCode LmRepairFindSelfIntersections(LmSurface s, LmInt nskip, const LmInt *skip, LmInt nthreads, LmInt maxlist, LmInt *count, LmRepairIntersection *list);
 
 #endif

@@ -6,6 +6,7 @@
 #include "lmtest.h"
 #include "synth.h"
 #include "remeshimpl.h"
+#include "aabb.h"
 #include <math.h>
 
 static PetscErrorCode run(LmSurface in, const char *map, const char *threads, const char *solver, LmSurface *out, LmRemeshReport *rep)
@@ -100,6 +101,37 @@ int main(int argc, char **argv)
     LM_TRY(LmPatchFree(&p));
     LM_TRY(PetscFree(all));
     LM_TRY(LmSurfaceDestroy(&strip));
+  }
+  /* the self-intersection search of repair on threads: two crossing tubes, the same sorted pair list */
+  {
+    LmSurface x;
+    LmInt     n1, n2, *p1, *p2;
+    double   *l1, *l2;
+    LM_TRY(synth_tube(1.0, 8.0, 0.02, 48, 160, &x));
+    {
+      LmInt np = x->np, nt = x->ntri;
+      LM_TRY(LmSurfaceReserve(x, 2 * np, 2 * nt));
+      for (LmInt v = 0; v < np; v++) { /* the copy along x, through the middle of the first */
+        double q[3] = {x->xyz[3 * v + 2] - 4.0, x->xyz[3 * v + 1] + 0.3, x->xyz[3 * v] + 4.0};
+        LM_TRY(LmSurfaceAddPoint(x, q, NULL));
+      }
+      for (LmInt t = 0; t < nt; t++) LM_TRY(LmSurfaceAddTriangle(x, np + x->tri[3 * t], np + x->tri[3 * t + 1], np + x->tri[3 * t + 2], x->tag[t], NULL));
+    }
+    LM_TRY(LmSurfaceFindSelfIntersectionsThreads(x, 0, NULL, 1, 0, &n1, NULL, NULL));
+    LM_TRY(PetscMalloc4(2 * n1 + 2, &p1, 2 * n1 + 2, &p2, 3 * n1 + 3, &l1, 3 * n1 + 3, &l2));
+    LM_TRY(LmSurfaceFindSelfIntersectionsThreads(x, 0, NULL, 1, n1, &n1, p1, l1));
+    LM_EXPECT(n1 > 100, "crossing tubes: only %d intersecting pairs", (int)n1);
+    for (LmInt t = 2; t <= 4; t += 2) {
+      PetscBool same = PETSC_TRUE;
+      LM_TRY(LmSurfaceFindSelfIntersectionsThreads(x, 0, NULL, t, n1, &n2, p2, l2));
+      same = n2 == n1;
+      for (LmInt k = 0; k < 2 * n1 && same; k++) same = p1[k] == p2[k];
+      for (LmInt k = 0; k < 3 * n1 && same; k++) same = l1[k] == l2[k];
+      printf("self-intersections of two crossing tubes (%d triangles): %d pairs with 1 thread, %d with %d threads%s\n", (int)x->ntri, (int)n1, (int)n2, (int)t, same ? ", identical" : ", DIFFERENT");
+      LM_EXPECT(same, "self-intersection pairs with %d threads differ from the serial search", (int)t);
+    }
+    LM_TRY(PetscFree4(p1, p2, l1, l2));
+    LM_TRY(LmSurfaceDestroy(&x));
   }
   LM_TRY(LmSurfaceDestroy(&in));
   LM_TEST_END();
