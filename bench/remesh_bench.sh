@@ -4,7 +4,9 @@
 #   (a) the shared raw aorta (12.9k triangles -> ~9.4k),
 #   (b) the raw aortic-arch phantom at 0.78 mm spacing (112k triangles -> ~20k; Gmsh is tried at its
 #       default 40 degree feature angle, then 20 and 30: a failure is printed and the next angle used),
-#   (c) the 2-million-triangle phantom (0.18 mm) -> ~200k triangles with lumen alone (target < 30 s wall).
+#   (c) the 2-million-triangle phantom (0.18 mm) -> ~200k triangles with lumen alone (target < 30 s wall;
+#       patches are mapped and meshed on -remesh_threads N threads, default the cores up to 4; the wall
+#       time is printed with the load average, since other jobs on the machine stretch it).
 # Fairness: both sides are timed as whole processes (lumen: start-up, read, repair, remesh, write; Gmsh:
 # python start-up, import, merge, classify, geometry, mesh, write), wall and CPU (user+sys) -- the
 # machine may be shared, so CPU is the stable figure.  Gmsh's own core time (classify + geometry + mesh)
@@ -120,7 +122,10 @@ if [ $do2m = 1 ]; then
   t=$tmp/arch2m.time
   if timed "$t" "$exe" remesh "$tmp/arch2m.stl" -o "$tmp/arch2m.lumen.stl" -remesh_triangles 200000; then
     echo "arch_phantom_2M ($(grep -m1 -oE '[0-9]+ -> [0-9]+' "$t.log" | head -1) triangles, 200000 requested):"
-    echo "  lumen : whole command $(wall_of "$t") s wall (target < 30 s), $(cpu_of "$t") s CPU; triangles kappa_min kappa_mean hausdorff% = $(quality "$tmp/arch2m.lumen.stl" "$tmp/arch2m.stl")"
+    nth=$(grep -oE "threads [0-9]+" "$t.log" | head -1 | awk '{print $2}')
+    w=$(wall_of "$t")
+    echo "  lumen : CPU $(cpu_of "$t") s, wall $w s with ${nth:-?} threads (load average $(cut -d' ' -f1 /proc/loadavg) on $(nproc) cores); triangles kappa_min kappa_mean hausdorff% = $(quality "$tmp/arch2m.lumen.stl" "$tmp/arch2m.stl")"
+    echo "  target < 30 s wall: $($py -c "import sys; print('PASS' if float(sys.argv[1]) < 30 else 'FAIL (the machine is shared: compare the CPU figure / threads)')" "$w")"
     grep -E "time:|patches" "$t.log" | sed 's/^ */          /'
   else
     echo "arch_phantom_2M: lumen failed"; tail -3 "$t.log"

@@ -43,6 +43,7 @@ typedef struct {
   double t_partition, t_map, t_mesh, t_optimise, t_total; /* seconds (wall) */
   double c_partition, c_map, c_mesh, c_optimise, c_total; /* seconds (CPU time of the process) */
   double t_sizefield, c_sizefield; /* of which the size field build (wall, CPU); not in t/c_partition */
+  LmInt  nthreads;          /* threads that mapped and meshed the patches (-remesh_threads) */
 } LmRemeshReport;
 
 typedef struct _p_LmRemesh *LmRemesh;

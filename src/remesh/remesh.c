@@ -163,7 +163,7 @@ PetscErrorCode LmRemeshView(LmRemesh r, PetscViewer v)
   if (r->smooth) PetscCall(PetscViewerASCIIPrintf(v, "  Taubin denoising moved the surface by at most %g\n", p->smooth_move));
   PetscCall(PetscViewerASCIIPrintf(v, "  triangles %d -> %d (%d points), swaps %d\n", (int)p->ntri_in, (int)p->ntri_out, (int)p->np_out, (int)p->nswaps));
   PetscCall(PetscViewerASCIIPrintf(v, "  kappa min %.3f mean %.3f; chord distance to the input <= %.3g\n", p->kappa_min, p->kappa_mean, p->dist_max));
-  PetscCall(PetscViewerASCIIPrintf(v, "  time: size field %.2f s, partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->t_sizefield, p->t_partition, p->t_map, p->t_mesh, p->t_optimise, p->t_total));
+  PetscCall(PetscViewerASCIIPrintf(v, "  time: size field %.2f s, partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s (threads %d)\n", p->t_sizefield, p->t_partition, p->t_map, p->t_mesh, p->t_optimise, p->t_total, (int)p->nthreads));
   PetscCall(PetscViewerASCIIPrintf(v, "  CPU time: size field %.2f s, partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->c_sizefield, p->c_partition, p->c_map, p->c_mesh, p->c_optimise, p->c_total));
   PetscFunctionReturn(0);
 }
@@ -1024,6 +1024,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   /* worker threads only where nothing global of PETSc is touched: the direct CHOLMOD solves, and no
      -info, -log_view, -malloc_debug or -remesh_verbose output from the patches */
   PetscCall(LmTasksThreads(r->solver == LM_MAP_SOLVER_CHOLMOD && !r->verbose ? r->nthreads : 1, &r->nthreads_used));
+  r->rep.nthreads = r->nthreads_used;
   PetscCheck(in->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing to remesh (no triangles)", in->name);
   PetscCall(LmSurfaceCheck(in));
   PetscCall(LmSurfaceDuplicate(in, &s));
