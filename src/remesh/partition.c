@@ -379,6 +379,18 @@ static PetscErrorCode laplace_cg(const Part *P, const unsigned char *fixed, doub
   PetscFunctionReturn(0);
 }
 
+/* idx: the triangles in increasing key order (only the rare degenerate fall-backs need it) */
+static PetscErrorCode sorted_order(LmInt n, const double *key, LmInt *idx)
+{
+  double *kr;
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc1(n + 1, &kr));
+  for (LmInt t = 0; t < n; t++) kr[t] = key[t], idx[t] = t;
+  PetscCall(PetscSortRealWithPermutation(n, kr, idx));
+  PetscCall(PetscFree(kr));
+  PetscFunctionReturn(0);
+}
+
 /* Bisect the triangles gtri (all of part `which`, built as P, with the far pair A, B and the distances
    dA from A when known).  New part ids from *npart upwards. */
 static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *gtri, Part *P, LmInt A, LmInt B, double *dA, LmInt its, LmInt *npart, unsigned char *seen)
@@ -418,21 +430,55 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
       kr[t]  = key[t];
       idx[t] = t;
     }
-    PetscCall(PetscSortRealWithPermutation(ntri, kr, idx));
-    for (LmInt i = 0; i < ntri; i++) {
-      acc += area[idx[i]];
-      if (acc >= 0.5 * tot) {
-        cut = key[idx[i]];
-        break;
+    /* the area median of the keys by selection (O(n) expected) rather than a full sort: the smallest
+       key value v with (area of the keys <= v) >= tot / 2, the value the sorted scan stops at */
+    {
+      LmInt  lo = 0, hi = ntri - 1;
+      double below = 0, half = 0.5 * tot;
+      (void)acc;
+      for (LmInt i = 0; i < ntri; i++) kr[i] = key[i];
+      while (lo < hi) {
+        double a0 = kr[lo], a1 = kr[lo + (hi - lo) / 2], a2 = kr[hi], piv = a0 < a1 ? (a1 < a2 ? a1 : (a0 < a2 ? a2 : a0)) : (a0 < a2 ? a0 : (a1 < a2 ? a2 : a1));
+        LmInt  lt_ = lo, i = lo, gt = hi; /* [lo, lt_) < piv, [lt_, i) == piv, (gt, hi] > piv */
+        double sl = 0, se = 0;
+        while (i <= gt) {
+          double k = kr[i], ar = area[idx[i]];
+          if (k < piv) {
+            kr[i] = kr[lt_], kr[lt_] = k;
+            LmInt x = idx[i];
+            idx[i] = idx[lt_], idx[lt_] = x;
+            sl += ar;
+            lt_++, i++;
+          } else if (k > piv) {
+            kr[i] = kr[gt], kr[gt] = k;
+            LmInt x = idx[i];
+            idx[i] = idx[gt], idx[gt] = x;
+            gt--;
+          } else {
+            se += ar;
+            i++;
+          }
+        }
+        if (below + sl >= half) hi = lt_ - 1;
+        else if (below + sl + se >= half) {
+          lo = hi = lt_;
+          break;
+        } else {
+          below += sl + se;
+          lo = gt + 1;
+        }
       }
+      cut = kr[PetscClipInterval(lo, 0, ntri - 1)];
     }
     PetscCall(PetscFree2(area, kr));
   }
   newid      = (*npart)++;
   LmInt nhi  = 0;
   for (LmInt t = 0; t < ntri; t++) nhi += (lt[t] = key[t] > cut);
-  if (nhi == 0 || nhi == ntri) /* degenerate field: split by the field order */
+  if (nhi == 0 || nhi == ntri) { /* degenerate field: split by the field order */
+    PetscCall(sorted_order(ntri, key, idx));
     for (LmInt i = 0; i < ntri; i++) lt[idx[i]] = i >= ntri / 2;
+  }
   /* smooth the cut: a triangle with >= 2 neighbours on the other side changes side; a vertex whose
      triangle fan changes side more than twice (once on the part's boundary) would pinch a side, so
      its fan takes the majority side */
@@ -493,8 +539,10 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
   }
   nhi = 0;
   for (LmInt t = 0; t < ntri; t++) nhi += lt[t];
-  if (nhi == 0 || nhi == ntri) /* the smoothing emptied a side */
+  if (nhi == 0 || nhi == ntri) { /* the smoothing emptied a side */
+    PetscCall(sorted_order(ntri, key, idx));
     for (LmInt i = 0; i < ntri; i++) lt[idx[i]] = i >= ntri / 2;
+  }
   for (LmInt t = 0; t < ntri; t++) part[gtri[t]] = lt[t] ? newid : which;
   /* each side may fall apart into several components */
   {
