@@ -6,6 +6,7 @@
  *   the input surface (optimise.c) -> report.  The whole meshing is redone with a corrected size when
  *   the triangle count misses the -remesh_triangles target by more than 4 %. */
 #include "remeshimpl.h"
+#include "lmtasks.h"
 #include <math.h>
 #include <time.h>
 
@@ -32,6 +33,9 @@ struct _p_LmRemesh {
   LmSizeField    sf;
   LmRemeshReport rep;
   PetscBool      verbose;
+  LmMapSolver    solver;     /* map systems: CHOLMOD directly (thread-safe) or PETSc KSP */
+  LmInt          nthreads;   /* -remesh_threads: patches mapped and meshed on this many threads */
+  LmInt          nthreads_used; /* after the checks of LmRemeshApply */
 };
 
 PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
@@ -46,6 +50,8 @@ PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
   (*r)->optimise  = 8;
   (*r)->laplace_its = 40;
   (*r)->maxtri      = 20000;
+  (*r)->solver      = LM_MAP_SOLVER_CHOLMOD;
+  (*r)->nthreads    = LmTasksDefaultThreads();
   PetscCall(LmSizeFieldCreate(&(*r)->sf));
   PetscFunctionReturn(0);
 }
@@ -112,6 +118,15 @@ PetscErrorCode LmRemeshSetFromOptions(LmRemesh r)
   PetscCheck(r->maxtri >= 64, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_partition_max_triangles %d: must be >= 64", (int)r->maxtri);
   PetscCheck(op >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_optimise %d: must be >= 0", (int)op);
   PetscCall(PetscOptionsBool("-verbose", "print per-patch details", "", r->verbose, &r->verbose, NULL));
+  {
+    const char *solvers[] = {"cholmod", "ksp"};
+    PetscInt    so = r->solver, nth = r->nthreads;
+    PetscCall(PetscOptionsEList("-map_solver", "map systems: CHOLMOD called directly (thread-safe) or PETSc KSP (-remesh_ksp_type, -remesh_pc_type; one thread)", "", solvers, 2, solvers[so], &so, NULL));
+    r->solver = (LmMapSolver)so;
+    PetscCall(PetscOptionsInt("-threads", "threads mapping and meshing patches (default: cores, at most 4; the result does not depend on it)", "", nth, &nth, NULL));
+    PetscCheck(nth >= 1 && nth <= 16, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_threads %d: must be in [1, 16]", (int)nth);
+    r->nthreads = (LmInt)nth;
+  }
   PetscOptionsEnd();
   r->map       = (LmRemeshMap)m;
   r->mesher    = (LmRemeshMesher)me;
@@ -148,7 +163,7 @@ PetscErrorCode LmRemeshView(LmRemesh r, PetscViewer v)
   if (r->smooth) PetscCall(PetscViewerASCIIPrintf(v, "  Taubin denoising moved the surface by at most %g\n", p->smooth_move));
   PetscCall(PetscViewerASCIIPrintf(v, "  triangles %d -> %d (%d points), swaps %d\n", (int)p->ntri_in, (int)p->ntri_out, (int)p->np_out, (int)p->nswaps));
   PetscCall(PetscViewerASCIIPrintf(v, "  kappa min %.3f mean %.3f; chord distance to the input <= %.3g\n", p->kappa_min, p->kappa_mean, p->dist_max));
-  PetscCall(PetscViewerASCIIPrintf(v, "  time: size field %.2f s, partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->t_sizefield, p->t_partition, p->t_map, p->t_mesh, p->t_optimise, p->t_total));
+  PetscCall(PetscViewerASCIIPrintf(v, "  time: size field %.2f s, partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s (threads %d)\n", p->t_sizefield, p->t_partition, p->t_map, p->t_mesh, p->t_optimise, p->t_total, (int)p->nthreads));
   PetscCall(PetscViewerASCIIPrintf(v, "  CPU time: size field %.2f s, partition %.2f s, maps %.2f s, meshing %.2f s, optimisation %.2f s, total %.2f s\n", p->c_sizefield, p->c_partition, p->c_map, p->c_mesh, p->c_optimise, p->c_total));
   PetscFunctionReturn(0);
 }
@@ -212,6 +227,10 @@ typedef struct {
   LmPatch p;
   double *uv;
   int     valid;
+  /* the map computed ahead (possibly in a worker thread) for the driver in map_patches */
+  int     computed, disc;
+  LmInt   nf;
+  double  dist;
 } PatchMap;
 
 typedef struct {
@@ -253,10 +272,44 @@ static PetscErrorCode outpts_add(OutPts *o, const double x[3], LmInt host, unsig
   PetscFunctionReturn(0);
 }
 
-/* map every part; split parts that are not discs or whose map folds.  pm grows with *npart. */
+/* one patch's build, genus check and map (a task: reads s and its triangle list only) */
+typedef struct {
+  LmRemesh           r;
+  LmSurface          s;
+  const LmPartLists *L;
+  PatchMap          *pm;
+  const LmInt       *ids;
+} MapCtx;
+
+static PetscErrorCode map_task(void *ctx, LmInt k, LmInt thread)
+{
+  MapCtx   *c = (MapCtx *)ctx;
+  LmInt     which = c->ids[k], chi, genus;
+  PatchMap *q     = &c->pm[which];
+
+  PetscFunctionBegin;
+  PetscCall(LmPatchBuild(c->s, c->L->cnt[which], c->L->tri[which], &q->p));
+  LmPatchGenus(&q->p, &chi, &genus);
+  q->disc     = genus == 0 && q->p.nloops == 1;
+  q->nf       = 0;
+  q->dist     = 0;
+  q->computed = 1;
+  if (!q->disc && c->L->cnt[which] > 1) PetscFunctionReturn(0); /* to be split */
+  PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &q->uv));
+  if (c->r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, c->r->solver, q->uv));
+  else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, c->r->solver, q->uv));
+  PetscCall(LmMapCheck(&q->p, q->uv, &q->nf, &q->dist));
+  PetscFunctionReturn(0);
+}
+
+/* map every part; split parts that are not discs or whose map folds.  pm grows with *npart.  The maps
+   of all parts still to be visited are computed ahead in one batch of tasks (in parallel); the driver
+   then takes the decisions in part order exactly as a serial loop would (a split only changes the
+   split part and appends new ones, which the next batch maps), so the result is the serial one. */
 static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *npart, LmPartLists *L, const unsigned char *only, LmInt nonly, PatchMap **pm_out, LmInt *pmcap)
 {
   PatchMap *pm = *pm_out;
+  LmInt    *ids = NULL, idcap = 0;
 
   PetscFunctionBegin;
   for (LmInt which = 0; which < *npart; which++) {
@@ -270,19 +323,32 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       pm     = n;
       *pmcap = cap;
     }
-    LmInt nl = L->cnt[which], *list = L->tri[which];
+    LmInt nl = L->cnt[which];
     if (!nl) continue;
     PatchMap *q = &pm[which];
-    if (q->valid) {
-      PetscCall(LmPatchFree(&q->p));
-      PetscCall(PetscFree(q->uv));
-      q->valid = 0;
+    if (!q->computed) { /* a batch: this part and every later one still to visit */
+      LmInt nid = 0;
+      if (*npart - which > idcap) {
+        PetscCall(PetscFree(ids));
+        idcap = 2 * (*npart - which) + 16;
+        PetscCall(PetscMalloc1(idcap, &ids));
+      }
+      for (LmInt w = which; w < *npart; w++) {
+        if ((only && w < nonly && !only[w]) || !L->cnt[w] || pm[w].computed) continue;
+        if (pm[w].valid) {
+          PetscCall(LmPatchFree(&pm[w].p));
+          PetscCall(PetscFree(pm[w].uv));
+          pm[w].valid = 0;
+        }
+        ids[nid++] = w;
+      }
+      MapCtx ctx = {r, s, L, pm, ids};
+      PetscCall(LmTasksRun(r->nthreads_used, nid, map_task, &ctx));
     }
-    PetscCall(LmPatchBuild(s, nl, list, &q->p));
-    LmInt chi, genus, nf = 0;
-    double dist = 0;
-    LmPatchGenus(&q->p, &chi, &genus);
-    if (!(genus == 0 && q->p.nloops == 1) && nl > 1) {
+    q->computed = 0;
+    LmInt  nf = q->nf;
+    double dist = q->dist;
+    if (!q->disc && nl > 1) {
       LmInt np0 = *npart;
       PetscCall(LmPatchFree(&q->p));
       PetscCall(LmPartitionSplit(s, part, which, npart, L, r->laplace_its));
@@ -290,10 +356,6 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       which--;
       continue;
     }
-    PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &q->uv));
-    if (r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, q->uv));
-    else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, q->uv));
-    PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
     /* split down to 48 triangles before Tutte's fall-back: its uniform weights make poor triangles on
        raw staircase patches (aorta, harmonic map: kappa_min 0.23 with a 200-triangle floor, 0.88 with 48) */
     if ((nf > 0 || dist > r->maxdistortion) && nl > 48) {
@@ -308,7 +370,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       continue;
     }
     if (nf > 0) { /* small patch: Tutte's map is one-to-one on the circle */
-      PetscCall(LmHarmonicMap(&q->p, PETSC_TRUE, q->uv));
+      PetscCall(LmHarmonicMap(&q->p, PETSC_TRUE, r->solver, q->uv));
       PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
       r->rep.nfallback++;
     }
@@ -316,6 +378,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
     r->rep.distortion_max = PetscMax(r->rep.distortion_max, dist);
     q->valid              = 1;
   }
+  PetscCall(PetscFree(ids));
   *pm_out = pm;
   PetscFunctionReturn(0);
 }
@@ -632,7 +695,9 @@ static PetscErrorCode split_shared_chords(LmDel2 *d, const LmMapBack *mb, const 
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap *q, LmInt nc, const Curve *cs, const PointPatches *pp, LmInt *g2l, LmInt *k_of_gid, OutPts *o, OutTris *ot, PetscBool *ok)
+/* mesh_patch's output: the new interior points (no) and the triangles (ot), whose vertex ids are the
+   output ids of boundary points (>= 0) or -3 - i for the patch's new point i; merged in patch order */
+static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap *q, LmInt nc, const Curve *cs, const PointPatches *pp, LmInt *g2l, LmInt *k_of_gid, const OutPts *o, OutPts *no, OutTris *ot, PetscBool *ok)
 {
   LmDel2    d;
   LmMapBack mb;
@@ -742,7 +807,9 @@ static PetscErrorCode mesh_patch(LmRemesh r, LmSurface s, LmInt which, PatchMap 
   if (*ok)
     for (LmInt k = 3; k < d.np; k++) {
       if (d.gid[k] >= 0) continue;
-      PetscCall(outpts_add(o, d.xyz + 3 * k, d.host[k], 0, &d.gid[k]));
+      LmInt li;
+      PetscCall(outpts_add(no, d.xyz + 3 * k, d.host[k], 0, &li));
+      d.gid[k] = -3 - li;
     }
   if (*ok)
     for (LmInt t = 0; t < d.nt; t++) {
@@ -883,6 +950,63 @@ static PetscErrorCode absorb_short_contacts(LmRemesh r, LmSurface s, LmInt *part
   PetscFunctionReturn(0);
 }
 
+/* one patch's aspect ratio for the report (a task) */
+typedef struct {
+  LmSurface       s;
+  const PatchMap *pm;
+  const LmInt    *ids;
+  double         *aspect;
+} AspectCtx;
+
+static PetscErrorCode aspect_task(void *ctx, LmInt k, LmInt thread)
+{
+  AspectCtx *c = (AspectCtx *)ctx;
+  LmInt      p = c->ids[k];
+
+  PetscFunctionBegin;
+  PetscCall(LmPartitionAspect(c->s, c->pm[p].p.ntri, c->pm[p].p.gtri, &c->aspect[p]));
+  PetscFunctionReturn(0);
+}
+
+/* one patch's planar mesh (a task): with its map, or with Tutte's map when that does not cover it */
+typedef struct {
+  OutPts    pts;
+  OutTris   tris;
+  PetscBool ok;
+  LmInt     fallback;
+} MeshResult;
+typedef struct {
+  LmRemesh            r;
+  LmSurface           s;
+  PatchMap           *pm;
+  LmInt               nc;
+  const Curve        *cs;
+  const PointPatches *pp;
+  const OutPts       *o;
+  const LmInt        *ids;
+  MeshResult         *res;
+  LmInt             **g2l, **kog; /* per thread scratch, all -1 */
+} MeshCtx;
+
+static PetscErrorCode mesh_task(void *ctx, LmInt k, LmInt thread)
+{
+  MeshCtx    *c = (MeshCtx *)ctx;
+  LmInt       p = c->ids[k];
+  MeshResult *m = &c->res[k];
+
+  PetscFunctionBegin;
+  PetscCall(mesh_patch(c->r, c->s, p, &c->pm[p], c->nc, c->cs, c->pp, c->g2l[thread], c->kog[thread], c->o, &m->pts, &m->tris, &m->ok));
+  if (!m->ok) { /* fall back to Tutte's map: a convex boundary polygon, one-to-one (Floater) */
+    LmInt  nf;
+    double dist;
+    PetscCall(LmHarmonicMap(&c->pm[p].p, PETSC_TRUE, c->r->solver, c->pm[p].uv));
+    PetscCall(LmMapCheck(&c->pm[p].p, c->pm[p].uv, &nf, &dist));
+    m->fallback = 1;
+    PetscCall(mesh_patch(c->r, c->s, p, &c->pm[p], c->nc, c->cs, c->pp, c->g2l[thread], c->kog[thread], c->o, &m->pts, &m->tris, &m->ok));
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
 {
   LmSurface         s;
@@ -897,6 +1021,10 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   PetscCall(PetscTime(&t0));
   double c0 = cpu_now(), c1;
   PetscCall(PetscMemzero(&r->rep, sizeof(r->rep)));
+  /* worker threads only where nothing global of PETSc is touched: the direct CHOLMOD solves, and no
+     -info, -log_view, -malloc_debug or -remesh_verbose output from the patches */
+  PetscCall(LmTasksThreads(r->solver == LM_MAP_SOLVER_CHOLMOD && !r->verbose ? r->nthreads : 1, &r->nthreads_used));
+  r->rep.nthreads = r->nthreads_used;
   PetscCheck(in->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing to remesh (no triangles)", in->name);
   PetscCall(LmSurfaceCheck(in));
   PetscCall(LmSurfaceDuplicate(in, &s));
@@ -954,14 +1082,25 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
     c1           = cpu_now();
     t1           = t2;
   }
+  double *aspects; /* the patches' aspect ratios for the report, as tasks */
+  PetscCall(PetscCalloc1(npart + 1, &aspects));
+  {
+    AspectCtx ctx = {s, pm, NULL, aspects};
+    LmInt    *ids, nid = 0;
+    PetscCall(PetscMalloc1(npart + 1, &ids));
+    for (LmInt p = 0; p < npart; p++)
+      if (pm[p].valid) ids[nid++] = p;
+    ctx.ids = ids;
+    PetscCall(LmTasksRun(r->nthreads_used, nid, aspect_task, &ctx));
+    PetscCall(PetscFree(ids));
+  }
   for (LmInt p = 0; p < npart; p++)
     if (pm[p].valid) {
       LmInt  chi, genus;
-      double asp;
+      double asp = aspects[p];
       r->rep.npatches++;
       LmPatchGenus(&pm[p].p, &chi, &genus);
       if (genus == 0 && pm[p].p.nloops == 1) r->rep.npatches_genus0++;
-      PetscCall(LmPartitionAspect(s, pm[p].p.ntri, pm[p].p.gtri, &asp));
       r->rep.aspect_max = PetscMax(r->rep.aspect_max, asp);
       if (asp > r->maxaspect) { /* kept whole only when too small to split (see LmPartitionSurface) */
         double area = 0;
@@ -978,6 +1117,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
         if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d: aspect ratio %.2f above %g, %d input triangles, area %.3g h^2\n", (int)p, asp, r->maxaspect, (int)pm[p].p.ntri, area / (r->rep.h * r->rep.h * hscale * hscale)));
       }
     }
+  PetscCall(PetscFree(aspects));
   /* curves, meshing, optimisation; again with a corrected size if the count misses the target */
   PetscCall(LmProjectorCreate(s, &pr));
   LmInt  nc, *cvs, *cvv, *tagpart;
@@ -1000,22 +1140,52 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
     for (LmInt i = 0; i < nbpts; i++) kog[i] = -1;
     {
       double save = hscale;
+      LmInt  nth = r->nthreads_used, nid = 0, *ids;
       PetscCall(LmSizeFieldScale(r->sf, hscale));
-      for (LmInt p = 0; p < npart; p++) {
-        PetscBool ok;
-        if (!pm[p].valid) continue;
-        PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, &pp, g2l, kog, &o, &ot, &ok));
-        if (!ok) { /* fall back to Tutte's map: a convex boundary polygon, one-to-one (Floater) */
-          LmInt  nf;
-          double dist;
-          if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d not covered with its map: Tutte fall-back\n", (int)p));
-          PetscCall(LmHarmonicMap(&pm[p].p, PETSC_TRUE, pm[p].uv));
-          PetscCall(LmMapCheck(&pm[p].p, pm[p].uv, &nf, &dist));
-          r->rep.nfallback++;
-          PetscCall(mesh_patch(r, s, p, &pm[p], nc, cs, &pp, g2l, kog, &o, &ot, &ok));
-          if (!ok) nfail++;
-        }
+      MeshCtx ctx = {r, s, pm, nc, cs, &pp, &o, NULL, NULL, NULL, NULL};
+      PetscCall(PetscMalloc1(npart + 1, &ids));
+      for (LmInt p = 0; p < npart; p++)
+        if (pm[p].valid) ids[nid++] = p;
+      ctx.ids = ids;
+      PetscCall(PetscCalloc1(nid + 1, &ctx.res));
+      PetscCall(PetscMalloc2(nth, &ctx.g2l, nth, &ctx.kog));
+      ctx.g2l[0] = g2l;
+      ctx.kog[0] = kog;
+      for (LmInt t = 1; t < nth; t++) {
+        PetscCall(PetscMalloc1((size_t)s->np + 1, &ctx.g2l[t]));
+        PetscCall(PetscMalloc1((size_t)nbpts + 1, &ctx.kog[t]));
+        for (LmInt v = 0; v < s->np; v++) ctx.g2l[t][v] = -1;
+        for (LmInt i = 0; i < nbpts; i++) ctx.kog[t][i] = -1;
       }
+      PetscCall(LmTasksRun(nth, nid, mesh_task, &ctx));
+      /* merge in patch order: the output numbering of the serial loop */
+      for (LmInt k = 0; k < nid; k++) {
+        MeshResult *m = &ctx.res[k];
+        LmInt      *map;
+        if (m->fallback && r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d not covered with its map: Tutte fall-back\n", (int)ids[k]));
+        r->rep.nfallback += m->fallback;
+        nfail += !m->ok;
+        PetscCall(PetscMalloc1(m->pts.np + 1, &map));
+        for (LmInt i = 0; i < m->pts.np; i++) PetscCall(outpts_add(&o, m->pts.xyz + 3 * i, m->pts.host[i], 0, &map[i]));
+        for (LmInt t = 0; t < m->tris.n; t++) {
+          LmInt v[3];
+          for (int j = 0; j < 3; j++) {
+            LmInt g = m->tris.tri[3 * t + j];
+            v[j]    = g >= 0 ? g : map[-3 - g];
+          }
+          PetscCall(outtris_add(&ot, v[0], v[1], v[2], m->tris.tag[t]));
+        }
+        PetscCall(PetscFree(map));
+        PetscCall(PetscFree3(m->pts.xyz, m->pts.host, m->pts.fixed));
+        PetscCall(PetscFree2(m->tris.tri, m->tris.tag));
+      }
+      for (LmInt t = 1; t < nth; t++) {
+        PetscCall(PetscFree(ctx.g2l[t]));
+        PetscCall(PetscFree(ctx.kog[t]));
+      }
+      PetscCall(PetscFree2(ctx.g2l, ctx.kog));
+      PetscCall(PetscFree(ctx.res));
+      PetscCall(PetscFree(ids));
       PetscCall(LmSizeFieldScale(r->sf, 1.0 / save));
     }
     for (LmInt c = 0; c < nc; c++) PetscCall(PetscFree4(cs[c].gid, cs[c].ea, cs[c].eb, cs[c].t));
