@@ -12,6 +12,11 @@
 # of inner velocity-block GMRES iterations per outer iteration.  Env: RE (450), STEPS (1: Re continuation steps),
 # LEVELS (default "0 1 2"; e.g. "0 1" skips the fine level), EXTRA (more lumen options, e.g. "-ns_schur pcd"),
 # FREEFEM (1; 0 skips the comparison).
+# Each level is solved twice: "iter" (the default block preconditioner) and "direct" (-ns_direct: GMRES + one kept
+# MUMPS LU, the Stokes guess by the block preconditioner); MODES (default "iter direct") picks them, ITER_LEVELS /
+# DIRECT_LEVELS (default LEVELS) the levels per mode.  BLAS: the dense kernels of MUMPS (and of FreeFEM++'s UMFPACK)
+# run ~4x faster with OpenBLAS than with Debian's default reference BLAS; if libopenblas0-serial is installed, both
+# codes run with it (LD_LIBRARY_PATH, BLAS=openblas, the default when present), BLAS=netlib keeps the system one.
 # Usage: bench/solver_bench.sh [BUILD_DIR]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -26,14 +31,31 @@ levels=("3 24 3" "6 48 6" "12 96 12")   # rings, points per ring, layers: 8x cel
 names=(coarse medium fine)
 LEVELS=${LEVELS:-0 1 2}
 EXTRA=${EXTRA:-}
-printf "%-7s %8s %9s %7s %14s %10s %12s %8s %8s %8s %9s %8s\n" level tets unknowns newton "krylov/newton" "vel/outer" "jac tets/s" wall_s cpu_s mem_MB "unk/s" wss_err%
-for i in $LEVELS; do
+MODES=${MODES:-iter direct}
+ITER_LEVELS=${ITER_LEVELS:-$LEVELS}
+DIRECT_LEVELS=${DIRECT_LEVELS:-$LEVELS}
+obdir=/usr/lib/x86_64-linux-gnu/openblas-serial
+BLAS=${BLAS:-$([ -e "$obdir/libblas.so.3" ] && echo openblas || echo netlib)}
+if [ "$BLAS" = openblas ]; then
+  [ -e "$obdir/libblas.so.3" ] || { echo "BLAS=openblas: $obdir/libblas.so.3 missing (apt-get install libopenblas0-serial)"; exit 1; }
+  export LD_LIBRARY_PATH=$obdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+fi
+echo "BLAS: $BLAS (lumen and FreeFEM++ alike)"
+printf "%-14s %8s %9s %7s %14s %10s %12s %8s %8s %8s %9s %8s\n" level tets unknowns newton "krylov/newton" "vel/outer" "jac tets/s" wall_s cpu_s mem_MB "unk/s" wss_err%
+for mode in $MODES; do
+  case $mode in
+    iter) lv=$ITER_LEVELS; opt="" ;;
+    direct) lv=$DIRECT_LEVELS; opt="-ns_direct" ;;
+    *) echo "MODES: unknown mode $mode (iter, direct)"; exit 1 ;;
+  esac
+for i in $lv; do
   set -- ${levels[$i]}
-  "$gen" "$work/${names[$i]}.msh" 1.5 15 "$1" "$2" "$3" > /dev/null
-  /usr/bin/time -f "%M %U %S" -o "$work/mem$i" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$i" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" -fieldsplit_0_ksp_converged_reason $EXTRA > "$work/log$i" 2>&1 || { echo "${names[$i]}: lumen solve failed:"; grep -v fieldsplit_0_ "$work/log$i" | tail -5; exit 1; }
-  read -r mem ucpu scpu < "$work/mem$i"
-  inner=$(grep "fieldsplit_0_ solve" "$work/log$i" | awk '{s += $NF} END {print s + 0}')
-  python3 - "$work/out$i/summary.json" "$work/out$i/wall.vtp" "${names[$i]}" "$mem" "$ucpu" "$scpu" "$inner" <<'PY'
+  [ -f "$work/${names[$i]}.msh" ] || "$gen" "$work/${names[$i]}.msh" 1.5 15 "$1" "$2" "$3" > /dev/null
+  k=$mode$i
+  /usr/bin/time -f "%M %U %S" -o "$work/mem$k" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$k" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" -fieldsplit_0_ksp_converged_reason $opt $EXTRA > "$work/log$k" 2>&1 || { echo "${names[$i]} ($mode): lumen solve failed:"; grep -v fieldsplit_0_ "$work/log$k" | tail -5; continue; }
+  read -r mem ucpu scpu < "$work/mem$k"
+  inner=$(grep "fieldsplit_0_ solve" "$work/log$k" | awk '{s += $NF} END {print s + 0}')
+  python3 - "$work/out$k/summary.json" "$work/out$k/wall.vtp" "${names[$i]}/$mode" "$mem" "$ucpu" "$scpu" "$inner" <<'PY'
 import json, sys, math, re
 s = json.load(open(sys.argv[1])); name = sys.argv[3]; mem = int(sys.argv[4]) / 1024
 cpu = float(sys.argv[5]) + float(sys.argv[6]); inner = int(sys.argv[7])
@@ -47,21 +69,24 @@ L = 15.0; errs = [abs(w[i] - tau) / tau for i in range(len(w)) if L / 3 <= pts[3
 sv = s["solver"]; newton = sv["newton_its"]; steps = [h for h in s["history"] if h["step"] == "newton"]
 kpn = sum(h["krylov_its"] for h in steps) / max(1, sum(h["newton_its"] for h in steps))
 vpo = inner / max(1, sv["krylov_its"])
-print("%-7s %8d %9d %7d %14.1f %10.1f %12.0f %8.1f %8.1f %8.1f %9.0f %8.3f" % (name, s["mesh"]["tetrahedra"], s["mesh"]["unknowns"], newton, kpn, vpo, sv["jacobian_tets_per_s"], sv["time_s"], cpu, mem, s["mesh"]["unknowns"] / cpu, 100 * max(errs)))
+print("%-14s %8d %9d %7d %14.1f %10.1f %12.0f %8.1f %8.1f %8.1f %9.0f %8.3f" % (name, s["mesh"]["tetrahedra"], s["mesh"]["unknowns"], newton, kpn, vpo, sv["jacobian_tets_per_s"], sv["time_s"], cpu, mem, s["mesh"]["unknowns"] / cpu, 100 * max(errs)))
 open(sys.argv[1] + ".tau", "w").write("%.12g %.12g %.6g" % (tau, max(errs), cpu))
 PY
 done
+done
 # FreeFEM++ on the medium mesh
-[ "${FREEFEM:-1}" = 1 ] && [ -f "$work/out1/summary.json" ] || exit 0
+ref=""
+for mode in $MODES; do [ -f "$work/out${mode}1/summary.json" ] && { ref=$work/out${mode}1; break; }; done
+[ "${FREEFEM:-1}" = 1 ] && [ -n "$ref" ] || exit 0
 if ! command -v FreeFem++ > /dev/null; then
   echo "FreeFem++ missing: installing freefem++ (apt-get)"
   (apt-get install -y -q freefem++ libfreefem++-dev > /dev/null 2>&1) || { echo "FreeFem++ not available; skipping the comparison"; exit 0; }
 fi
 export FF_LOADPATH=${FF_LOADPATH:-/usr/lib/freefem++}
 "$gen" "$work/medium.mesh" 1.5 15 6 48 6 > /dev/null
-read -r tau lerr lcpu < "$work/out1/summary.json.tau"
-Q=$(python3 -c "import json; print(-json.load(open('$work/out1/summary.json'))['flow_rates']['inlet'])")
-A=$(python3 -c "import json; print(json.load(open('$work/out1/summary.json'))['areas']['inlet'])")
+read -r tau _ _ < "$ref/summary.json.tau"
+Q=$(python3 -c "import json; print(-json.load(open('$ref/summary.json'))['flow_rates']['inlet'])")
+A=$(python3 -c "import json; print(json.load(open('$ref/summary.json'))['areas']['inlet'])")
 cat > "$work/ns.edp" <<EOF2
 load "msh3"
 mesh3 Th = readmesh3("$work/medium.mesh");
@@ -111,10 +136,14 @@ EOF2
 /usr/bin/time -f "%e %M %U %S" -o "$work/fftime" FreeFem++ -nw "$work/ns.edp" > "$work/fflog" 2>&1 || { echo "FreeFem++ failed:"; tail -5 "$work/fflog"; exit 0; }
 read -r fft ffmem ffu ffs < "$work/fftime"
 fferr=$(grep FFWSSERR "$work/fflog" | awk '{print $2}')
-lt=$(python3 -c "import json; print(json.load(open('$work/out1/summary.json'))['solver']['time_s'])")
-python3 - "$lt" "$lerr" "$fft" "$fferr" "$ffmem" "$lcpu" "$ffu" "$ffs" <<'PY'
+for mode in $MODES; do
+  [ -f "$work/out${mode}1/summary.json.tau" ] || continue
+  read -r _ lerr lcpu < "$work/out${mode}1/summary.json.tau"
+  lt=$(python3 -c "import json; print(json.load(open('$work/out${mode}1/summary.json'))['solver']['time_s'])")
+  python3 - "$lt" "$lerr" "$fft" "$fferr" "$ffmem" "$lcpu" "$ffu" "$ffs" "$mode" <<'PY'
 import sys
 lt, le, ft, fe, fm = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5]) / 1024
 lc, fc = float(sys.argv[6]), float(sys.argv[7]) + float(sys.argv[8])
-print("medium mesh: lumen %.2f s wall, %.2f s CPU (WSS error %.3f %%); FreeFEM++ %.2f s wall, %.2f s CPU, %.0f MB (WSS error %.3f %%): lumen %.1fx faster (wall), %.1fx (CPU)" % (lt, lc, 100 * le, ft, fc, fm, 100 * fe, ft / lt, fc / lc))
+print("medium mesh, lumen %s: %.2f s wall, %.2f s CPU (WSS error %.3f %%); FreeFEM++ %.2f s wall, %.2f s CPU, %.0f MB (WSS error %.3f %%): lumen %.1fx faster (wall), %.1fx (CPU)" % (sys.argv[9], lt, lc, 100 * le, ft, fc, fm, 100 * fe, ft / lt, fc / lc))
 PY
+done

@@ -112,6 +112,8 @@ struct _p_LmNS {
   PetscInt    njac;
   PetscBool   ew_user, ew_known; /* precond.c: the user's Eisenstat-Walker choice and Krylov rtol for Newton */
   double      krtol_user, guess_rtol;
+  PetscInt    refactor_its;   /* precond.c, -ns_direct: GMRES its with the kept LU that trigger a new factorisation */
+  PetscBool   schur_pcd;      /* precond.c: -ns_schur pcd */
 };
 
 /* assemble.c */

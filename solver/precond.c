@@ -1,6 +1,9 @@
 /* Linear solver for the Newton systems.
  *
- * -ns_direct: MUMPS LU of the whole system.
+ * -ns_direct: MUMPS LU of the whole Newton system as the preconditioner of GMRES, factorised at the first Newton
+ * iteration and kept (lagged) while GMRES converges in at most -ns_refactor_its iterations; the Stokes initial
+ * guess is solved by the block preconditioner below to -ns_guess_rtol (1e-3), so a pipe at Re 450 costs one
+ * factorisation in all (docs/solver.md).
  * Default: FGMRES + PCFIELDSPLIT Schur (upper factorisation) over the velocity | pressure fields, the augmented
  * Lagrangian (grad-div) preconditioner of Benzi & Olshanskii (SIAM J. Sci. Comput. 28 (2006) 2095) / deal.II
  * step-57: the velocity block carries gamma (div u, div v) (in the residual and the Jacobian, consistent since
@@ -29,29 +32,57 @@ static PetscErrorCode default_option(const char *name, const char *value)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmNSSetUpSolver(LmNS ns)
+/* -ns_direct: called before every Newton iteration; when the last GMRES solve (with the kept LU) took more than
+   -ns_refactor_its iterations or failed, the preconditioner is factorised again at this iteration (lag -2: once,
+   then kept again) */
+static PetscErrorCode direct_refactor(SNES snes, PetscInt step)
 {
-  KSP         ksp;
-  PC          pc;
-  IS          isu, isp;
-  Mat         Sp;
-  const char *schurs[] = {"graddiv", "pcd"};
-  PetscInt    schur    = 0;
+  KSP                ksp;
+  KSPConvergedReason reason;
+  PetscInt           its;
+  LmNS               ns;
 
   PetscFunctionBegin;
-  PetscOptionsBegin(ns->comm, NULL, "lumen Navier-Stokes linear solver", "LmNS");
-  PetscCall(PetscOptionsEList("-ns_schur", "Schur complement approximation: graddiv (-(mu+gamma) M_p^-1) or pcd (pressure convection-diffusion + grad-div)", "LmNSSolve", schurs, 2, schurs[schur], &schur, NULL));
-  ns->guess_rtol = 0;
-  PetscCall(PetscOptionsReal("-ns_guess_rtol", "relative accuracy of the Stokes solve that is Newton's initial guess (0: like a Newton step)", "LmNSSolve", ns->guess_rtol, &ns->guess_rtol, NULL));
-  PetscOptionsEnd();
+  (void)step;
+  PetscCall(SNESGetApplicationContext(snes, &ns));
+  PetscCall(SNESGetKSP(snes, &ksp));
+  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  PetscCall(KSPGetIterationNumber(ksp, &its));
+  if (reason < 0 || its > ns->refactor_its) {
+    PetscCall(PetscInfo(snes, "last GMRES solve took %d iterations (%s): factorising the Jacobian again\n", (int)its, KSPConvergedReasons[reason]));
+    PetscCall(SNESSetLagPreconditioner(snes, -2));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* the MUMPS LU configuration of -ns_direct (GMRES, LU kept until it stops working: see direct_refactor) */
+static PetscErrorCode setup_direct(LmNS ns)
+{
+  KSP ksp;
+  PC  pc;
+
+  PetscFunctionBegin;
   PetscCall(SNESGetKSP(ns->snes, &ksp));
   PetscCall(KSPGetPC(ksp, &pc));
-  if (ns->direct) {
-    PetscCall(KSPSetType(ksp, KSPPREONLY));
-    PetscCall(PCSetType(pc, PCLU));
-    PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
-    PetscFunctionReturn(0);
-  }
+  PetscCall(KSPSetType(ksp, KSPGMRES));
+  PetscCall(KSPGMRESSetRestart(ksp, 100));
+  PetscCall(KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 3 * ns->refactor_its));
+  PetscCall(PCSetType(pc, PCLU));
+  PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  PetscFunctionReturn(0);
+}
+
+/* the block preconditioner (the default; with -ns_direct only for the Stokes initial guess) */
+static PetscErrorCode setup_fieldsplit(LmNS ns)
+{
+  KSP ksp;
+  PC  pc;
+  IS  isu, isp;
+  Mat Sp;
+
+  PetscFunctionBegin;
+  PetscCall(SNESGetKSP(ns->snes, &ksp));
+  PetscCall(KSPGetPC(ksp, &pc));
   {
     const PetscInt nu = 3 * ((ns->vrange[ns->rank + 1] - ns->vrange[ns->rank]) + (ns->erange[ns->rank + 1] - ns->erange[ns->rank]));
     PetscCall(ISCreateStride(ns->comm, nu, ns->rstart, 1, &isu));
@@ -66,7 +97,7 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
   PetscCall(PCFieldSplitSetIS(pc, "1", isp));
   PetscCall(PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR));
   PetscCall(PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_UPPER));
-  PetscCall(LmNSCreateSchurPCD(ns, schur == 1, &Sp));
+  PetscCall(LmNSCreateSchurPCD(ns, ns->schur_pcd, &Sp));
   PetscCall(PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_USER, Sp));
   PetscCall(MatDestroy(&Sp));
   PetscCall(ISDestroy(&isu));
@@ -75,23 +106,75 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
   PetscCall(default_option("-fieldsplit_0_ksp_max_it", "5"));
   PetscCall(default_option("-fieldsplit_0_ksp_rtol", "1e-2"));
   PetscCall(default_option("-fieldsplit_0_pc_type", "gamg"));
-  PetscCall(default_option("-snes_ksp_ew", "1"));
   PetscCall(default_option("-fieldsplit_1_ksp_type", "preonly"));
   PetscCall(default_option("-fieldsplit_1_pc_type", "mat"));
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode LmNSSetUpSolver(LmNS ns)
+{
+  const char *schurs[] = {"graddiv", "pcd"};
+  PetscInt    schur    = 0;
+
+  PetscFunctionBegin;
+  PetscOptionsBegin(ns->comm, NULL, "lumen Navier-Stokes linear solver", "LmNS");
+  PetscCall(PetscOptionsEList("-ns_schur", "Schur complement approximation: graddiv (-(mu+gamma) M_p^-1) or pcd (pressure convection-diffusion + grad-div)", "LmNSSolve", schurs, 2, schurs[schur], &schur, NULL));
+  ns->guess_rtol = ns->direct ? 1e-3 : 0;
+  PetscCall(PetscOptionsReal("-ns_guess_rtol", "relative accuracy of the Stokes solve that is Newton's initial guess (0: like a Newton step; -ns_direct: default 1e-3, by the block preconditioner)", "LmNSSolve", ns->guess_rtol, &ns->guess_rtol, NULL));
+  ns->refactor_its = 10;
+  PetscCall(PetscOptionsInt("-ns_refactor_its", "-ns_direct: factorise again when GMRES with the kept LU needed more iterations than this", "LmNSSolve", ns->refactor_its, &ns->refactor_its, NULL));
+  PetscOptionsEnd();
+  PetscCheck(ns->guess_rtol >= 0 && ns->guess_rtol < 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_guess_rtol %g must be in [0, 1)", ns->guess_rtol);
+  PetscCheck(ns->refactor_its >= 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_refactor_its %d must be >= 1", (int)ns->refactor_its);
+  ns->schur_pcd = schur == 1;
+  if (ns->direct) {
+    /* GMRES on the current Jacobian, preconditioned by a MUMPS LU that is kept (across the Newton iterations and
+       the continuation steps: -snes_lag_preconditioner -2, i.e. built once, with persistence) until GMRES needs
+       more than -ns_refactor_its iterations; then the next Newton iteration factorises again (direct_refactor).
+       The Stokes initial guess is solved by the block preconditioner to -ns_guess_rtol (LmNSSolverSetStep): a
+       guess needs no LU of its own. */
+    PetscCall(setup_direct(ns));
+    PetscCall(default_option("-snes_lag_preconditioner", "-2"));
+    PetscCall(default_option("-snes_lag_preconditioner_persists", "1"));
+    PetscCall(SNESSetMaxLinearSolveFailures(ns->snes, 1000));
+    PetscCall(SNESSetApplicationContext(ns->snes, ns));
+    PetscCall(SNESSetUpdate(ns->snes, direct_refactor));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(setup_fieldsplit(ns));
+  PetscCall(default_option("-snes_ksp_ew", "1"));
+  PetscFunctionReturn(0);
+}
+
 /* The Stokes solve that only gives Newton its initial guess needs no inexact-Newton sequence (it is linear) nor
-   full accuracy: one Krylov solve to a tenth of -ns_guess_rtol (default 0: solve it like a Newton step; 1e-6 saves the Stokes forcing sequence).
-   Later steps: the Eisenstat-Walker forcing the user chose (default on) and the user's Krylov tolerance. */
+   full accuracy: one Krylov solve to a tenth of -ns_guess_rtol (default 0: solve it like a Newton step; 1e-6 saves
+   the Stokes forcing sequence).  Later steps: the Eisenstat-Walker forcing the user chose (default on) and the
+   user's Krylov tolerance.  -ns_direct: the guess by the block preconditioner (if -ns_guess_rtol > 0), the Newton
+   steps by GMRES + the kept MUMPS LU, factorised at the first Newton iteration. */
 PetscErrorCode LmNSSolverSetStep(LmNS ns, PetscBool guess)
 {
   KSP             ksp;
   const PetscReal grtol = ns->guess_rtol;
 
   PetscFunctionBegin;
-  if (ns->direct) PetscFunctionReturn(0);
   PetscCall(SNESGetKSP(ns->snes, &ksp));
+  if (ns->direct) {
+    PC        pc;
+    PetscBool fs;
+    PetscCall(KSPGetPC(ksp, &pc));
+    PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCFIELDSPLIT, &fs));
+    if (guess && grtol > 0) {
+      PetscReal atol;
+      if (!fs) PetscCall(setup_fieldsplit(ns));
+      PetscCall(SNESGetTolerances(ns->snes, &atol, NULL, NULL, NULL, NULL));
+      PetscCall(SNESSetTolerances(ns->snes, atol, grtol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
+      PetscCall(KSPSetTolerances(ksp, 0.1 * grtol, PETSC_DEFAULT, PETSC_DEFAULT, 1000));
+    } else if (fs) {
+      PetscCall(setup_direct(ns));
+      PetscCall(SNESSetLagPreconditioner(ns->snes, -2));
+    }
+    PetscFunctionReturn(0);
+  }
   if (!ns->ew_known) {
     PetscCall(SNESKSPGetUseEW(ns->snes, &ns->ew_user));
     PetscCall(KSPGetTolerances(ksp, &ns->krtol_user, NULL, NULL, NULL));
