@@ -20,6 +20,7 @@ struct _p_LmAdapt {
   void            *mctx;
   LmAdaptNormalFn  nfn;
   void            *nctx;
+  LmASurface       surf; /* LmAdaptSetSurface's hooks (owned) */
   LmAdaptReport    rep;
 };
 
@@ -47,6 +48,8 @@ PetscErrorCode LmAdaptCreate(LmAdapt *ad)
 PetscErrorCode LmAdaptDestroy(LmAdapt *ad)
 {
   PetscFunctionBegin;
+  if (!*ad) PetscFunctionReturn(0);
+  PetscCall(LmASurfaceDestroy(&(*ad)->surf));
   PetscCall(PetscFree(*ad));
   PetscFunctionReturn(0);
 }
@@ -94,6 +97,21 @@ PetscErrorCode LmAdaptSetSurfaceNormal(LmAdapt a, LmAdaptNormalFn fn, void *ctx)
   PetscFunctionBegin;
   a->nfn  = fn;
   a->nctx = ctx;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptSetSurface(LmAdapt a, LmSurface s)
+{
+  PetscFunctionBegin;
+  PetscCall(LmASurfaceDestroy(&a->surf));
+  if (!s || !s->ntri) {
+    PetscCall(LmAdaptSetProjection(a, NULL, NULL));
+    PetscCall(LmAdaptSetSurfaceNormal(a, NULL, NULL));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(LmASurfaceCreate(s, &a->surf));
+  PetscCall(LmAdaptSetProjection(a, LmASurfaceProject, a->surf));
+  PetscCall(LmAdaptSetSurfaceNormal(a, LmASurfaceNormal, a->surf));
   PetscFunctionReturn(0);
 }
 

@@ -114,6 +114,12 @@ void           LmAMeshFaceNormal(LmAMesh *M, LmInt t, int f, double n[3]);
    (p,q,r) lies within that angle of the surface's tangent plane at its centroid and turns by at most three
    times the bound. */
 PetscErrorCode LmAMeshBdyTurnOK(LmAMesh *M, LmInt tag, const double n0[3], const double *p, const double *q, const double *r, PetscBool *ok);
+/* LmAMeshStarQuality - move vertex v (at x0 now) to x, with the metric at x from the analytic function when
+   there is one, and measure its ball (the n tets ball[]): *qmin, *qmean the worst and mean metric radius ratio
+   (each tet's in M->tq[i]), or *qmin = -1 when a tet is not positive or, for a boundary vertex (bdy), one of
+   its boundary triangles turns too far (LmAMeshBdyTurnOK).  v is left at x; the caller restores x0 and its
+   metric when it refuses the move.  Shared by smoothing and relocation. */
+PetscErrorCode LmAMeshStarQuality(LmAMesh *M, LmInt v, const LmInt *ball, LmInt n, const double x0[3], const double x[3], PetscBool bdy, double *qmin, double *qmean);
 /* is the boundary edge with end faces (encoded 4t+f) fa, fb a ridge */
 PetscBool      LmAMeshIsRidge(LmAMesh *M, LmInt fa, LmInt fb);
 /* e^T m e (LmMetricLength2, inlined for the hot paths of the adapter) */
@@ -163,6 +169,14 @@ static inline PetscBool LmAMeshEdgeShorter(const LmAMesh *M, LmInt a, LmInt b, d
   return LmALogMean(lx, ly) < thr ? PETSC_TRUE : PETSC_FALSE;
 }
 static inline int LmALocal(const LmInt *c, LmInt v) { return c[0] == v ? 0 : c[1] == v ? 1 : c[2] == v ? 2 : c[3] == v ? 3 : -1; }
+
+/* closest-point projection onto a reference surface and its normals (surface.c): the hooks of
+   LmAdaptSetSurface; s is borrowed */
+typedef struct _n_LmASurface *LmASurface;
+PetscErrorCode LmASurfaceCreate(LmSurface s, LmASurface *sp);
+PetscErrorCode LmASurfaceDestroy(LmASurface *sp);
+PetscErrorCode LmASurfaceProject(void *ctx, LmInt tag, const double x[3], double y[3]);
+PetscErrorCode LmASurfaceNormal(void *ctx, LmInt tag, const double x[3], double n[3]);
 
 /* local operations: each returns *done true when applied */
 PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool *done);

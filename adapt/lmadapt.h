@@ -138,6 +138,12 @@ PETSC_EXTERN PetscErrorCode LmAdaptSetProjection(LmAdapt ad, LmAdaptProjectFn fn
    tangent plane at the point closest to its centroid (so wall triangles can follow an anisotropic
    metric on a curved wall); without it, or on planar tags, the turn itself is bounded.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmAdaptSetSurfaceNormal(LmAdapt ad, LmAdaptNormalFn fn, void *ctx);
+/* LmAdaptSetSurface - the usual hooks from a reference surface s (e.g. the input's boundary or the remeshed
+   wall): boundary points are projected onto the closest point of s's triangles of the same tag (any tag when
+   s has none of that tag; AABB tree), and the surface normal is that closest triangle's
+   (LmAdaptSetProjection + LmAdaptSetSurfaceNormal).  s is borrowed: keep it unchanged until ad is destroyed
+   or another surface is set.  s NULL or empty: no hooks.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmAdaptSetSurface(LmAdapt ad, LmSurface s);
 /* LmAdaptSetMetricFunction - analytic metric for new/moved points (NULL: interpolate). */
 PETSC_EXTERN PetscErrorCode LmAdaptSetMetricFunction(LmAdapt ad, LmAdaptMetricFn fn, void *ctx);
 /* LmAdaptSetVerbose - print per-iteration progress. */

@@ -12,41 +12,6 @@
 
 #define LM_RELOC_MAXDIR 40
 
-/* worst quality of the ball with v at x (metric at x from the analytic function when there is one);
-   -1 when a tet is not positive or a boundary triangle turns too much */
-static PetscErrorCode ball_quality(LmAMesh *M, LmInt v, const LmInt *ball, LmInt n, const double x0[3], const double x[3], PetscBool bdy, double *qmin)
-{
-  double q = 1e300;
-
-  PetscFunctionBegin;
-  for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
-  if (M->mfn) PetscCall(M->mfn(M->mctx, x, &M->met[6 * v]));
-  for (LmInt i = 0; i < n && q > 0; i++) {
-    LmInt *c = &M->tet[4 * ball[i]];
-    if (LmAMeshOrient(M, c) <= 0) {
-      q = -1;
-      break;
-    }
-    M->tq[i] = LmAMeshTetQuality(M, c);
-    q        = PetscMin(q, M->tq[i]);
-    if (bdy) {
-      int lv = LmALocal(c, v);
-      for (int f = 0; f < 4 && q > 0; f++) {
-        double    n0[3];
-        PetscBool tok;
-        if (f == lv || M->adj[4 * ball[i] + f] >= 0) continue;
-        for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x0[k];
-        LmAMeshFaceNormal(M, ball[i], f, n0);
-        for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
-        PetscCall(LmAMeshBdyTurnOK(M, M->ftag[4 * ball[i] + f], n0, &M->xyz[3 * c[LmAFace[f][0]]], &M->xyz[3 * c[LmAFace[f][1]]], &M->xyz[3 * c[LmAFace[f][2]]], &tok));
-        if (!tok) q = -1;
-      }
-    }
-  }
-  *qmin = q;
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
 {
   LmInt     n, *ball = M->ball, nd = 0;
@@ -135,7 +100,7 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
       for (int s = -1; s <= 1; s += 2) {
         for (int k = 0; k < 3; k++) xc[k] = xb[k] + s * step * dir[d][k];
         if (bdy) PetscCall(LmAMeshProject(M, M->vtag[v], xc));
-        PetscCall(ball_quality(M, v, ball, n, x0, xc, bdy, &q));
+        PetscCall(LmAMeshStarQuality(M, v, ball, n, x0, xc, bdy, &q, NULL));
         if (q > best * 1.001 + 1e-12) {
           best     = q;
           improved = PETSC_TRUE;
@@ -148,7 +113,7 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
   }
   if (best > oldmin * 1.001 + 1e-12) {
     double q;
-    PetscCall(ball_quality(M, v, ball, n, x0, xb, bdy, &q));
+    PetscCall(LmAMeshStarQuality(M, v, ball, n, x0, xb, bdy, &q, NULL));
     if (q > oldmin) {
       for (LmInt i = 0; i < n; i++) {
         M->qual[ball[i]]  = M->tq[i];

@@ -81,8 +81,7 @@ PetscErrorCode LmAdaptSmoothVertex(LmAMesh *M, LmInt v, PetscBool *done)
   for (int k = 0; k < 3; k++) target[k] /= cnt, x0[k] = M->xyz[3 * v + k];
   for (int k = 0; k < 6; k++) m0[k] = M->met[6 * v + k];
   for (double om = 1.0; om > 0.2; om *= 0.5) {
-    double    x[3], newmin = 1e300, newmean = 0;
-    PetscBool good = PETSC_TRUE;
+    double x[3], newmin, newmean;
     for (int k = 0; k < 3; k++) x[k] = x0[k] + om * (target[k] - x0[k]);
     if (ridge_tags[0] >= 0)
       for (int it = 0; it < 8; it++) {
@@ -90,32 +89,8 @@ PetscErrorCode LmAdaptSmoothVertex(LmAMesh *M, LmInt v, PetscBool *done)
         PetscCall(LmAMeshProject(M, ridge_tags[1], x));
       }
     else if (bdy) PetscCall(LmAMeshProject(M, M->vtag[v], x));
-    for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
-    if (M->mfn) PetscCall(M->mfn(M->mctx, x, &M->met[6 * v]));
-    for (LmInt i = 0; i < n && good; i++) {
-      LmInt *c = &M->tet[4 * ball[i]];
-      if (LmAMeshOrient(M, c) <= 0) good = PETSC_FALSE;
-      else {
-        M->tq[i] = LmAMeshTetQuality(M, c);
-        newmin   = PetscMin(newmin, M->tq[i]);
-        newmean += M->tq[i];
-      }
-      if (good && bdy) { /* surface triangles do not fold */
-        int lv = LmALocal(c, v);
-        for (int f = 0; f < 4 && good; f++) {
-          double    n0[3];
-          PetscBool tok;
-          if (f == lv || M->adj[4 * ball[i] + f] >= 0) continue;
-          for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x0[k];
-          LmAMeshFaceNormal(M, ball[i], f, n0);
-          for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
-          PetscCall(LmAMeshBdyTurnOK(M, M->ftag[4 * ball[i] + f], n0, &M->xyz[3 * c[LmAFace[f][0]]], &M->xyz[3 * c[LmAFace[f][1]]], &M->xyz[3 * c[LmAFace[f][2]]], &tok));
-          if (!tok) good = PETSC_FALSE;
-        }
-      }
-    }
-    newmean /= n;
-    if (good && newmin >= oldmin && (newmin > oldmin || newmean > oldmean + 1e-6)) {
+    PetscCall(LmAMeshStarQuality(M, v, ball, n, x0, x, bdy, &newmin, &newmean));
+    if (newmin > 0 && newmin >= oldmin && (newmin > oldmin || newmean > oldmean + 1e-6)) {
       for (LmInt i = 0; i < n; i++) {
         M->qual[ball[i]]  = M->tq[i];
         M->stamp[ball[i]] = M->curstamp;

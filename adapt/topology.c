@@ -141,6 +141,41 @@ PetscErrorCode LmAMeshBdyTurnOK(LmAMesh *M, LmInt tag, const double n0[3], const
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode LmAMeshStarQuality(LmAMesh *M, LmInt v, const LmInt *ball, LmInt n, const double x0[3], const double x[3], PetscBool bdy, double *qmin, double *qmean)
+{
+  double q = 1e300, sum = 0;
+
+  PetscFunctionBegin;
+  for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
+  if (M->mfn) PetscCall(M->mfn(M->mctx, x, &M->met[6 * v]));
+  for (LmInt i = 0; i < n && q > 0; i++) {
+    LmInt *c = &M->tet[4 * ball[i]];
+    if (LmAMeshOrient(M, c) <= 0) {
+      q = -1;
+      break;
+    }
+    M->tq[i] = LmAMeshTetQuality(M, c);
+    q        = PetscMin(q, M->tq[i]);
+    sum += M->tq[i];
+    if (bdy) { /* its boundary triangles may not fold or leave the surface's tangent plane */
+      int lv = LmALocal(c, v);
+      for (int f = 0; f < 4 && q > 0; f++) {
+        double    n0[3];
+        PetscBool tok;
+        if (f == lv || M->adj[4 * ball[i] + f] >= 0) continue;
+        for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x0[k];
+        LmAMeshFaceNormal(M, ball[i], f, n0);
+        for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
+        PetscCall(LmAMeshBdyTurnOK(M, M->ftag[4 * ball[i] + f], n0, &M->xyz[3 * c[LmAFace[f][0]]], &M->xyz[3 * c[LmAFace[f][1]]], &M->xyz[3 * c[LmAFace[f][2]]], &tok));
+        if (!tok) q = -1;
+      }
+    }
+  }
+  *qmin = q;
+  if (qmean) *qmean = n > 0 ? sum / n : 0;
+  PetscFunctionReturn(0);
+}
+
 PetscBool LmAMeshIsRidge(LmAMesh *M, LmInt fa, LmInt fb)
 {
   double na[3], nb[3], la, lb;

@@ -3,7 +3,6 @@
 #include "cli.h"
 #include "lmio.h"
 #include "lmadapt.h"
-#include "aabb.h"
 #include "lmsolver.h"
 #include <stdlib.h>
 #include <string.h>
@@ -21,47 +20,6 @@ const char LmCmdAdaptUsage[] = "usage: lumen adapt IN.mesh -adapt_metric M.sol -
                                "  last mesh, OUT_cycleK.mesh each intermediate one; -adapt_section x,y,z,nx,ny,nz [-adapt_section_ref x,y,z]\n"
                                "  writes OUT_cycleK_section.csv (WSS along the wall cut by that plane, as `lumen section`);\n"
                                "  -adapt_reference FINE.mesh then solves on FINE from the last solution (OUT_reference_section.csv).\n";
-
-typedef struct {
-  LmSurface  s;
-  LmAABBTree tree;
-} ProjCtx;
-
-/* closest point on the reference surface among the triangles of the same tag (any tag if none) */
-static PetscErrorCode project_closest(void *ctx, LmInt tag, const double x[3], double y[3])
-{
-  ProjCtx  *p = (ProjCtx *)ctx;
-  LmAABBHit hit;
-
-  PetscFunctionBegin;
-  PetscCall(LmAABBTreeClosestPoint(p->tree, x, tag, 0, &hit));
-  if (hit.tri < 0) PetscCall(LmAABBTreeClosestPoint(p->tree, x, LM_AABB_ANY_TAG, 0, &hit));
-  if (hit.tri >= 0)
-    for (int k = 0; k < 3; k++) y[k] = hit.x[k];
-  else if (y != x)
-    for (int k = 0; k < 3; k++) y[k] = x[k];
-  PetscFunctionReturn(0);
-}
-
-/* normal of the closest triangle of the same tag (any tag if none) */
-static PetscErrorCode normal_closest(void *ctx, LmInt tag, const double x[3], double n[3])
-{
-  ProjCtx *p = (ProjCtx *)ctx;
-  LmAABBHit hit;
-
-  PetscFunctionBegin;
-  PetscCall(LmAABBTreeClosestPoint(p->tree, x, tag, 0, &hit));
-  if (hit.tri < 0) PetscCall(LmAABBTreeClosestPoint(p->tree, x, LM_AABB_ANY_TAG, 0, &hit));
-  n[0] = n[1] = n[2] = 0;
-  if (hit.tri >= 0) {
-    const LmInt *c = &p->s->tri[3 * hit.tri];
-    double       u[3], w[3];
-    LmSub3(&p->s->xyz[3 * c[1]], &p->s->xyz[3 * c[0]], u);
-    LmSub3(&p->s->xyz[3 * c[2]], &p->s->xyz[3 * c[0]], w);
-    LmCross3(u, w, n);
-  }
-  PetscFunctionReturn(0);
-}
 
 typedef struct {
   LmInt a, b, id;
@@ -200,7 +158,7 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
   double       *met = NULL, *mo = NULL, *raw = NULL;
   LmInt         np;
   int           ncomp;
-  ProjCtx       pc = {NULL, NULL};
+  LmSurface     bsurf = NULL;
   LoopCtx       lc;
   PetscInt      nplane = 6, nref = 3;
 
@@ -228,13 +186,9 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
   PetscCall(LmCliRequireOutput("adapt", out, sizeof(out)));
   PetscCall(LmVolumeRead(in, &v));
   /* boundary projection: onto -adapt_surface, or IN's own boundary */
-  if (surf[0]) PetscCall(LmSurfaceRead(surf, &pc.s));
-  else PetscCall(LmVolumeBoundarySurface(v, &pc.s));
-  if (pc.s->ntri) {
-    PetscCall(LmAABBTreeCreate(pc.s, &pc.tree));
-    PetscCall(LmAdaptSetProjection(ad, project_closest, &pc));
-    PetscCall(LmAdaptSetSurfaceNormal(ad, normal_closest, &pc));
-  }
+  if (surf[0]) PetscCall(LmSurfaceRead(surf, &bsurf));
+  else PetscCall(LmVolumeBoundarySurface(v, &bsurf));
+  PetscCall(LmAdaptSetSurface(ad, bsurf));
   if (!(hasmet && metpath[0])) { /* the solve -> metric -> adapt loop */
     LmAdaptLoopParams lp;
     LmAdaptSolver     sv;
@@ -271,10 +225,9 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
     PetscCall(PetscFree(uv));
     PetscCall(PetscFree(pv));
     PetscCall(LmNSDestroy(&lc.ns));
-    PetscCall(LmAABBTreeDestroy(&pc.tree));
-    PetscCall(LmSurfaceDestroy(&pc.s));
-    PetscCall(LmVolumeDestroy(&v));
     PetscCall(LmAdaptDestroy(&ad));
+    PetscCall(LmSurfaceDestroy(&bsurf));
+    PetscCall(LmVolumeDestroy(&v));
     PetscFunctionReturn(0);
   }
   PetscCheck(v->ntet > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: no tetrahedra to adapt", in);
@@ -305,13 +258,12 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
     PetscCall(LmSolWrite(metout, w->np, 6, mo));
   }
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: wrote %s (%d points, %d tets, %d boundary triangles)\n", out, (int)w->np, (int)w->ntet, (int)w->nbtri));
-  PetscCall(LmAABBTreeDestroy(&pc.tree));
-  PetscCall(LmSurfaceDestroy(&pc.s));
+  PetscCall(LmAdaptDestroy(&ad));
+  PetscCall(LmSurfaceDestroy(&bsurf));
   PetscCall(PetscFree(raw));
   PetscCall(PetscFree(met));
   PetscCall(PetscFree(mo));
   PetscCall(LmVolumeDestroy(&v));
   PetscCall(LmVolumeDestroy(&w));
-  PetscCall(LmAdaptDestroy(&ad));
   PetscFunctionReturn(0);
 }

@@ -21,38 +21,6 @@ typedef struct {
   LmAABBTree tree;
 } ArchProj;
 
-static PetscErrorCode arch_project(void *ctx, LmInt tag, const double x[3], double y[3])
-{
-  ArchProj *p = (ArchProj *)ctx;
-  LmAABBHit hit;
-
-  PetscFunctionBegin;
-  PetscCall(LmAABBTreeClosestPoint(p->tree, x, tag, 0, &hit));
-  if (hit.tri < 0) PetscCall(LmAABBTreeClosestPoint(p->tree, x, LM_AABB_ANY_TAG, 0, &hit));
-  for (int k = 0; k < 3; k++) y[k] = hit.tri >= 0 ? hit.x[k] : x[k];
-  PetscFunctionReturn(0);
-}
-
-/* normal of the closest triangle of the same tag (any tag if none) */
-static PetscErrorCode arch_normal(void *ctx, LmInt tag, const double x[3], double n[3])
-{
-  ArchProj *p = (ArchProj *)ctx;
-  LmAABBHit hit;
-
-  PetscFunctionBegin;
-  PetscCall(LmAABBTreeClosestPoint(p->tree, x, tag, 0, &hit));
-  if (hit.tri < 0) PetscCall(LmAABBTreeClosestPoint(p->tree, x, LM_AABB_ANY_TAG, 0, &hit));
-  n[0] = n[1] = n[2] = 0;
-  if (hit.tri >= 0) {
-    const LmInt *c = &p->s->tri[3 * hit.tri];
-    double       u[3], w[3];
-    LmSub3(&p->s->xyz[3 * c[1]], &p->s->xyz[3 * c[0]], u);
-    LmSub3(&p->s->xyz[3 * c[2]], &p->s->xyz[3 * c[0]], w);
-    LmCross3(u, w, n);
-  }
-  PetscFunctionReturn(0);
-}
-
 /* analytic metrics in mm: kind 0 isotropic graded from the arch centre, 1 planar shock z = 20 (across the ascending and descending aorta)
    (sizes h0 normal, ht tangential), 2 cylindrical shell r = r0 about the ascending aorta's axis */
 typedef struct {
@@ -103,8 +71,7 @@ static PetscErrorCode run_case(const char *name, const ArchMetric *mp, LmVolume 
   PetscFunctionBegin;
   PetscCall(LmAdaptCreate(&ad));
   PetscCall(LmAdaptSetFromOptions(ad));
-  PetscCall(LmAdaptSetProjection(ad, arch_project, proj));
-  PetscCall(LmAdaptSetSurfaceNormal(ad, arch_normal, proj));
+  PetscCall(LmAdaptSetSurface(ad, proj->s)); /* closest point on the input wall, its normals */
   for (pass = 0; pass < 4; pass++) {
     PetscCall(sample(v, mp, &met));
     PetscCall(LmAdaptApply(ad, v, met, &w, &mo));
