@@ -102,3 +102,102 @@ PetscErrorCode LmRecoverHessian(LmVolume v, const double *f, double *hess)
   PetscCall(PetscFree2(g, H));
   PetscFunctionReturn(0);
 }
+
+/* the same double Clement projection on the boundary triangles of the given tags: gradients in each
+   triangle's plane, area-weighted to the vertices and projected onto the vertex tangent plane (normal:
+   the area-weighted mean of the triangle normals), twice */
+static PetscBool tag_in(LmInt tag, LmInt ntags, const LmInt tags[])
+{
+  for (LmInt k = 0; k < ntags; k++)
+    if (tags[k] == tag) return PETSC_TRUE;
+  return PETSC_FALSE;
+}
+
+/* gradients (3 per component) of ncomp P1 fields over the chosen triangles, to the vertices */
+static PetscErrorCode surf_clement(LmVolume v, LmInt ntags, const LmInt tags[], const double *nrm, LmInt ncomp, const double *f, double *g)
+{
+  double *w;
+
+  PetscFunctionBegin;
+  PetscCall(PetscCalloc1((size_t)v->np + 1, &w));
+  PetscCall(PetscArrayzero(g, 3 * (size_t)ncomp * v->np));
+  for (LmInt b = 0; b < v->nbtri; b++) {
+    const LmInt  *c = &v->btri[3 * b];
+    const double *p[3] = {&v->xyz[3 * c[0]], &v->xyz[3 * c[1]], &v->xyz[3 * c[2]]};
+    double        e1[3], e2[3], n[3], a2, gl[3][3];
+    if (!tag_in(v->btri_tag[b], ntags, tags)) continue;
+    LmSub3(p[1], p[0], e1);
+    LmSub3(p[2], p[0], e2);
+    LmCross3(e1, e2, n);
+    a2 = LmNorm3(n);
+    if (!(a2 > 0)) continue;
+    for (int k = 0; k < 3; k++) n[k] /= a2;
+    for (int i = 0; i < 3; i++) { /* grad lambda_i = n x (edge opposite i, counter-clockwise) / 2A */
+      double e[3];
+      LmSub3(p[(i + 2) % 3], p[(i + 1) % 3], e);
+      LmCross3(n, e, gl[i]);
+      for (int k = 0; k < 3; k++) gl[i][k] /= a2;
+    }
+    for (LmInt k = 0; k < ncomp; k++) {
+      double gr[3] = {0, 0, 0};
+      for (int i = 0; i < 3; i++)
+        for (int d = 0; d < 3; d++) gr[d] += f[ncomp * c[i] + k] * gl[i][d];
+      for (int j = 0; j < 3; j++)
+        for (int d = 0; d < 3; d++) g[3 * (ncomp * c[j] + k) + d] += 0.5 * a2 * gr[d];
+    }
+    for (int j = 0; j < 3; j++) w[c[j]] += 0.5 * a2;
+  }
+  for (LmInt i = 0; i < v->np; i++)
+    if (w[i] > 0)
+      for (LmInt k = 0; k < ncomp; k++) {
+        double *gk = &g[3 * (ncomp * i + k)], d = LmDot3(gk, &nrm[3 * i]);
+        for (int j = 0; j < 3; j++) gk[j] = gk[j] / w[i] - d / w[i] * nrm[3 * i + j];
+      }
+  PetscCall(PetscFree(w));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmRecoverSurfaceHessian(LmVolume v, LmInt ntags, const LmInt tags[], const double *f, double *hess, double *nrm)
+{
+  double *g, *H;
+
+  PetscFunctionBegin;
+  PetscCall(PetscArrayzero(nrm, 3 * (size_t)v->np));
+  PetscCall(PetscArrayzero(hess, 6 * (size_t)v->np));
+  for (LmInt b = 0; b < v->nbtri; b++) {
+    const LmInt *c = &v->btri[3 * b];
+    double       e1[3], e2[3], n[3];
+    if (!tag_in(v->btri_tag[b], ntags, tags)) continue;
+    LmSub3(&v->xyz[3 * c[1]], &v->xyz[3 * c[0]], e1);
+    LmSub3(&v->xyz[3 * c[2]], &v->xyz[3 * c[0]], e2);
+    LmCross3(e1, e2, n);
+    for (int j = 0; j < 3; j++)
+      for (int k = 0; k < 3; k++) nrm[3 * c[j] + k] += n[k];
+  }
+  for (LmInt i = 0; i < v->np; i++) {
+    double l = LmNorm3(&nrm[3 * i]);
+    if (l > 0)
+      for (int k = 0; k < 3; k++) nrm[3 * i + k] /= l;
+  }
+  PetscCall(PetscMalloc2(3 * (size_t)v->np + 3, &g, 9 * (size_t)v->np + 9, &H));
+  PetscCall(surf_clement(v, ntags, tags, nrm, 1, f, g));
+  PetscCall(surf_clement(v, ntags, tags, nrm, 3, g, H)); /* H[9i + 3k + j] = d/dx_j of g_k, tangential */
+  for (LmInt i = 0; i < v->np; i++) {
+    double *h = &H[9 * i], *o = &hess[6 * i], s[3][3], ps[3][3], P[3][3];
+    if (LmNorm3(&nrm[3 * i]) == 0) continue;
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) {
+        s[a][b] = 0.5 * (h[3 * a + b] + h[3 * b + a]);
+        P[a][b] = (a == b) - nrm[3 * i + a] * nrm[3 * i + b];
+      }
+    for (int a = 0; a < 3; a++) /* P s P: the tangential part */
+      for (int b = 0; b < 3; b++) {
+        ps[a][b] = 0;
+        for (int c = 0; c < 3; c++)
+          for (int d = 0; d < 3; d++) ps[a][b] += P[a][c] * s[c][d] * P[d][b];
+      }
+    o[0] = ps[0][0], o[1] = ps[0][1], o[2] = ps[1][1], o[3] = ps[0][2], o[4] = ps[1][2], o[5] = ps[2][2];
+  }
+  PetscCall(PetscFree2(g, H));
+  PetscFunctionReturn(0);
+}

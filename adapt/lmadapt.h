@@ -170,6 +170,13 @@ PETSC_EXTERN PetscErrorCode LmRecoverGradient(LmVolume v, const double *f, doubl
    interior.  Boundary vertices get the value of their nearest interior neighbour's ball average. */
 PETSC_EXTERN PetscErrorCode LmRecoverHessian(LmVolume v, const double *f, double *hess);
 
+/* LmRecoverSurfaceHessian - tangential Hessians (6*np, medit order; zero off the surface) of the P1 field f
+   restricted to the boundary triangles of v whose tag is in tags[ntags], by the same double Clement
+   projection in the triangles' planes, each recovered gradient projected onto the vertex tangent plane and
+   the result onto it too (P H P).  Also nrm (3*np): the unit vertex normals of those triangles (area-weighted;
+   zero off the surface).  Not collective. */
+PETSC_EXTERN PetscErrorCode LmRecoverSurfaceHessian(LmVolume v, LmInt ntags, const LmInt tags[], const double *f, double *hess, double *nrm);
+
 typedef struct {
   double first;     /* -adapt_bl_first: wall-normal size at the wall */
   double growth;    /* -adapt_bl_growth: d(h_n)/d(distance), linear growth (0.2) */
@@ -218,6 +225,9 @@ PETSC_EXTERN PetscErrorCode LmTransferP2(LmVolume vo, LmInt neo, const LmInt *eo
 typedef struct {
   PetscErrorCode (*solve)(void *ctx, LmVolume mesh, LmInt ne, const LmInt *edges, PetscBool have_guess, double *u, double *p);
   PetscErrorCode (*summary)(void *ctx, LmInt cycle, LmVolume mesh, LmInt ne, const LmInt *edges, const double *u, const double *p);
+  /* wall: optional, a scalar per vertex of mesh on the wall (f, np values; only the wall vertices are read),
+     e.g. the WSS magnitude of the last solve, for the wall metric (-adapt_wall_err) */
+  PetscErrorCode (*wall)(void *ctx, LmVolume mesh, double *f);
   void *ctx;
 } LmAdaptSolver;
 
@@ -230,12 +240,20 @@ typedef struct {
   LmBLMetricParams bl;
   LmInt            nwall;      /* wall tags for the layer metric (default LM_TAG_WALL) */
   LmInt            wall[8];
+  PetscBool        bl_fixed;   /* -adapt_bl_fixed: the layer (and wall) metric keeps its sizes; only the flow
+                                  metric is scaled to reach the complexity */
+  double           wall_err;   /* -adapt_wall_err: relative interpolation error of the wall field (0: no wall metric) */
+  double           wall_hmax;  /* -adapt_wall_hmax: largest tangential wall size (default hmax) */
 } LmAdaptLoopParams;
 
 PETSC_EXTERN PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp);
 /* LmAdaptLoopMetric - metric from the P2 velocity u (vertex part): the Hessian of |u| and of each
-   component, each L^p-normalised and intersected, then BL metric, clamps and gradation.  Output met (6*np). */
-PETSC_EXTERN PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume mesh, const double *u, double *met);
+   component, each L^p-normalised and intersected (the flow metric), then the boundary-layer metric
+   (-adapt_bl), the wall metric (with wallf, the wall field per vertex, and -adapt_wall_err: tangential sizes
+   from the surface Hessian of wallf, h^2 |H_t| = 8 err mean|wallf|, normal size -adapt_bl_first), clamps and
+   gradation, the whole scaled to the complexity; with -adapt_bl_fixed only the flow metric is scaled (so the
+   layer's wall-normal and the wall's tangential sizes are kept).  wallf may be NULL.  Output met (6*np). */
+PETSC_EXTERN PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume mesh, const double *u, const double *wallf, double *met);
 /* LmAdaptLoop - runs lp->cycles times solve -> metric -> adapt -> transfer, printing per cycle the
    elements, metric edge-length histogram and worst quality (and the solver summary).  *mesh is replaced
    by the last adapted mesh; *u (3 per vertex: the vertex part of the P2 velocity) and *p (1 per vertex)

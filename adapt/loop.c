@@ -32,6 +32,9 @@ PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp)
   PetscCall(PetscOptionsReal("-adapt_amax", "largest anisotropy ratio", NULL, lp->amax, &lp->amax, NULL));
   PetscCall(PetscOptionsReal("-adapt_gradation", "size gradation (> 1)", NULL, lp->gradation, &lp->gradation, NULL));
   PetscCall(PetscOptionsBool("-adapt_bl", "intersect with the boundary-layer metric", NULL, lp->use_bl, &lp->use_bl, NULL));
+  PetscCall(PetscOptionsBool("-adapt_bl_fixed", "keep the layer and wall metric's sizes; scale only the flow metric to the complexity", NULL, lp->bl_fixed, &lp->bl_fixed, NULL));
+  PetscCall(PetscOptionsReal("-adapt_wall_err", "wall metric from the surface Hessian of the wall field (WSS): relative error level (0: none)", NULL, lp->wall_err, &lp->wall_err, NULL));
+  PetscCall(PetscOptionsReal("-adapt_wall_hmax", "largest tangential size of the wall metric (default -adapt_hmax)", NULL, lp->wall_hmax, &lp->wall_hmax, NULL));
   for (int k = 0; k < 8; k++) wall[k] = 0;
   {
     PetscBool set;
@@ -43,44 +46,131 @@ PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp)
   }
   PetscOptionsEnd();
   PetscCheck(lp->cycles >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_cycles %d must be >= 0", (int)lp->cycles);
+  PetscCheck(lp->wall_err >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_wall_err %g must be >= 0", lp->wall_err);
   PetscCheck(lp->gradation > 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_gradation %g must be > 1", lp->gradation);
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume v, const double *u, double *met)
+/* the wall metric at the wall vertices (fix[6i], hasfix[i]): tangential sizes from the surface Hessian of the
+   wall field, h^2 |lambda| = 8 err mean|f| (the P1 interpolation error bound on an edge, Frey & George), between
+   hmin and the wall's hmax; wall-normal size the layer's first size (or the wall's hmax without a layer) */
+static PetscErrorCode wall_metric(const LmAdaptLoopParams *lp, LmVolume v, const double *wallf, double *fix, PetscBool *hasfix)
 {
-  double *f, *h, N = lp->complexity;
+  double *h, *nrm, mean = 0, cnt = 0, hmaxw = lp->wall_hmax > 0 ? lp->wall_hmax : (lp->hmax > 0 ? lp->hmax : 1e30);
+  double  hn = lp->use_bl ? lp->bl.first : hmaxw;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc2(6 * (size_t)v->np + 6, &h, 3 * (size_t)v->np + 3, &nrm));
+  PetscCall(LmRecoverSurfaceHessian(v, lp->nwall, lp->wall, wallf, h, nrm));
+  for (LmInt i = 0; i < v->np; i++)
+    if (LmNorm3(&nrm[3 * i]) > 0) mean += PetscAbsReal(wallf[i]), cnt += 1;
+  if (cnt > 0) mean /= cnt;
+  for (LmInt i = 0; i < v->np && mean > 0; i++) {
+    double lam[3], vec[9], dn = -1, sz[3];
+    int    kn = 0;
+    const double *n = &nrm[3 * i];
+    if (LmNorm3(n) == 0) continue;
+    LmMetricEigen(&h[6 * i], lam, vec);
+    for (int k = 0; k < 3; k++) { /* the eigenvector along the normal */
+      double d = PetscAbsReal(vec[k] * n[0] + vec[3 + k] * n[1] + vec[6 + k] * n[2]);
+      if (d > dn) dn = d, kn = k;
+    }
+    for (int k = 0; k < 3; k++) {
+      double l = PetscAbsReal(lam[k]) / (8 * lp->wall_err * mean), hk = l > 0 ? 1 / sqrt(l) : hmaxw;
+      sz[k] = k == kn ? hn : PetscMin(hmaxw, PetscMax(hk, lp->hmin > 0 ? lp->hmin : 0));
+    }
+    {
+      double dir[9];
+      for (int k = 0; k < 3; k++)
+        for (int c = 0; c < 3; c++) dir[3 * k + c] = vec[3 * c + k];
+      if (hasfix[i]) {
+        double m[6];
+        LmMetricFromSizes(sz, dir, m);
+        LmMetricIntersect(&fix[6 * i], m, &fix[6 * i]);
+      } else LmMetricFromSizes(sz, dir, &fix[6 * i]);
+    }
+    hasfix[i] = PETSC_TRUE;
+  }
+  PetscCall(PetscFree2(h, nrm));
+  PetscFunctionReturn(0);
+}
+
+/* met = s flow, intersected with the fixed part where there is one, clamped and graded; *C its complexity */
+static PetscErrorCode combine(const LmAdaptLoopParams *lp, LmVolume v, const double *flow, double s, const double *fix, const PetscBool *hasfix, double *met, double *C)
+{
+  PetscFunctionBegin;
+  for (LmInt i = 0; i < 6 * v->np; i++) met[i] = s * flow[i];
+  if (fix)
+    for (LmInt i = 0; i < v->np; i++)
+      if (hasfix[i]) LmMetricIntersect(&met[6 * i], &fix[6 * i], &met[6 * i]);
+  LmMetricClampSizes(v->np, met, lp->hmin, lp->hmax, lp->amax);
+  PetscCall(LmMetricGradation(v, met, lp->gradation));
+  PetscCall(LmMetricComplexity(v, met, C));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume v, const double *u, const double *wallf, double *met)
+{
+  double    *f, *h, *flow, *fix = NULL, N = lp->complexity;
+  PetscBool *hasfix = NULL;
 
   PetscFunctionBegin;
   if (N <= 0) N = v->ntet / 8.485;
-  PetscCall(PetscMalloc2((size_t)v->np + 1, &f, 6 * (size_t)v->np + 6, &h));
+  PetscCall(PetscMalloc3((size_t)v->np + 1, &f, 6 * (size_t)v->np + 6, &h, 6 * (size_t)v->np + 6, &flow));
   for (int comp = -1; comp < 3; comp++) { /* |u|, then u_x, u_y, u_z */
     for (LmInt i = 0; i < v->np; i++) f[i] = comp < 0 ? LmNorm3(&u[3 * i]) : u[3 * i + comp];
     PetscCall(LmRecoverHessian(v, f, h));
     PetscCall(LmMetricNormalizeLp(v, h, lp->p, N, lp->hmin, lp->hmax, lp->amax));
-    if (comp < 0) PetscCall(PetscArraycpy(met, h, 6 * (size_t)v->np));
+    if (comp < 0) PetscCall(PetscArraycpy(flow, h, 6 * (size_t)v->np));
     else
-      for (LmInt i = 0; i < v->np; i++) LmMetricIntersect(&met[6 * i], &h[6 * i], &met[6 * i]);
+      for (LmInt i = 0; i < v->np; i++) LmMetricIntersect(&flow[6 * i], &h[6 * i], &flow[6 * i]);
   }
-  if (lp->use_bl) {
-    double *dist, *nrm;
-    PetscCall(PetscMalloc2((size_t)v->np + 1, &dist, 3 * (size_t)v->np + 3, &nrm));
-    PetscCall(LmWallDistance(v, lp->nwall, lp->wall, dist, nrm));
-    PetscCall(LmBLMetricFromDistance(&lp->bl, v->np, dist, nrm, PETSC_TRUE, met));
-    PetscCall(PetscFree2(dist, nrm));
+  /* the fixed part: boundary-layer metric where the wall is near, wall metric on the wall */
+  if (lp->use_bl || (wallf && lp->wall_err > 0)) {
+    PetscCall(PetscCalloc2(6 * (size_t)v->np + 6, &fix, (size_t)v->np + 1, &hasfix));
+    if (lp->use_bl) {
+      double *dist, *nrm;
+      PetscCall(PetscMalloc2((size_t)v->np + 1, &dist, 3 * (size_t)v->np + 3, &nrm));
+      PetscCall(LmWallDistance(v, lp->nwall, lp->wall, dist, nrm));
+      for (LmInt i = 0; i < v->np; i++) {
+        if (dist[i] > lp->bl.thickness) continue;
+        PetscCall(LmBLMetricFromDistance(&lp->bl, 1, &dist[i], &nrm[3 * i], PETSC_FALSE, &fix[6 * i]));
+        hasfix[i] = PETSC_TRUE;
+      }
+      PetscCall(PetscFree2(dist, nrm));
+    }
+    if (wallf && lp->wall_err > 0) PetscCall(wall_metric(lp, v, wallf, fix, hasfix));
   }
-  LmMetricClampSizes(v->np, met, lp->hmin, lp->hmax, lp->amax);
-  PetscCall(LmMetricGradation(v, met, lp->gradation));
-  /* intersections and gradation raise the complexity: scale back to N (complexity ~ scale^(3/2)) */
-  for (int it = 0; it < 3; it++) {
-    double C, s;
-    PetscCall(LmMetricComplexity(v, met, &C));
-    if (!(C > 0) || fabs(C - N) < 0.02 * N) break;
-    s = pow(N / C, 2.0 / 3.0);
-    for (LmInt i = 0; i < 6 * v->np; i++) met[i] *= s;
-    LmMetricClampSizes(v->np, met, lp->hmin, lp->hmax, lp->amax);
+  if (!lp->bl_fixed) {
+    /* intersections and gradation raise the complexity: scale the whole back to N (complexity ~ scale^(3/2)) */
+    double C;
+    PetscCall(combine(lp, v, flow, 1.0, fix, hasfix, met, &C));
+    for (int it = 0; it < 3; it++) {
+      double sc;
+      PetscCall(LmMetricComplexity(v, met, &C));
+      if (!(C > 0) || fabs(C - N) < 0.02 * N) break;
+      sc = pow(N / C, 2.0 / 3.0);
+      for (LmInt i = 0; i < 6 * v->np; i++) met[i] *= sc;
+      LmMetricClampSizes(v->np, met, lp->hmin, lp->hmax, lp->amax);
+    }
+  } else {
+    /* only the flow metric is scaled: bisection on log s for complexity N */
+    double lo = log(1e-4), hi = log(1e2), C, used = lo;
+    PetscCall(combine(lp, v, flow, exp(lo), fix, hasfix, met, &C));
+    if (C >= N) PetscCall(PetscInfo(NULL, "adapt: the layer and wall metric alone have complexity %g > %g\n", C, N));
+    else {
+      for (int it = 0; it < 30 && hi - lo > 1e-3; it++) {
+        used = 0.5 * (lo + hi);
+        PetscCall(combine(lp, v, flow, exp(used), fix, hasfix, met, &C));
+        if (fabs(C - N) < 0.01 * N) break;
+        if (C > N) hi = used;
+        else lo = used;
+      }
+    }
+    PetscCall(PetscInfo(NULL, "adapt: metric complexity %g (target %g), flow metric scaled by %g\n", C, N, exp(used)));
   }
-  PetscCall(PetscFree2(f, h));
+  PetscCall(PetscFree2(fix, hasfix));
+  PetscCall(PetscFree3(f, h, flow));
   PetscFunctionReturn(0);
 }
 
@@ -103,8 +193,14 @@ PetscErrorCode LmAdaptLoop(LmAdapt ad, const LmAdaptLoopParams *lp, const LmAdap
     LmVolume      w;
     LmInt         nen, *en;
     LmAdaptReport rep;
+    double *wallf = NULL;
     PetscCall(PetscMalloc1(6 * (size_t)v->np, &met));
-    PetscCall(LmAdaptLoopMetric(&q, v, u, met));
+    if (solver->wall && q.wall_err > 0) {
+      PetscCall(PetscCalloc1((size_t)v->np + 1, &wallf));
+      PetscCall(solver->wall(solver->ctx, v, wallf));
+    }
+    PetscCall(LmAdaptLoopMetric(&q, v, u, wallf, met));
+    PetscCall(PetscFree(wallf));
     PetscCall(LmAdaptApply(ad, v, met, &w, &mo));
     PetscCall(LmAdaptGetReport(ad, &rep));
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt cycle %d: %d -> %d tets, %.1f%% unit edges, worst metric quality %.3g, %.2f s\n", (int)c, (int)rep.ntet_in, (int)rep.ntet_out, 100 * rep.after.frac_unit, rep.after.qmin, rep.seconds));

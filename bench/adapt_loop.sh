@@ -50,12 +50,10 @@ if [ ! -s "adapt_cycle${cycles}_section.csv" ]; then
 fi
 fine_tets=$(grep -o '[0-9]* core tets' volume_fine.log | grep -o '[0-9]*')
 /usr/bin/python3 - "$cycles" "$fine_tets" <<'PY'
-import csv, math, re, sys
+import csv, math, os, re, sys
 cycles, fine_tets = int(sys.argv[1]), int(sys.argv[2])
 def profile(path):
-    rows = [(float(r["angle_deg"]), float(r["wss_magnitude"])) for r in csv.DictReader(open(path))]
-    rows.sort()
-    return rows
+    return sorted((float(r["angle_deg"]), float(r["wss_magnitude"])) for r in csv.DictReader(open(path)))
 def at(rows, a):  # periodic linear interpolation in angle
     n = len(rows)
     for i in range(n):
@@ -64,32 +62,38 @@ def at(rows, a):  # periodic linear interpolation in angle
         aa = a if a >= a0 else a + 360
         if a0 <= aa <= a1: return w0 + (w1 - w0) * (aa - a0) / max(a1 - a0, 1e-12)
     return rows[0][1]
+grid = [0.5 * k for k in range(720)]
 def l2(c, f):
-    grid = [0.5 * k for k in range(720)]
     num = sum((at(c, a) - at(f, a)) ** 2 for a in grid); den = sum(at(f, a) ** 2 for a in grid)
     return math.sqrt(num / den)
-import os
 fine = profile("fine_section.csv") if os.path.exists("fine_section.csv") else None
 log = open("loop.log").read()
 fs = open("fine_solve.log").read() if os.path.exists("fine_solve.log") else ""
 m = re.search(r"adapt reference -1: \d+ points, \d+ tets, (\d+) unknowns, (\d+) Newton its, \d+ Krylov its, solve ([0-9.e+]+) s wall", fs)
-ft = open("fine_solve.time").read().strip() if __import__("os").path.exists("fine_solve.time") else "?"
+mw = re.search(r"adapt reference -1: .*?(\d+) wall triangles", fs)
+ft = open("fine_solve.time").read().strip() if os.path.exists("fine_solve.time") else "?"
 if fine:
-    print("adapt_loop: fine isotropic reference: %d tets, %s unknowns, %s Newton its, solve %s s wall (%s); section %d points, mean WSS %.4g Pa"
-          % (fine_tets, m.group(1) if m else "?", m.group(2) if m else "?", m.group(3) if m else "?", ft, len(fine), sum(w for _, w in fine) / len(fine)))
+    print("adapt_loop: fine isotropic reference: %d tets, %s wall triangles, %s unknowns, %s Newton its, solve %s s wall (%s); section %d points, mean WSS %.4g Pa"
+          % (fine_tets, mw.group(1) if mw else "?", m.group(1) if m else "?", m.group(2) if m else "?", m.group(3) if m else "?", ft, len(fine), sum(w for _, w in fine) / len(fine)))
 else:
-    print("adapt_loop: no fine reference solve (fine_out/wall.vtp missing): only cycle-to-cycle differences")
-print("%5s %8s %8s %7s %9s %9s %9s %12s %12s" % ("cycle", "tets", "fine/ad", "newton", "solve_s", "adapt_s", "cpu_s", "wss_L2_fine", "L2_vs_prev"))
+    print("adapt_loop: no fine reference solve (fine_section.csv missing): only cycle-to-cycle differences")
+print("%5s %8s %9s %8s %7s %9s %9s %9s %12s %11s %6s" % ("cycle", "tets", "wall_tri", "fine/ad", "newton", "solve_s", "adapt_s", "cpu_s", "wss_L2_fine", "L2_vs_prev", "5%"))
 prev = None
 adapt_s = {int(a): float(b) for a, b in re.findall(r"adapt cycle (\d+): \d+ -> \d+ tets, [0-9.]+% unit edges, worst metric quality [0-9.e+-]+, ([0-9.]+) s", log)}
-for c, pts, tets, newton, solve, cpu in re.findall(r"adapt cycle (\d+): (\d+) points, (\d+) tets, \d+ unknowns, (\d+) Newton its, \d+ Krylov its, solve ([0-9.e+]+) s wall.*?loop ([0-9.]+) s cpu", log):
-    c = int(c)
+last = None
+for c, pts, tets, newton, solve, rest, cpu in re.findall(r"adapt cycle (\d+): (\d+) points, (\d+) tets, \d+ unknowns, (\d+) Newton its, \d+ Krylov its, solve ([0-9.e+]+) s wall(.*?)loop ([0-9.]+) s cpu", log):
+    c, tets = int(c), int(tets)
+    wt = re.search(r"(\d+) wall triangles", rest)
     cur = profile("adapt_cycle%d_section.csv" % c)
-    d = "%.2f%%" % (100 * l2(cur, fine)) if fine else "n/a"
+    e = l2(cur, fine) if fine else None
     dp = "%.2f%%" % (100 * l2(cur, prev)) if prev else "-"
     prev = cur
-    verdict = ""
-    if fine: verdict = "PASS" if l2(cur, fine) <= 0.05 and fine_tets >= 10 * int(tets) else "FAIL"
-    print("%5d %8s %8.1f %7s %9s %9s %9s %12s %12s %s" % (c, tets, fine_tets / int(tets), newton, solve, "%.2f" % adapt_s.get(c, 0.0), cpu, d, dp, verdict))
-print("adapt_loop: target: WSS section L2 difference <= 5% at cycle 4 with the fine mesh >= 10x the adapted one")
+    verdict = "n/a"
+    if fine: verdict = "PASS" if e <= 0.05 and fine_tets >= 10 * tets else "FAIL"
+    last = (c, e, tets, verdict)
+    print("%5d %8d %9s %8.1f %7s %9s %9s %9s %12s %11s %6s" % (c, tets, wt.group(1) if wt else "?", fine_tets / tets, newton, solve, "%.2f" % adapt_s.get(c, 0.0), cpu,
+          "%.2f%%" % (100 * e) if e is not None else "n/a", dp, verdict))
+if last and fine:
+    c, e, tets, verdict = last
+    print("adapt_loop: cycle %d: WSS section L2 %.2f%% vs fine (target <= 5%%), fine/adapted elements %.1f (target >= 10): %s" % (c, 100 * e, fine_tets / tets, verdict))
 PY

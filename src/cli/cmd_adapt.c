@@ -113,12 +113,13 @@ static PetscErrorCode loop_summary(void *ctx, LmInt cycle, LmVolume mesh, LmInt 
   char        path[PETSC_MAX_PATH_LEN], base[PETSC_MAX_PATH_LEN];
   double      umax = 0, wmean = 0, wmax = 0;
   LmWallField w;
-  LmInt       nsec = 0;
+  LmInt       nsec = 0, nwtri;
 
   PetscFunctionBegin;
   (void)ne, (void)edges, (void)p;
   for (LmInt i = 0; i < mesh->np; i++) umax = PetscMax(umax, LmNorm3(&u[3 * i]));
   PetscCall(LmNSComputeWSS(c->ns, &w));
+  nwtri = w.ntri;
   for (LmInt i = 0; i < w.nnode; i++) {
     double m = LmNorm3(&w.wss[3 * i]);
     wmean += m / w.nnode, wmax = PetscMax(wmax, m);
@@ -139,11 +140,62 @@ static PetscErrorCode loop_summary(void *ctx, LmInt cycle, LmVolume mesh, LmInt 
     PetscCall(PetscFree(wss));
   }
   PetscCall(LmWallFieldDestroy(&w));
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "adapt %s %d: %d points, %d tets, %d unknowns, %d Newton its, %d Krylov its, solve %.3g s wall; max |u| %.4g m/s, wall WSS mean %.4g max %.4g Pa; %d section points; loop %.1f s cpu so far\n", cycle < 0 ? "reference" : "cycle", (int)cycle, (int)mesh->np, (int)mesh->ntet, (int)c->st.ndofs, (int)c->st.newton_its, (int)c->st.krylov_its, c->st.time_solve, umax, wmean, wmax, (int)nsec, (double)(clock() - c->c0) / CLOCKS_PER_SEC));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "adapt %s %d: %d points, %d tets, %d unknowns, %d Newton its, %d Krylov its, solve %.3g s wall; max |u| %.4g m/s, %d wall triangles, wall WSS mean %.4g max %.4g Pa; %d section points; loop %.1f s cpu so far\n", cycle < 0 ? "reference" : "cycle", (int)cycle, (int)mesh->np, (int)mesh->ntet, (int)c->st.ndofs, (int)c->st.newton_its, (int)c->st.krylov_its, c->st.time_solve, umax, (int)nwtri, wmean, wmax, (int)nsec, (double)(clock() - c->c0) / CLOCKS_PER_SEC));
   if (cycle >= 0) {
     PetscCall(PetscSNPrintf(path, sizeof(path), "%s_cycle%d.mesh", base, (int)cycle));
     PetscCall(LmVolumeWrite(mesh, path));
   }
+  PetscFunctionReturn(0);
+}
+
+typedef struct {
+  double x[3];
+  LmInt  id;
+} PtKey;
+
+static int pt_cmp(const void *a, const void *b)
+{
+  const PtKey *p = (const PtKey *)a, *q = (const PtKey *)b;
+  for (int k = 0; k < 3; k++)
+    if (p->x[k] != q->x[k]) return p->x[k] < q->x[k] ? -1 : 1;
+  return 0;
+}
+
+/* the wall field of the loop's wall metric: |WSS| of the last solve at the mesh's wall vertices (matched by
+   coordinates: the solver's wall nodes are the mesh's points, up to the unit conversion's round-off) */
+static PetscErrorCode loop_wall(void *ctx, LmVolume mesh, double *f)
+{
+  LoopCtx    *c = (LoopCtx *)ctx;
+  LmWallField w;
+  PtKey      *k;
+  double      scale = 0;
+
+  PetscFunctionBegin;
+  PetscCall(LmNSComputeWSS(c->ns, &w));
+  PetscCall(PetscMalloc1((size_t)mesh->np + 1, &k));
+  for (LmInt i = 0; i < mesh->np; i++) {
+    for (int d = 0; d < 3; d++) k[i].x[d] = mesh->xyz[3 * i + d], scale = PetscMax(scale, PetscAbsReal(mesh->xyz[3 * i + d]));
+    k[i].id = i;
+  }
+  qsort(k, (size_t)mesh->np, sizeof(PtKey), pt_cmp);
+  for (LmInt t = 0; t < w.ntri; t++)
+    for (int j = 0; j < 3; j++) {
+      LmInt   n = w.tri[w.tri_nodes * t + j], lo = 0, hi = mesh->np;
+      const double *x = &w.xyz[3 * n];
+      double  tol = 1e-9 * (scale + 1);
+      while (lo < hi) { /* first key with x[0] >= x - tol */
+        LmInt mid = (lo + hi) / 2;
+        if (k[mid].x[0] < x[0] - tol) lo = mid + 1;
+        else hi = mid;
+      }
+      for (LmInt q = lo; q < mesh->np && k[q].x[0] <= x[0] + tol; q++)
+        if (PetscAbsReal(k[q].x[1] - x[1]) <= tol && PetscAbsReal(k[q].x[2] - x[2]) <= tol) {
+          f[k[q].id] = LmNorm3(&w.wss[3 * n]);
+          break;
+        }
+    }
+  PetscCall(PetscFree(k));
+  PetscCall(LmWallFieldDestroy(&w));
   PetscFunctionReturn(0);
 }
 
@@ -201,6 +253,7 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
     lc.c0      = clock();
     sv.solve   = loop_solve;
     sv.summary = loop_summary;
+    sv.wall    = loop_wall;
     sv.ctx     = &lc;
     PetscCall(LmAdaptLoop(ad, &lp, &sv, &v, &uv, &pv));
     PetscCall(LmVolumeWrite(v, out));

@@ -61,6 +61,7 @@ int main(int argc, char **argv)
   lp.hmax       = 0.3;
   s.solve       = solve;
   s.summary     = NULL;
+  s.wall        = NULL;
   s.ctx         = &c;
   LM_TRY(LmAdaptLoop(ad, &lp, &s, &v, &u, &p));
   LM_EXPECT(c.nsolve == 4 && c.nguess == 3, "%d solves, %d with a guess", c.nsolve, c.nguess);

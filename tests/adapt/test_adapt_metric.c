@@ -232,6 +232,71 @@ static PetscErrorCode test_transfer(void)
   PetscFunctionReturn(0);
 }
 
+/* the surface Hessian on the face x = 0 of the structured cube (tag 11) is exact for quadratics at face vertices
+   two rings inside the face (point-symmetric stars), and sees only the tangential part; the loop metric with
+   -adapt_bl_fixed keeps the layer's wall-normal size and reaches the complexity by scaling the flow part */
+static PetscErrorCode test_surface_hessian_bl_fixed(void)
+{
+  LmVolume          v;
+  double           *f, *H, *nrm, err = 0, *u, *met, C0, C, nerr = 0, nerr_scaled = 0;
+  const LmInt       wt[1] = {11};
+  const double      ex[6] = {0, 0, 2, 0, 3, -4}; /* f(0,y,z) = y^2 + 3yz - 2z^2 */
+  LmInt             nin = 0;
+  LmAdaptLoopParams lp;
+
+  PetscFunctionBegin;
+  PetscCall(tm_cube(6, &v));
+  PetscCall(PetscMalloc5(v->np, &f, 6 * (size_t)v->np, &H, 3 * (size_t)v->np, &nrm, 3 * (size_t)v->np, &u, 6 * (size_t)v->np, &met));
+  for (LmInt i = 0; i < v->np; i++) {
+    const double *x = &v->xyz[3 * i];
+    f[i] = x[1] * x[1] + 3 * x[1] * x[2] - 2 * x[2] * x[2] + 5 * x[0] * x[1] + 7 * x[0] * x[0];
+  }
+  PetscCall(LmRecoverSurfaceHessian(v, 1, wt, f, H, nrm));
+  for (LmInt i = 0; i < v->np; i++) {
+    const double *x = &v->xyz[3 * i];
+    LmInt         iy = (LmInt)floor(6 * x[1] + 0.5), iz = (LmInt)floor(6 * x[2] + 0.5);
+    if (x[0] > 1e-9 || iy < 2 || iy > 4 || iz < 2 || iz > 4) continue;
+    nin++;
+    for (int k = 0; k < 6; k++) err = PetscMax(err, fabs(H[6 * i + k] - ex[k]));
+    err = PetscMax(err, fabs(fabs(nrm[3 * i]) - 1));
+  }
+  LM_EXPECT(nin == 9 && err < 1e-10, "surface Hessian of a quadratic on x = 0 exact at the %d inner face vertices (error %g)", (int)nin, err);
+  /* the loop metric: a flow u = (sin(3y) + z^2, 0, 0), the layer at x = 0 */
+  PetscCall(LmAdaptLoopParamsSetFromOptions(&lp));
+  lp.use_bl   = PETSC_TRUE;
+  lp.bl       = (LmBLMetricParams){0.02, 0.2, 4, 0.15};
+  lp.nwall    = 1;
+  lp.wall[0]  = 11;
+  lp.hmax     = 1;
+  lp.bl_fixed = PETSC_TRUE;
+  for (LmInt i = 0; i < v->np; i++) {
+    const double *x = &v->xyz[3 * i];
+    u[3 * i] = sin(3 * x[1]) + x[2] * x[2], u[3 * i + 1] = u[3 * i + 2] = 0;
+  }
+  lp.complexity = 1e-3; /* below the layer's own complexity: the layer alone */
+  PetscCall(LmAdaptLoopMetric(&lp, v, u, NULL, met));
+  PetscCall(LmMetricComplexity(v, met, &C0));
+  lp.complexity = 4 * C0;
+  PetscCall(LmAdaptLoopMetric(&lp, v, u, NULL, met));
+  PetscCall(LmMetricComplexity(v, met, &C));
+  for (LmInt i = 0; i < v->np; i++) {
+    const double e[3] = {1, 0, 0};
+    if (v->xyz[3 * i] < 1e-9) nerr = PetscMax(nerr, fabs(sizes_along(&met[6 * i], e) - 0.02) / 0.02);
+  }
+  lp.bl_fixed = PETSC_FALSE;
+  PetscCall(LmAdaptLoopMetric(&lp, v, u, NULL, met));
+  for (LmInt i = 0; i < v->np; i++) {
+    const double e[3] = {1, 0, 0};
+    if (v->xyz[3 * i] < 1e-9) nerr_scaled = PetscMax(nerr_scaled, fabs(sizes_along(&met[6 * i], e) - 0.02) / 0.02);
+  }
+  LM_EXPECT(fabs(C - 4 * C0) < 0.02 * 4 * C0, "bl_fixed: complexity %g for %g asked", C, 4 * C0);
+  LM_EXPECT(nerr < 1e-3, "bl_fixed: wall-normal size at the wall is -adapt_bl_first (relative error %g)", nerr);
+  LM_EXPECT(nerr_scaled > 0.1, "without bl_fixed the whole metric is scaled, the wall-normal size too (relative change %g)", nerr_scaled);
+  PetscCall(PetscFree5(f, H, nrm, u, met));
+  PetscCall(LmVolumeDestroy(&v));
+  PetscFunctionReturn(0);
+}
+
 int main(int argc, char **argv)
 {
   LM_TEST_BEGIN(argc, argv);
@@ -239,5 +304,6 @@ int main(int argc, char **argv)
   LM_TRY(test_hessian());
   LM_TRY(test_normalize_gradation_bl());
   LM_TRY(test_transfer());
+  LM_TRY(test_surface_hessian_bl_fixed());
   LM_TEST_END();
 }
