@@ -13,7 +13,7 @@ struct _p_LmAdapt {
   PetscInt         maxit;
   PetscReal        qfloor, lmax, lmin, lcollmax, ridge_angle, bdy_angle, qswap;
   LmMetricInterp   interp;
-  PetscBool        smooth, swap, verbose;
+  PetscBool        smooth, swap, verbose, wallsplit;
   LmAdaptProjectFn proj;
   void            *projctx;
   LmAdaptMetricFn  mfn;
@@ -41,6 +41,7 @@ PetscErrorCode LmAdaptCreate(LmAdapt *ad)
   a->interp      = LM_METRIC_INTERP_LOG;
   a->smooth      = PETSC_TRUE;
   a->swap        = PETSC_TRUE;
+  a->wallsplit   = PETSC_TRUE;
   *ad            = a;
   PetscFunctionReturn(0);
 }
@@ -73,6 +74,7 @@ PetscErrorCode LmAdaptSetFromOptions(LmAdapt a)
   PetscCall(PetscOptionsEnum("-adapt_interp", "metric interpolation", "LmMetricInterpolate", interps, e, &e, NULL));
   PetscCall(PetscOptionsBool("-adapt_nosmooth", "no vertex smoothing", NULL, nosmooth, &nosmooth, NULL));
   PetscCall(PetscOptionsBool("-adapt_noswap", "no swaps", NULL, noswap, &noswap, NULL));
+  PetscCall(PetscOptionsBool("-adapt_wall_split", "split the interior edges of boundary tets whose four vertices are all on the boundary", NULL, a->wallsplit, &a->wallsplit, NULL));
   PetscCall(PetscOptionsBool("-adapt_verbose", "print each iteration", NULL, a->verbose, &a->verbose, NULL));
   PetscOptionsEnd();
   a->interp = (LmMetricInterp)e;
@@ -305,6 +307,41 @@ static PetscErrorCode sweep_bad(LmAMesh *M, double qbad, LmInt *count)
   PetscFunctionReturn(0);
 }
 
+/* a tet with a boundary face and all four vertices on the boundary has no interior node: the gradient of
+   the flow in it, hence the wall shear stress of its wall face, comes from boundary values only (zero on a
+   no-slip wall).  Its interior edges (joining two boundary points through the fluid, closed shell) are split
+   at the midpoint and the new vertex smoothed, so every boundary face sees an interior vertex. */
+static PetscErrorCode sweep_wall_tets(LmAMesh *M, LmInt *count)
+{
+  LmInt nt = M->nt, c0 = M->rep->nsplit;
+
+  PetscFunctionBegin;
+  M->curstamp++;
+  M->relax = PETSC_TRUE;
+  for (LmInt t = 0; t < nt; t++) {
+    LmInt    *c = &M->tet[4 * t];
+    PetscBool bface = PETSC_FALSE, done = PETSC_FALSE;
+    if (c[0] < 0 || M->stamp[t] == M->curstamp) continue;
+    for (int f = 0; f < 4; f++)
+      if (M->adj[4 * t + f] < 0) bface = PETSC_TRUE;
+    if (!bface || !(M->vflag[c[0]] & M->vflag[c[1]] & M->vflag[c[2]] & M->vflag[c[3]] & LM_AV_BDY)) continue;
+    for (int e = 0; e < 6 && !done; e++) {
+      LmInt     a = c[LmAEdge[e][0]], b = c[LmAEdge[e][1]], n, sh[64], ring[66];
+      PetscBool open;
+      PetscCall(LmAMeshShell(M, t, a, b, &n, sh, ring, &open));
+      if (n <= 0 || open) continue;
+      PetscCall(LmAdaptSplitEdge(M, t, a, b, &done));
+      if (done) {
+        PetscBool moved;
+        PetscCall(LmAdaptSmoothVertex(M, M->np - 1, &moved));
+      }
+    }
+  }
+  M->relax = PETSC_FALSE;
+  *count = M->rep->nsplit - c0;
+  PetscFunctionReturn(0);
+}
+
 /* sliver removal by relocation: every vertex of a tet below qbad moves to maximise the worst quality
    of its ball (relocate.c) */
 static PetscErrorCode sweep_relocate(LmAMesh *M, double qbad, LmInt *count)
@@ -386,6 +423,13 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
     if (a->smooth) PetscCall(sweep_relocate(&M, 2 * a->qfloor, &nr));
     if (nw + nm + nb + nr == 0) break;
+  }
+  if (a->wallsplit) {
+    LmInt nws = 0, nw = 0, nm = 0;
+    PetscCall(sweep_wall_tets(&M, &nws));
+    if (nws && a->swap) PetscCall(sweep_swap(&M, a->qswap, &nw));
+    if (nws && a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
+    if (a->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: %d interior edges of all-boundary tets split\n", (int)nws));
   }
   PetscCall(LmAMeshExport(&M, in, out, metout));
   PetscCall(PetscTime(&t1));
