@@ -22,7 +22,7 @@ const char LmCmdRemeshUsage[] =
   "  -remesh_smooth 0              Taubin denoising iterations before mapping (staircase artefacts)\n"
   "  -remesh_optimise 8            rounds of edge swaps and smoothing\n"
   "  -remesh_threads N             threads mapping and meshing the patches (default: cores, at most 4; same result)\n"
-  "  -remesh_map_solver cholmod    map solves: CHOLMOD directly (thread-safe) or ksp (PETSc KSP, one thread)\n"
+  "  -remesh_map_solver ksp        map solves: ksp (PETSc KSP, default, calling thread) or cholmod (CHOLMOD directly, threaded)\n"
   "  -remesh_ksp_type, -remesh_pc_type   the KSP map solver (default Cholesky; e.g. cg + gamg)\n";
 
 PetscErrorCode LmCmdRemesh(int argc, char **argv)

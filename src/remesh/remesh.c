@@ -50,7 +50,7 @@ PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
   (*r)->optimise  = 8;
   (*r)->laplace_its = 40;
   (*r)->maxtri      = 20000;
-  (*r)->solver      = LM_MAP_SOLVER_CHOLMOD;
+  (*r)->solver      = LM_MAP_SOLVER_KSP; /* the PETSc path; -remesh_map_solver cholmod maps on threads too */
   (*r)->nthreads    = LmTasksDefaultThreads();
   PetscCall(LmSizeFieldCreate(&(*r)->sf));
   PetscFunctionReturn(0);
@@ -121,7 +121,7 @@ PetscErrorCode LmRemeshSetFromOptions(LmRemesh r)
   {
     const char *solvers[] = {"cholmod", "ksp"};
     PetscInt    so = r->solver, nth = r->nthreads;
-    PetscCall(PetscOptionsEList("-map_solver", "map systems: CHOLMOD called directly (thread-safe) or PETSc KSP (-remesh_ksp_type, -remesh_pc_type; one thread)", "", solvers, 2, solvers[so], &so, NULL));
+    PetscCall(PetscOptionsEList("-map_solver", "map systems: PETSc KSP (default; -remesh_ksp_type, -remesh_pc_type; on the calling thread) or CHOLMOD called directly (thread-safe, maps on -remesh_threads too)", "", solvers, 2, solvers[so], &so, NULL));
     r->solver = (LmMapSolver)so;
     PetscCall(PetscOptionsInt("-threads", "threads mapping and meshing patches (default: cores, at most 4; the result does not depend on it)", "", nth, &nth, NULL));
     PetscCheck(nth >= 1 && nth <= 16, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_threads %d: must be in [1, 16]", (int)nth);
@@ -343,7 +343,8 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
         ids[nid++] = w;
       }
       MapCtx ctx = {r, s, L, pm, ids};
-      PetscCall(LmTasksRun(r->nthreads_used, nid, map_task, &ctx));
+      /* PETSc is not thread-safe here: KSP map solves stay on this thread, CHOLMOD ones use the pool */
+      PetscCall(LmTasksRun(r->solver == LM_MAP_SOLVER_CHOLMOD ? r->nthreads_used : 1, nid, map_task, &ctx));
     }
     q->computed = 0;
     LmInt  nf = q->nf;
@@ -1021,9 +1022,10 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   PetscCall(PetscTime(&t0));
   double c0 = cpu_now(), c1;
   PetscCall(PetscMemzero(&r->rep, sizeof(r->rep)));
-  /* worker threads only where nothing global of PETSc is touched: the direct CHOLMOD solves, and no
+  /* worker threads only where nothing global of PETSc is touched: the planar meshing, the aspect ratios
+     and the direct CHOLMOD solves (KSP map solves stay on the calling thread, map_patches), and no
      -info, -log_view, -malloc_debug or -remesh_verbose output from the patches */
-  PetscCall(LmTasksThreads(r->solver == LM_MAP_SOLVER_CHOLMOD && !r->verbose ? r->nthreads : 1, &r->nthreads_used));
+  PetscCall(LmTasksThreads(!r->verbose ? r->nthreads : 1, &r->nthreads_used));
   r->rep.nthreads = r->nthreads_used;
   PetscCheck(in->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing to remesh (no triangles)", in->name);
   PetscCall(LmSurfaceCheck(in));

@@ -63,13 +63,23 @@ int main(int argc, char **argv)
       LM_EXPECT(rn.npatches == r1.npatches && rn.nfallback == r1.nfallback && rn.nfold_splits == r1.nfold_splits, "%s: %d threads: report differs (patches %d/%d)", map, t, (int)rn.npatches, (int)r1.npatches);
       LM_TRY(LmSurfaceDestroy(&out));
     }
-    /* PETSc KSP path (one thread): same partition and mesh size; the solves agree to rounding, so the
-       meshes are not bitwise equal but of the same quality */
-    LM_TRY(run(in, map, "2", "ksp", &out, &rn));
-    printf("%s, KSP solver: %d patches, %d triangles, kappa min %.3f mean %.3f\n", map, (int)rn.npatches, (int)rn.ntri_out, rn.kappa_min, rn.kappa_mean);
-    LM_EXPECT(rn.npatches == r1.npatches, "%s: KSP path %d patches, CHOLMOD path %d", map, (int)rn.npatches, (int)r1.npatches);
-    LM_EXPECT(PetscAbsReal(rn.kappa_mean - r1.kappa_mean) < 0.01, "%s: kappa_mean KSP %.4f vs CHOLMOD %.4f", map, rn.kappa_mean, r1.kappa_mean);
-    LM_TRY(LmSurfaceDestroy(&out));
+    /* PETSc KSP path (the default: map solves on the calling thread, meshing on the pool): same partition
+       and mesh size as CHOLMOD; the solves agree to rounding, so the meshes are not bitwise equal but of
+       the same quality; and 2 threads give exactly its serial run */
+    {
+      LmSurface      k1 = NULL;
+      LmRemeshReport rk;
+      LM_TRY(run(in, map, "1", "ksp", &k1, &rk));
+      LM_TRY(run(in, map, "2", "ksp", &out, &rn));
+      double d = mesh_diff(k1, out);
+      printf("%s, KSP solver: %d patches, %d triangles, kappa min %.3f mean %.3f; 2 threads vs 1: difference %g\n", map, (int)rn.npatches, (int)rn.ntri_out, rn.kappa_min, rn.kappa_mean, d);
+      LM_EXPECT(d == 0, "%s: KSP path, 2 threads differ from 1 (%g; -1: sizes/triangles/tags)", map, d);
+      LM_EXPECT(rn.nthreads == 2, "%s: KSP path ran on %d threads, 2 asked", map, (int)rn.nthreads);
+      LM_EXPECT(rn.npatches == r1.npatches, "%s: KSP path %d patches, CHOLMOD path %d", map, (int)rn.npatches, (int)r1.npatches);
+      LM_EXPECT(PetscAbsReal(rn.kappa_mean - r1.kappa_mean) < 0.01, "%s: kappa_mean KSP %.4f vs CHOLMOD %.4f", map, rn.kappa_mean, r1.kappa_mean);
+      LM_TRY(LmSurfaceDestroy(&out));
+      LM_TRY(LmSurfaceDestroy(&k1));
+    }
     LM_TRY(LmSurfaceDestroy(&ref));
   }
   /* the two solvers on one patch: the same map to rounding */
