@@ -533,7 +533,18 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
           LmInt         q = s->np, tv[12] = {a, q, c, q, b, c, b, q, d, q, a, d}, ex[2] = {t, u};
           const double *P[12];
           PetscBool     clear;
+          int           bad = 0;
           for (int k = 0; k < 12; k++) P[k] = tv[k] == q ? x : s->xyz + 3 * tv[k];
+          /* the projected midpoint can land far from the chord on a staircase input: no flat or turned
+             new triangle (each against the one it was cut from) */
+          for (int k = 0; k < 4 && !bad; k++) {
+            const LmInt *par = s->tri + 3 * (k < 2 ? t : u);
+            double       n0[3], n1[3];
+            tri_n(s->xyz + 3 * par[0], s->xyz + 3 * par[1], s->xyz + 3 * par[2], n0);
+            tri_n(P[3 * k], P[3 * k + 1], P[3 * k + 2], n1);
+            bad = LmTriKappa(P[3 * k], P[3 * k + 1], P[3 * k + 2]) < 0.05 || LmDot3(n0, n1) <= 0.3 * LmNorm3(n0) * LmNorm3(n1);
+          }
+          if (bad) continue;
           PetscCall(LmGuardClear(Z->g, s, 4, tv, P, 2, ex, &clear));
           if (!clear) continue;
         }
@@ -913,7 +924,11 @@ static PetscErrorCode iso_improve(Iso *Z, LmInt rounds)
   for (int k = 0; k < 4; k++) {
     LmInt nfix;
     PetscCall(iso_fix_worst(Z, &nfix));
-    PetscCall(PetscInfo(NULL, "worst-triangle repairs: %d\n", (int)nfix));
+    {
+      double kmin, kmean;
+      PetscCall(LmSurfaceKappa(Z->s, &kmin, &kmean));
+      PetscCall(PetscInfo(NULL, "worst-triangle repairs: %d, kappa min %.3f mean %.4f\n", (int)nfix, kmin, kmean));
+    }
     if (!nfix) break;
     PetscCall(iso_smooth(Z, 0.5));
   }
@@ -1052,6 +1067,11 @@ static PetscErrorCode optimise_run(LmSurface s, const LmProjector *pr, LmSizeFie
       } else
         for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x0[i];
     }
+    {
+      double kmin, kmean;
+      PetscCall(LmSurfaceKappa(s, &kmin, &kmean));
+      PetscCall(PetscInfo(NULL, "sweep %d: %d valence-3 vertices removed, %d vertices moved; kappa min %.3f mean %.4f\n", (int)it, (int)nrem, (int)nmoved, kmin, kmean));
+    }
     if (!nmoved && it > 0) break;
   }
   PetscCall(PetscFree3(vs, vt, fill));
@@ -1063,7 +1083,8 @@ static PetscErrorCode optimise_run(LmSurface s, const LmProjector *pr, LmSizeFie
 /* The improvement runs without the self-intersection guard first (it costs several times the
    improvement itself); when the result intersects itself (two sheets of the surface closer than about
    the triangle size: the crotch of two branches, a coarse size on a thin vessel), it is redone from
-   the same start with the guard (guard.c), which then admits no change that makes an intersection. */
+   the same start with the guard (guard.c), which then admits no change that makes an intersection.
+   (When the start itself intersects, the unguarded result is kept: it has the fewest.) */
 PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmSizeField sf, double hscale, LmInt **host_io, unsigned char **fixed_io, LmInt niter, LmInt *nswaps)
 {
   LmSurface      s0;
@@ -1079,18 +1100,24 @@ PetscErrorCode LmOptimise(LmSurface s, const LmProjector *pr, LmSizeField sf, do
   PetscCall(optimise_run(s, pr, sf, hscale, host_io, fixed_io, niter, PETSC_FALSE, nswaps));
   PetscCall(LmSurfaceFindSelfIntersections(s, 0, &nx, NULL, NULL));
   if (nx) {
-    LmInt nx0 = 0, nx1 = nx;
-    PetscCall(LmSurfaceSetSize(s, s0->np, s0->ntri));
-    PetscCall(PetscArraycpy(s->xyz, s0->xyz, 3 * (size_t)s0->np));
-    PetscCall(PetscArraycpy(s->tri, s0->tri, 3 * (size_t)s0->ntri));
-    PetscCall(PetscArraycpy(s->tag, s0->tag, s0->ntri));
-    PetscCall(LmSurfaceInvalidate(s));
-    PetscCall(PetscArraycpy(*host_io, host0, np0));
-    PetscCall(PetscArraycpy(*fixed_io, fixed0, np0));
-    PetscCall(LmSurfaceFindSelfIntersections(s, 0, &nx0, NULL, NULL));
-    PetscCall(optimise_run(s, pr, sf, hscale, host_io, fixed_io, niter, PETSC_TRUE, nswaps));
-    PetscCall(LmSurfaceFindSelfIntersections(s, 0, &nx, NULL, NULL));
-    PetscCall(PetscInfo(NULL, "optimise: %d self-intersecting triangle pairs without the guard: redone with it (%d pairs before the improvement, %d after)\n", (int)nx1, (int)nx0, (int)nx));
+    LmInt nx0 = 0;
+    PetscCall(LmSurfaceFindSelfIntersections(s0, 0, &nx0, NULL, NULL));
+    if (nx0) /* the planar meshes already intersected (folded maps of a raw input): the guard would only
+                hold the start's intersections in place, the unguarded result is kept */
+      PetscCall(PetscInfo(NULL, "optimise: the start intersects itself in %d triangle pairs, the improvement leaves %d\n", (int)nx0, (int)nx));
+    else {
+      LmInt nx1 = nx;
+      PetscCall(LmSurfaceSetSize(s, s0->np, s0->ntri));
+      PetscCall(PetscArraycpy(s->xyz, s0->xyz, 3 * (size_t)s0->np));
+      PetscCall(PetscArraycpy(s->tri, s0->tri, 3 * (size_t)s0->ntri));
+      PetscCall(PetscArraycpy(s->tag, s0->tag, s0->ntri));
+      PetscCall(LmSurfaceInvalidate(s));
+      PetscCall(PetscArraycpy(*host_io, host0, np0));
+      PetscCall(PetscArraycpy(*fixed_io, fixed0, np0));
+      PetscCall(optimise_run(s, pr, sf, hscale, host_io, fixed_io, niter, PETSC_TRUE, nswaps));
+      PetscCall(LmSurfaceFindSelfIntersections(s, 0, &nx, NULL, NULL));
+      PetscCall(PetscInfo(NULL, "optimise: %d self-intersecting triangle pairs without the guard: redone with it, %d after\n", (int)nx1, (int)nx));
+    }
   }
   PetscCall(PetscFree2(host0, fixed0));
   PetscCall(LmSurfaceDestroy(&s0));
