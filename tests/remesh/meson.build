@@ -7,3 +7,5 @@ e = executable('test_remesh_partition', 'test_partition.c', dependencies : lumen
 test('remesh_partition', e, env : test_env, suite : ['remesh', 'asan'], timeout : 300)
 e = executable('test_remesh_guard', 'test_guard.c', dependencies : lumen_dep, include_directories : test_inc)
 test('remesh_guard', e, env : test_env, suite : ['remesh'], timeout : 300)
+e = executable('test_remesh_threads', 'test_threads.c', dependencies : lumen_dep, include_directories : test_inc)
+test('remesh_threads', e, env : test_env, suite : ['remesh', 'asan'], timeout : 300)
