@@ -533,18 +533,7 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
           LmInt         q = s->np, tv[12] = {a, q, c, q, b, c, b, q, d, q, a, d}, ex[2] = {t, u};
           const double *P[12];
           PetscBool     clear;
-          int           bad = 0;
           for (int k = 0; k < 12; k++) P[k] = tv[k] == q ? x : s->xyz + 3 * tv[k];
-          /* the projected midpoint can land far from the chord on a staircase input: no flat or turned
-             new triangle (each against the one it was cut from) */
-          for (int k = 0; k < 4 && !bad; k++) {
-            const LmInt *par = s->tri + 3 * (k < 2 ? t : u);
-            double       n0[3], n1[3];
-            tri_n(s->xyz + 3 * par[0], s->xyz + 3 * par[1], s->xyz + 3 * par[2], n0);
-            tri_n(P[3 * k], P[3 * k + 1], P[3 * k + 2], n1);
-            bad = LmTriKappa(P[3 * k], P[3 * k + 1], P[3 * k + 2]) < 0.05 || LmDot3(n0, n1) <= 0.3 * LmNorm3(n0) * LmNorm3(n1);
-          }
-          if (bad) continue;
           PetscCall(LmGuardClear(Z->g, s, 4, tv, P, 2, ex, &clear));
           if (!clear) continue;
         }
