@@ -318,6 +318,13 @@ PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
 
 PetscErrorCode LmNSFullVelocityResidual(LmNS ns, double *R)
 {
+  PetscFunctionBegin;
+  PetscCall(LmNSNodeVelocityResidual(ns, NULL, R));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSNodeVelocityResidual(LmNS ns, const char *mark, double *R)
+{
   LmP2Mesh        *m = &ns->m;
   LmNSKernelParams kp;
 
@@ -328,7 +335,10 @@ PetscErrorCode LmNSFullVelocityResidual(LmNS ns, double *R)
   for (LmInt t = 0; t < m->ntet; t++) {
     double X4[4][3], ue[30], pe[4], Re[34];
     LmInt  nodes[10];
+    int    touch = !mark;
     LmP2TetNodes(m, t, nodes);
+    for (int a = 0; a < 10 && !touch; a++) touch = mark[nodes[a]];
+    if (!touch) continue;
     for (int k = 0; k < 4; k++) {
       for (int d = 0; d < 3; d++) X4[k][d] = m->x[3 * nodes[k] + d];
       pe[k] = ns->p[nodes[k]];

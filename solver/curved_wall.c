@@ -15,18 +15,12 @@
 static void outward_normal(const LmP2Mesh *m, LmInt b, double nr[3])
 {
   const double *A = &m->x[3 * m->bf[3 * b]], *B = &m->x[3 * m->bf[3 * b + 1]], *C = &m->x[3 * m->bf[3 * b + 2]];
-  double        e1[3], e2[3], d[3];
-  const double *opp = NULL;
+  const double  sgn = LmNSFaceOrientation(m, b);
+  double        e1[3], e2[3];
   LmSub3(B, A, e1);
   LmSub3(C, A, e2);
   LmCross3(e1, e2, nr);
-  for (int k = 0; k < 4; k++) {
-    LmInt v = m->tv[4 * m->bftet[b] + k];
-    if (v != m->bf[3 * b] && v != m->bf[3 * b + 1] && v != m->bf[3 * b + 2]) opp = &m->x[3 * v];
-  }
-  LmSub3(opp, A, d);
-  if (LmDot3(d, nr) > 0)
-    for (int k = 0; k < 3; k++) nr[k] = -nr[k];
+  for (int k = 0; k < 3; k++) nr[k] *= sgn;
 }
 
 /* min of det J / det J_affine over the quadrature points and nodes of tet t */
@@ -84,6 +78,11 @@ PetscErrorCode LmP2MeshCurveWall(LmP2Mesh *m, LmInt *nmoved, LmInt *nstraightene
     double nn = LmNorm3(&vn[3 * v]);
     if (nn > 0)
       for (int d = 0; d < 3; d++) vn[3 * v + d] /= nn;
+  }
+  {
+    LmInt nref;
+    PetscCall(LmP2MeshWallNormalsQuadric(m, vn, &nref));
+    PetscCall(PetscInfo(NULL, "curved wall: %d vertex normals from quadric fits\n", (int)nref));
   }
   /* Hermite midpoints */
   for (LmInt e = 0; e < m->ne; e++) {

@@ -38,10 +38,7 @@ PetscErrorCode LmNSFaceIntegrals(LmNS ns, const char *tag, double *flow, double 
     if (m->bftag[b] != id) continue;
     LmP2MeshFaceX(m, b, xf);
     sgn = LmNSFaceOrientation(m, b);
-    for (int k = 0; k < 3; k++) {
-      nodes[k]     = m->bf[3 * b + k];
-      nodes[3 + k] = m->nv + m->bfe[3 * b + k];
-    }
+    LmP2FaceNodes(m, b, nodes);
     for (int qq = 0; qq < LM_TRI_NQ; qq++) {
       const double *l = LmTriQ6[qq];
       double        phi[6], un = 0, pq = 0, nr[3];
@@ -165,10 +162,7 @@ PetscErrorCode LmNSForce(LmNS ns, const char *tag, double F[3])
     LmInt nodes[6];
     int   touch = 0;
     if (m->bftag[b] == id || m->bfkind[b] == 'o') continue;
-    for (int k = 0; k < 3; k++) {
-      nodes[k]     = m->bf[3 * b + k];
-      nodes[3 + k] = m->nv + m->bfe[3 * b + k];
-    }
+    LmP2FaceNodes(m, b, nodes);
     for (int k = 0; k < 6; k++) touch |= mark[nodes[k]];
     if (!touch) continue;
     for (int q = 0; q < LM_TRI_NQ; q++) {

@@ -9,27 +9,13 @@ static const double gref[4][3] = {{-1, -1, -1}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}
 
 double LmP2IsoGeometry(const double X[10][3], const double L[4], double g[4][3])
 {
-  double dphi[10][3], J[3][3] = {{0}}, inv[3][3], det;
+  double dphi[10][3], J[3][3] = {{0}};
 
   LmP2Grad(L, gref, dphi);
   for (int a = 0; a < 10; a++)
     for (int r = 0; r < 3; r++)
       for (int c = 0; c < 3; c++) J[r][c] += X[a][r] * dphi[a][c];
-  inv[0][0] = J[1][1] * J[2][2] - J[1][2] * J[2][1];
-  inv[0][1] = J[0][2] * J[2][1] - J[0][1] * J[2][2];
-  inv[0][2] = J[0][1] * J[1][2] - J[0][2] * J[1][1];
-  inv[1][0] = J[1][2] * J[2][0] - J[1][0] * J[2][2];
-  inv[1][1] = J[0][0] * J[2][2] - J[0][2] * J[2][0];
-  inv[1][2] = J[0][2] * J[1][0] - J[0][0] * J[1][2];
-  inv[2][0] = J[1][0] * J[2][1] - J[1][1] * J[2][0];
-  inv[2][1] = J[0][1] * J[2][0] - J[0][0] * J[2][1];
-  inv[2][2] = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-  det = J[0][0] * inv[0][0] + J[0][1] * inv[1][0] + J[0][2] * inv[2][0];
-  /* J^{-1} = inv / det; g_k = gref_k J^{-1}: row k+1 of J^{-1} for k = 0..2 */
-  for (int k = 0; k < 3; k++)
-    for (int d = 0; d < 3; d++) g[k + 1][d] = inv[k][d] / det;
-  for (int d = 0; d < 3; d++) g[0][d] = -(g[1][d] + g[2][d] + g[3][d]);
-  return det;
+  return LmBaryGradients(J, g);
 }
 
 void LmP2IsoPoint(const double X[10][3], const double L[4], double x[3])
@@ -41,28 +27,34 @@ void LmP2IsoPoint(const double X[10][3], const double L[4], double x[3])
     for (int d = 0; d < 3; d++) x[d] += phi[a] * X[a][d];
 }
 
-void LmP2TriIsoNormal(const double xf[6][3], const double l[3], double nr[3])
+/* derivatives of the 6 quadratic-triangle basis functions along l1 and l2 (l0 = 1 - l1 - l2; phi_i = l_i (2 l_i -
+   1), phi_{3+k} = 4 l_a l_b) and the tangents t_a = dx/dl_a */
+static void tri_tangents(const double xf[6][3], const double l[3], double d1[6], double d2[6], double t1[3], double t2[3])
 {
-  /* d/dl1 and d/dl2 with l0 = 1 - l1 - l2; phi_i = l_i (2 l_i - 1), phi_{3+k} = 4 l_a l_b */
-  double d1[6], d2[6], t1[3] = {0, 0, 0}, t2[3] = {0, 0, 0};
   const double l0 = l[0], l1 = l[1], l2 = l[2];
-  d1[0] = -(4 * l0 - 1);
-  d2[0] = -(4 * l0 - 1);
-  d1[1] = 4 * l1 - 1;
-  d2[1] = 0;
-  d1[2] = 0;
-  d2[2] = 4 * l2 - 1;
-  d1[3] = 4 * (l0 - l1); /* 4 l0 l1 */
-  d2[3] = -4 * l1;
-  d1[4] = 4 * l2; /* 4 l1 l2 */
-  d2[4] = 4 * l1;
-  d1[5] = -4 * l2; /* 4 l2 l0 */
-  d2[5] = 4 * (l0 - l2);
+  d1[0] = d2[0] = -(4 * l0 - 1);
+  d1[1]         = 4 * l1 - 1;
+  d2[1]         = 0;
+  d1[2]         = 0;
+  d2[2]         = 4 * l2 - 1;
+  d1[3]         = 4 * (l0 - l1); /* 4 l0 l1 */
+  d2[3]         = -4 * l1;
+  d1[4]         = 4 * l2; /* 4 l1 l2 */
+  d2[4]         = 4 * l1;
+  d1[5]         = -4 * l2; /* 4 l2 l0 */
+  d2[5]         = 4 * (l0 - l2);
+  for (int d = 0; d < 3; d++) t1[d] = t2[d] = 0;
   for (int i = 0; i < 6; i++)
     for (int d = 0; d < 3; d++) {
       t1[d] += d1[i] * xf[i][d];
       t2[d] += d2[i] * xf[i][d];
     }
+}
+
+void LmP2TriIsoNormal(const double xf[6][3], const double l[3], double nr[3])
+{
+  double d1[6], d2[6], t1[3], t2[3];
+  tri_tangents(xf, l, d1, d2, t1, t2);
   LmCross3(t1, t2, nr);
 }
 
@@ -85,17 +77,9 @@ void LmP2MeshFaceX(const LmP2Mesh *m, LmInt b, double xf[6][3])
 
 double LmP2TriIsoGrad(const double xf[6][3], const double l[3], double dphi[6][3], double nr[3])
 {
-  /* reference derivatives d/dl1, d/dl2 (l0 = 1 - l1 - l2), tangents t_a = dx/dl_a, metric G = t^T t; the surface
-     gradient of phi is sum_ab G^{-1}_ab (d phi/dl_a) t_b */
-  const double l0 = l[0], l1 = l[1], l2 = l[2];
-  const double d1[6] = {-(4 * l0 - 1), 4 * l1 - 1, 0, 4 * (l0 - l1), 4 * l2, -4 * l2};
-  const double d2[6] = {-(4 * l0 - 1), 0, 4 * l2 - 1, -4 * l1, 4 * l1, 4 * (l0 - l2)};
-  double       t1[3] = {0, 0, 0}, t2[3] = {0, 0, 0}, G11, G12, G22, det;
-  for (int i = 0; i < 6; i++)
-    for (int d = 0; d < 3; d++) {
-      t1[d] += d1[i] * xf[i][d];
-      t2[d] += d2[i] * xf[i][d];
-    }
+  /* metric G = t^T t; the surface gradient of phi is sum_ab G^{-1}_ab (d phi/dl_a) t_b */
+  double d1[6], d2[6], t1[3], t2[3], G11, G12, G22, det;
+  tri_tangents(xf, l, d1, d2, t1, t2);
   LmCross3(t1, t2, nr);
   G11 = LmDot3(t1, t1);
   G12 = LmDot3(t1, t2);

@@ -95,7 +95,7 @@ PETSC_EXTERN PetscErrorCode LmNSForceSurface(LmNS ns, const char *tag, double F[
 /* Wall shear stress on the wall faces (every face whose tag is neither inlet* nor outlet*): quadratic
    triangles over the wall nodes.  WSS = t - (t.n) n,  t = mu (grad u + grad u^T) n with n the unit normal into
    the fluid (so the WSS vector is the fluid's shear on the wall, along the near-wall flow), from the P2 gradient of
-   the face's tetrahedron, averaged to nodes weighted by face area. */
+   the face's tetrahedron averaged to nodes weighted by face area, or recovered on the wall (LmNSSetWSSRecovery). */
 typedef struct {
   LmInt   nnode, ntri;
   LmInt   tri_nodes; /* 6: quadratic triangles (LmNSComputeWSS); 3: linear (LmWallFieldReadVTP) */
@@ -105,6 +105,13 @@ typedef struct {
   double *wss;   /* 3*nnode (Pa) */
 } LmWallField;
 PETSC_EXTERN PetscErrorCode LmNSComputeWSS(LmNS ns, LmWallField *w);
+/* LmNSSetWSSRecovery - how LmNSComputeWSS gets the wall traction (also -ns_wss): "average" (the face gradients
+   averaged to the nodes, as above), "consistent" (the momentum residual of the discrete solution at the wall nodes,
+   minus the pressure part, solved with the wall mass matrix: the consistent boundary flux), "projection" (the L2
+   projection of the face gradients' traction on the wall), "auto" (the default: consistent with -ns_curved_wall,
+   average on a straight-sided wall, where the consistent flux resolves the corner singularities at the facet
+   kinks).  May be called after LmNSSolve.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmNSSetWSSRecovery(LmNS ns, const char *method);
 PETSC_EXTERN PetscErrorCode LmWallFieldDestroy(LmWallField *w);
 /* LmWallFieldWriteVTP / LmWallFieldReadVTP - the wall as an ASCII VTP with point arrays WSS and WSS_magnitude
    (the reader reads the files this writer writes).  Not collective. */

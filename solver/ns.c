@@ -21,6 +21,7 @@ PetscErrorCode LmNSCreate(MPI_Comm comm, LmNS *ns)
   s->atol         = 1e-30;
   s->inflow_scale = 1.0;
   s->conv_scale   = 1.0;
+  s->wss_method   = LM_WSS_AUTO;
   *ns             = s;
   PetscFunctionReturn(0);
 }
@@ -220,6 +221,7 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
   PetscCall(PetscOptionsString("-ns_inlet_profile", "inlet velocity (m/s, into the fluid) as an expression in x, y, z (mesh units), r (distance to the cap centroid), R (cap radius sqrt(A/pi)); scaled to -ns_flow_rate / -ns_re if given", "LmNSSetInletProfile", ns->inlet_expr_src, ns->inlet_expr_src, sizeof(ns->inlet_expr_src), &set));
   if (set) PetscCall(LmNSSetInletProfile(ns, ns->inlet_expr_src));
   PetscCall(PetscOptionsBool("-ns_curved_wall", "isoparametric P2 wall: wall mid-edge nodes on the smooth wall surface", "LmNSSolve", ns->curved_wall, &ns->curved_wall, NULL));
+  PetscCall(PetscOptionsEList("-ns_wss", "wall traction for the WSS: consistent (the momentum residual projected on the wall), projection (of the face gradients), average (face gradients averaged to nodes), auto (consistent with -ns_curved_wall, else average)", "LmNSSetWSSRecovery", LmNSWSSMethods, 4, LmNSWSSMethods[ns->wss_method], &ns->wss_method, NULL));
   PetscCall(PetscOptionsBool("-ns_direct", "MUMPS LU of the whole Newton system instead of the block preconditioner", "LmNSSolve", ns->direct, &ns->direct, NULL));
   PetscCall(PetscOptionsReal("-ns_rtol", "Newton relative tolerance", "LmNSSolve", ns->rtol, &ns->rtol, NULL));
   PetscCall(PetscOptionsReal("-ns_atol", "Newton absolute tolerance", "LmNSSolve", ns->atol, &ns->atol, NULL));

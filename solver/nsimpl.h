@@ -21,6 +21,9 @@ void LmP2Eval(const double L[4], double phi[10]);
 void LmP2Grad(const double L[4], const double g[4][3], double dphi[10][3]);
 /* triangle P2 values at barycentric l[3] */
 void LmP2TriEval(const double l[3], double phi[6]);
+/* physical gradients g of the barycentric coordinates for the map Jacobian J = dx/dxi, xi = (L1, L2, L3) (columns:
+   dx/dL_k); returns det J */
+double LmBaryGradients(const double J[3][3], double g[4][3]);
 /* barycentric gradients of the tet X; returns signed 6*volume */
 double LmTetGeometry(const double X[4][3], double g[4][3]);
 
@@ -45,6 +48,8 @@ PetscErrorCode LmP2MeshBuild(LmVolume v, double unit, LmP2Mesh *m);
 PetscErrorCode LmP2MeshDestroy(LmP2Mesh *m);
 /* curved_wall.c: wall mid-edge nodes onto the smooth wall (sets m->curved); counts of moved / straightened edges */
 PetscErrorCode LmP2MeshCurveWall(LmP2Mesh *m, LmInt *nmoved, LmInt *nstraightened);
+/* quadric_normals.c: refine the unit wall vertex normals vn (3 per vertex) by local quadric fits */
+PetscErrorCode LmP2MeshWallNormalsQuadric(const LmP2Mesh *m, double *vn, LmInt *nrefined);
 /* isogeom.c: det J (6 x volume density) and physical barycentric gradients g of the quadratic map at L; the point
    x(L); the normal t1 x t2 of a quadratic triangle at l (length: 2 x area density); node coordinates */
 double LmP2IsoGeometry(const double X[10][3], const double L[4], double g[4][3]);
@@ -60,6 +65,15 @@ static inline void LmP2TetNodes(const LmP2Mesh *m, LmInt t, LmInt nodes[10])
 {
   for (int k = 0; k < 4; k++) nodes[k] = m->tv[4 * t + k];
   for (int k = 0; k < 6; k++) nodes[4 + k] = m->nv + m->te[6 * t + k];
+}
+
+/* the 6 P2 nodes of boundary face b: its vertices, then its mid-edge nodes (LmTriEdge order) */
+static inline void LmP2FaceNodes(const LmP2Mesh *m, LmInt b, LmInt nodes[6])
+{
+  for (int k = 0; k < 3; k++) {
+    nodes[k]     = m->bf[3 * b + k];
+    nodes[3 + k] = m->nv + m->bfe[3 * b + k];
+  }
 }
 
 /* ---- the solver object ---- */
@@ -112,6 +126,7 @@ struct _p_LmNS {
   PetscInt    njac;
   PetscBool   ew_user, ew_known; /* precond.c: the user's Eisenstat-Walker choice and Krylov rtol for Newton */
   double      krtol_user, guess_rtol;
+  PetscInt    wss_method; /* LM_WSS_*: -ns_wss (auto: consistent on a curved wall, average on a straight-sided one) */
 };
 
 /* assemble.c */
@@ -121,10 +136,17 @@ PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx);
 PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx);
 /* full residual (no Dirichlet elimination) of the gathered solution, 3*nnode velocity rows; serial */
 PetscErrorCode LmNSFullVelocityResidual(LmNS ns, double *R);
+/* the same, complete at the nodes with mark[node] != 0 (only the elements touching them are assembled) */
+PetscErrorCode LmNSNodeVelocityResidual(LmNS ns, const char *mark, double *R);
 /* forces.c: +1 or -1 so that the face normal (B-A)x(C-A) times it points out of the fluid; the traction
    -p n + mu (G (+ G^T)) n (n outward unit) at face point l from the face's tet, the normal and area density */
 double         LmNSFaceOrientation(const LmP2Mesh *m, LmInt b);
 PetscErrorCode LmNSFaceTraction(LmNS ns, LmInt b, const double l[3], PetscBool symmetric, double t[3], double nrm[3], double *dA);
+/* wss_recovery.c: the wall traction sigma n_out at the wall nodes (3 per node, zero elsewhere) by the L2
+   projection of the face traction (LM_WSS_PROJECTION) or the consistent boundary flux (LM_WSS_CONSISTENT) */
+enum { LM_WSS_AUTO, LM_WSS_AVERAGE, LM_WSS_PROJECTION, LM_WSS_CONSISTENT };
+extern const char *const LmNSWSSMethods[4]; /* wss.c: the names of -ns_wss */
+PetscErrorCode LmNSRecoverWallTraction(LmNS ns, PetscInt method, double *t);
 /* bc_inlet.c: fills ns->g for inlet nodes (cap Poisson profile), ns->inlet_* */
 PetscErrorCode LmNSSetUpInlet(LmNS ns);
 /* precond.c */

@@ -68,12 +68,11 @@ void LmP2TriEval(const double l[3], double phi[6])
   for (int k = 0; k < 3; k++) phi[3 + k] = 4 * l[LmTriEdge[k][0]] * l[LmTriEdge[k][1]];
 }
 
-double LmTetGeometry(const double X[4][3], double g[4][3])
+double LmBaryGradients(const double J[3][3], double g[4][3])
 {
-  double J[3][3], det, inv[3][3];
+  double inv[3][3], det;
 
-  for (int c = 0; c < 3; c++)
-    for (int r = 0; r < 3; r++) J[r][c] = X[c + 1][r] - X[0][r];
+  /* adjugate of J */
   inv[0][0] = J[1][1] * J[2][2] - J[1][2] * J[2][1];
   inv[0][1] = J[0][2] * J[2][1] - J[0][1] * J[2][2];
   inv[0][2] = J[0][1] * J[1][2] - J[0][2] * J[1][1];
@@ -83,10 +82,19 @@ double LmTetGeometry(const double X[4][3], double g[4][3])
   inv[2][0] = J[1][0] * J[2][1] - J[1][1] * J[2][0];
   inv[2][1] = J[0][1] * J[2][0] - J[0][0] * J[2][1];
   inv[2][2] = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-  det = J[0][0] * inv[0][0] + J[0][1] * inv[1][0] + J[0][2] * inv[2][0];
-  /* grad L_{k+1} = row k of J^{-1} */
+  det       = J[0][0] * inv[0][0] + J[0][1] * inv[1][0] + J[0][2] * inv[2][0];
+  /* J^{-1} = adj / det; grad L_{k+1} = row k of J^{-1} (xi = (L1, L2, L3)), grad L_0 = -(the sum) */
   for (int k = 0; k < 3; k++)
     for (int d = 0; d < 3; d++) g[k + 1][d] = inv[k][d] / det;
   for (int d = 0; d < 3; d++) g[0][d] = -(g[1][d] + g[2][d] + g[3][d]);
   return det;
+}
+
+double LmTetGeometry(const double X[4][3], double g[4][3])
+{
+  double J[3][3];
+
+  for (int c = 0; c < 3; c++)
+    for (int r = 0; r < 3; r++) J[r][c] = X[c + 1][r] - X[0][r];
+  return LmBaryGradients(J, g);
 }

@@ -1,10 +1,26 @@
-/* Wall shear stress from the P2 velocity gradient: on each wall face, at its 6 P2 nodes, the gradient of the
- * face's tetrahedron gives the traction t = mu (grad u + grad u^T) n (n into the fluid, so WSS points along the
- * near-wall flow), and WSS = t - (t.n) n; nodal
- * values are the face-area-weighted means over the faces sharing the node. */
+/* Wall shear stress WSS = t - (t.n) n at the P2 wall nodes (n into the fluid, so WSS points along the near-wall
+ * flow), with the traction t either
+ *  - averaged (-ns_wss average, the default on a straight-sided wall): on each wall face, at its 6 P2 nodes, the
+ *    gradient of the face's tetrahedron gives t = mu (grad u + grad u^T) n; nodal values are the face-area-weighted
+ *    means over the faces sharing the node;
+ *  - or recovered by a global L2 projection on the wall (wss_recovery.c: -ns_wss consistent, the default with
+ *    -ns_curved_wall, or projection), with n the area-weighted mean of the faces' isoparametric normals at the node. */
 #include "nsimpl.h"
 #include "lmio.h"
 #include <string.h>
+
+const char *const LmNSWSSMethods[4] = {"auto", "average", "projection", "consistent"};
+
+PetscErrorCode LmNSSetWSSRecovery(LmNS ns, const char *method)
+{
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < 4; i++)
+    if (!strcmp(method, LmNSWSSMethods[i])) {
+      ns->wss_method = i;
+      PetscFunctionReturn(0);
+    }
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "-ns_wss %s: use auto, average, projection or consistent", method);
+}
 
 PetscErrorCode LmWallFieldDestroy(LmWallField *w)
 {
@@ -21,11 +37,15 @@ PetscErrorCode LmNSComputeWSS(LmNS ns, LmWallField *w)
 {
   LmP2Mesh *m = &ns->m;
   PetscInt *loc;
-  double   *wt;
+  double   *wt, *tr_all = NULL;
+  PetscInt  method = ns->wss_method;
 
   PetscFunctionBegin;
   PetscCheck(ns->u, PETSC_COMM_SELF, PETSC_ERR_ORDER, "LmNSComputeWSS: call LmNSSolve first");
   PetscCall(PetscMemzero(w, sizeof(*w)));
+  /* on a faceted (straight-sided) wall the discrete traction has corner singularities at the kinks: the
+     consistent flux resolves them (19 % mean error on the coarse lumen pipe), nodal averaging smooths them (5 %) */
+  if (method == LM_WSS_AUTO) method = ns->curved_wall ? LM_WSS_CONSISTENT : LM_WSS_AVERAGE;
   PetscCall(PetscMalloc1(ns->nnode, &loc));
   for (PetscInt i = 0; i < ns->nnode; i++) loc[i] = -1;
   for (LmInt b = 0; b < m->nbf; b++) {
@@ -45,14 +65,15 @@ PetscErrorCode LmNSComputeWSS(LmNS ns, LmWallField *w)
   for (PetscInt i = 0; i < ns->nnode; i++)
     if (loc[i] >= 0)
       for (int d = 0; d < 3; d++) w->xyz[3 * loc[i] + d] = m->x[3 * i + d] / ns->unit;
+  if (method != LM_WSS_AVERAGE) {
+    PetscCall(PetscMalloc1(3 * (size_t)ns->nnode, &tr_all));
+    PetscCall(LmNSRecoverWallTraction(ns, method, tr_all));
+  }
   for (LmInt b = 0, it = 0; b < m->nbf; b++) {
     LmInt  fn[6];
     double ar, e1[3], e2[3], nr[3];
     if (m->bfkind[b] != 'w') continue;
-    for (int k = 0; k < 3; k++) {
-      fn[k]     = m->bf[3 * b + k];
-      fn[3 + k] = m->nv + m->bfe[3 * b + k];
-    }
+    LmP2FaceNodes(m, b, fn);
     LmSub3(&m->x[3 * fn[1]], &m->x[3 * fn[0]], e1);
     LmSub3(&m->x[3 * fn[2]], &m->x[3 * fn[0]], e2);
     LmCross3(e1, e2, nr);
@@ -65,15 +86,31 @@ PetscErrorCode LmNSComputeWSS(LmNS ns, LmWallField *w)
       else l[LmTriEdge[k - 3][0]] = l[LmTriEdge[k - 3][1]] = 0.5;
       /* traction with the outward normal (the isoparametric normal on a curved wall) */
       PetscCall(LmNSFaceTraction(ns, b, l, PETSC_TRUE, tr, n, NULL));
-      tn = LmDot3(tr, n);
-      /* n_out gives the shear on the fluid; the WSS vector is the shear of the fluid on the wall (along the
-         near-wall flow), i.e. with the normal into the fluid: the opposite sign */
-      for (int c = 0; c < 3; c++) ws[c] -= ar * (tr[c] - tn * n[c]);
+      if (tr_all) {
+        /* recovered traction: accumulate the face normals here, take the shear part below */
+        for (int c = 0; c < 3; c++) ws[c] += ar * n[c];
+      } else {
+        tn = LmDot3(tr, n);
+        /* n_out gives the shear on the fluid; the WSS vector is the shear of the fluid on the wall (along the
+           near-wall flow), i.e. with the normal into the fluid: the opposite sign */
+        for (int c = 0; c < 3; c++) ws[c] -= ar * (tr[c] - tn * n[c]);
+      }
       wt[loc[fn[k]]] += ar;
     }
   }
-  for (LmInt i = 0; i < w->nnode; i++)
-    for (int c = 0; c < 3; c++) w->wss[3 * i + c] /= wt[i];
+  if (tr_all) {
+    for (PetscInt i = 0; i < ns->nnode; i++) {
+      double *ws = loc[i] >= 0 ? &w->wss[3 * loc[i]] : NULL, n[3], nn, tn;
+      if (!ws) continue;
+      nn = LmNorm3(ws);
+      for (int c = 0; c < 3; c++) n[c] = ws[c] / nn;
+      tn = LmDot3(&tr_all[3 * i], n);
+      for (int c = 0; c < 3; c++) ws[c] = -(tr_all[3 * i + c] - tn * n[c]);
+    }
+    PetscCall(PetscFree(tr_all));
+  } else
+    for (LmInt i = 0; i < w->nnode; i++)
+      for (int c = 0; c < 3; c++) w->wss[3 * i + c] /= wt[i];
   PetscCall(PetscFree(wt));
   PetscCall(PetscFree(loc));
   PetscFunctionReturn(0);
