@@ -5,21 +5,33 @@
 #include "nsimpl.h"
 #include <string.h>
 
+/* at quadrature point L: the weight w_q |det J| / 6, the basis values and physical gradients, u and grad u */
+static double qpoint(const double X[10][3], const double L[5], const double ue[30], double phi[10], double dphi[10][3], double u[3], double G[3][3])
+{
+  double       g[4][3];
+  const double w = L[4] * PetscAbsReal(LmP2IsoGeometry(X, L, g)) / 6.0;
+  LmP2Eval(L, phi);
+  LmP2Grad(L, g, dphi);
+  for (int c = 0; c < 3; c++) {
+    u[c] = 0;
+    for (int d = 0; d < 3; d++) G[c][d] = 0;
+  }
+  for (int i = 0; i < 10; i++)
+    for (int c = 0; c < 3; c++) {
+      u[c] += phi[i] * ue[3 * i + c];
+      for (int d = 0; d < 3; d++) G[c][d] += ue[3 * i + c] * dphi[i][d];
+    }
+  return w;
+}
+
 void LmP2P1ResidualIso(const double X[10][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double R[34])
 {
   memset(R, 0, 34 * sizeof(double));
   for (int q = 0; q < LM_TET_NQ; q++) {
     const double *L = LmTetQ14[q];
-    double        g[4][3], phi[10], dphi[10][3], u[3] = {0, 0, 0}, G[3][3] = {{0}}, p = 0, divu, conv[3], f[3] = {0, 0, 0}, w;
+    double        phi[10], dphi[10][3], u[3], G[3][3], p = 0, divu, conv[3], f[3] = {0, 0, 0};
+    const double  w = qpoint(X, L, ue, phi, dphi, u, G);
 
-    w = L[4] * PetscAbsReal(LmP2IsoGeometry(X, L, g)) / 6.0;
-    LmP2Eval(L, phi);
-    LmP2Grad(L, g, dphi);
-    for (int i = 0; i < 10; i++)
-      for (int c = 0; c < 3; c++) {
-        u[c] += phi[i] * ue[3 * i + c];
-        for (int d = 0; d < 3; d++) G[c][d] += ue[3 * i + c] * dphi[i][d];
-      }
     for (int j = 0; j < 4; j++) p += L[j] * pe[j];
     divu = G[0][0] + G[1][1] + G[2][2];
     for (int c = 0; c < 3; c++) conv[c] = k->rho * (u[0] * G[c][0] + u[1] * G[c][1] + u[2] * G[c][2]);
@@ -42,16 +54,9 @@ void LmP2P1JacobianIso(const double X[10][3], const double ue[30], const LmNSKer
   memset(K, 0, 34 * 34 * sizeof(double));
   for (int q = 0; q < LM_TET_NQ; q++) {
     const double *L = LmTetQ14[q];
-    double        g[4][3], phi[10], dphi[10][3], u[3] = {0, 0, 0}, G[3][3] = {{0}}, a[10], w;
+    double        phi[10], dphi[10][3], u[3], G[3][3], a[10];
+    const double  w = qpoint(X, L, ue, phi, dphi, u, G);
 
-    w = L[4] * PetscAbsReal(LmP2IsoGeometry(X, L, g)) / 6.0;
-    LmP2Eval(L, phi);
-    LmP2Grad(L, g, dphi);
-    for (int i = 0; i < 10; i++)
-      for (int c = 0; c < 3; c++) {
-        u[c] += phi[i] * ue[3 * i + c];
-        for (int d = 0; d < 3; d++) G[c][d] += ue[3 * i + c] * dphi[i][d];
-      }
     for (int j = 0; j < 10; j++) a[j] = u[0] * dphi[j][0] + u[1] * dphi[j][1] + u[2] * dphi[j][2];
     for (int i = 0; i < 10; i++)
       for (int j = 0; j < 10; j++) {

@@ -1,5 +1,6 @@
 /* Solver in parallel: the Re = 100 pipe solved on all ranks of PETSC_COMM_WORLD (run with mpiexec -n 2) and on
- * rank 0 alone must give the same velocity and pressure to 1e-8 relative (max norm), with MUMPS (default; -ns_direct 0 runs the field-split solver, tightly). */
+ * rank 0 alone must give the same velocity and pressure to 1e-8 relative (max norm), and the same WSS (nodal
+ * average and consistent boundary flux) to 1e-8 relative, with MUMPS (default; -ns_direct 0 runs the field-split solver, tightly). */
 #include "lmsolver.h"
 #include "lmtest.h"
 #include "meshgen.h"
@@ -58,6 +59,24 @@ int main(int argc, char **argv)
     LM_EXPECT(size == 2, "run with mpiexec -n 2 (got %d ranks)", (int)size);
     LM_EXPECT(du <= 1e-8 * umax && dpr <= 1e-8 * pmax, "fields differ: velocity %.2e, pressure %.2e relative", du / umax, dpr / pmax);
     LM_EXPECT(sp.mass_imbalance < 1e-8, "mass imbalance %.2e", sp.mass_imbalance);
+    for (int k = 0; k < 2; k++) {
+      const char *method = k ? "consistent" : "average";
+      LmWallField wp, ws;
+      double      dw = 0, wmax = 0;
+      LM_TRY(LmNSSetWSSRecovery(par, method));
+      LM_TRY(LmNSSetWSSRecovery(ser, method));
+      LM_TRY(LmNSComputeWSS(par, &wp));
+      LM_TRY(LmNSComputeWSS(ser, &ws));
+      LM_EXPECT(wp.nnode == ws.nnode, "WSS (%s): %d wall nodes in parallel, %d serial", method, (int)wp.nnode, (int)ws.nnode);
+      for (LmInt i = 0; i < 3 * PetscMin(wp.nnode, ws.nnode); i++) {
+        dw   = PetscMax(dw, fabs(wp.wss[i] - ws.wss[i]));
+        wmax = PetscMax(wmax, fabs(ws.wss[i]));
+      }
+      printf("parallel: WSS (%s) max difference %.2e relative\n", method, dw / wmax);
+      LM_EXPECT(dw <= 1e-8 * wmax, "WSS (%s) differs by %.2e relative", method, dw / wmax);
+      LM_TRY(LmWallFieldDestroy(&wp));
+      LM_TRY(LmWallFieldDestroy(&ws));
+    }
     LM_TRY(LmNSDestroy(&ser));
   }
   LM_TRY(LmNSDestroy(&par));
