@@ -108,9 +108,9 @@ PETSC_EXTERN PetscErrorCode LmNSComputeWSS(LmNS ns, LmWallField *w);
 /* LmNSSetWSSRecovery - how LmNSComputeWSS gets the wall traction (also -ns_wss): "average" (the face gradients
    averaged to the nodes, as above), "consistent" (the momentum residual of the discrete solution at the wall nodes,
    minus the pressure part, solved with the wall mass matrix: the consistent boundary flux), "projection" (the L2
-   projection of the face gradients' traction on the wall), "auto" (the default: consistent with -ns_curved_wall,
-   average on a straight-sided wall, where the consistent flux resolves the corner singularities at the facet
-   kinks).  May be called after LmNSSolve.  Not collective. */
+   projection of the face gradients' traction on the wall), "auto" (the default: consistent with -ns_curved_wall
+   when the grad-div parameter gamma <= mu, whose residual term would otherwise pollute the flux; average on a
+   straight-sided wall, where the consistent flux resolves the corner singularities at the facet kinks).  May be called after LmNSSolve.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmNSSetWSSRecovery(LmNS ns, const char *method);
 PETSC_EXTERN PetscErrorCode LmWallFieldDestroy(LmWallField *w);
 /* LmWallFieldWriteVTP / LmWallFieldReadVTP - the wall as an ASCII VTP with point arrays WSS and WSS_magnitude
