@@ -19,8 +19,9 @@ const char LmCmdMeshUsage[] =
   "  sizes follow the same field, matched to the surface's edges at the wall.\n"
   "  -mesh_surface FILE        also write the surface given to the volume mesher\n"
   "  -mesh_no_remesh           skip the remeshing (the repaired surface is meshed as it is)\n"
-  "  -mesh_retries K           when the remeshed surface self-intersects, remesh again with 1.4 x the\n"
-  "                            triangles, up to K times (default 2; 0: stop with the error)\n";
+  "  -mesh_retries K           when the remeshed surface self-intersects or the volume mesher refuses it\n"
+  "                            (a fold, no valid layer direction), remesh again with 1.4 x the triangles,\n"
+  "                            up to K times (default 2; 0: stop with the error)\n";
 
 PetscErrorCode LmCmdMesh(int argc, char **argv)
 {
@@ -69,7 +70,7 @@ PetscErrorCode LmCmdMesh(int argc, char **argv)
   PetscOptionsBegin(PETSC_COMM_SELF, NULL, "lumen mesh", "mesh");
   PetscCall(PetscOptionsString("-mesh_surface", "also write the surface given to the volume mesher", "LmCmdMesh", surf, surf, sizeof(surf), NULL));
   PetscCall(PetscOptionsBool("-mesh_no_remesh", "skip the remeshing", "LmCmdMesh", no_remesh, &no_remesh, NULL));
-  PetscCall(PetscOptionsInt("-mesh_retries", "remesh again with 1.4 x the triangles when the remeshed surface self-intersects, up to this many times", "LmCmdMesh", retries, &retries, NULL));
+  PetscCall(PetscOptionsInt("-mesh_retries", "remesh again with 1.4 x the triangles when the remeshed surface self-intersects or cannot be meshed, up to this many times", "LmCmdMesh", retries, &retries, NULL));
   PetscOptionsEnd();
   PetscCheck(retries >= 0 && retries <= 10, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-mesh_retries %d: must be in [0, 10]", (int)retries);
   if (LmCliWantsHelp()) {
@@ -83,31 +84,53 @@ PetscErrorCode LmCmdMesh(int argc, char **argv)
   PetscCall(LmSurfaceRead(in, &s));
   PetscCall(LmRepairApply(r, s));
   PetscCall(LmRepairReportView(r, NULL));
-  if (!no_remesh) {
-    /* the remesher's optimiser can fold a coarse surface through itself (the staircased thoracic aorta at
-       10000 triangles, the airways at 5000): the volume mesher would stop on the crossing, so remesh finer
-       (a uniform -remesh_size has no count to raise) */
-    for (PetscInt k = 0;; k++) {
-      LmInt  t1, t2;
-      double where[3];
+  /* the remesher can return a coarse surface that folds through itself or so sharply that no layer
+     direction exists (the staircased thoracic aorta at 10000 triangles, the airways at 5000, the arch
+     phantom at 2000): the volume mesher stops on those with PETSC_ERR_USER_INPUT, so remesh finer, with
+     1.4 x the triangles, and try again (quietly; the last try reports its error as usual).  A uniform
+     -remesh_size has no count to raise. */
+  if (no_remesh || uniform) retries = 0;
+  for (PetscInt k = 0;; k++) {
+    PetscErrorCode ierr = 0;
+    LmInt          t1 = -1, t2;
+    double         where[3];
+    char           why[256] = "";
+    if (!no_remesh) {
       PetscCall(LmRemeshApply(rm, s, &rs));
       PetscCall(LmRemeshView(rm, PETSC_VIEWER_STDOUT_SELF));
-      if (k >= retries || uniform) break;
+    } else PetscCall(LmSurfaceDuplicate(s, &rs));
+    if (k < retries) {
       PetscCall(LmSurfaceFindIntersection(rs, NULL, &t1, &t2, where));
-      if (t1 < 0) break;
-      {
-        LmRemeshReport rep;
-        PetscCall(LmRemeshGetReport(rm, &rep));
-        PetscCall(PetscPrintf(PETSC_COMM_SELF, "mesh: the remeshed surface (%d triangles) self-intersects near (%g %g %g): remeshing with %d triangles\n", (int)rep.ntri_out, where[0], where[1], where[2], (int)(1.4 * rep.ntri_out)));
-        PetscCall(LmRemeshSetTargetTriangles(rm, (LmInt)(1.4 * rep.ntri_out)));
+      if (t1 >= 0) PetscCall(PetscSNPrintf(why, sizeof(why), "self-intersects near (%g %g %g)", where[0], where[1], where[2]));
+      else {
+        PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+        ierr = LmVolumeMesherApply(vm, rs, &v);
+        PetscCall(PetscPopErrorHandler());
+        if (ierr && ierr != PETSC_ERR_USER_INPUT) PetscCall(LmVolumeMesherApply(vm, rs, &v)); /* again, loudly */
+        if (ierr) {
+          const char *text;
+          char       *spec = NULL;
+          PetscCall(PetscErrorMessage(ierr, &text, &spec));
+          PetscCall(PetscSNPrintf(why, sizeof(why), "cannot be meshed (%s)", spec ? spec : text));
+          for (char *c = why; *c; c++)
+            if (*c == '\n') *c = ' ';
+        }
       }
+    }
+    if (why[0]) {
+      LmRemeshReport rep;
+      PetscCall(LmRemeshGetReport(rm, &rep));
+      PetscCall(PetscPrintf(PETSC_COMM_SELF, "mesh: the remeshed surface (%d triangles) %s: remeshing with %d triangles\n", (int)rep.ntri_out, why, (int)(1.4 * rep.ntri_out)));
+      PetscCall(LmRemeshSetTargetTriangles(rm, (LmInt)(1.4 * rep.ntri_out)));
       PetscCall(LmSurfaceDestroy(&rs));
+      continue;
     }
     PetscCall(LmSurfaceDestroy(&s));
     s = rs;
+    if (surf[0]) PetscCall(LmSurfaceWrite(s, surf));
+    if (k >= retries) PetscCall(LmVolumeMesherApply(vm, s, &v));
+    break;
   }
-  if (surf[0]) PetscCall(LmSurfaceWrite(s, surf));
-  PetscCall(LmVolumeMesherApply(vm, s, &v));
   PetscCall(LmVolumeWrite(v, out));
   PetscCall(LmVolumeMesherReportView(vm));
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "wrote %s\n", out));
