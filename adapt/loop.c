@@ -53,7 +53,8 @@ PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp)
 
 /* the wall metric at the wall vertices (fix[6i], hasfix[i]): tangential sizes from the surface Hessian of the
    wall field, h^2 |lambda| = 8 err mean|f| (the P1 interpolation error bound on an edge, Frey & George), between
-   hmin and the wall's hmax; wall-normal size the layer's first size (or the wall's hmax without a layer) */
+   hmin and the wall's hmax; wall-normal size the layer's first size (or the wall's hmax without a layer);
+   not at cap-rim vertices */
 static PetscErrorCode wall_metric(const LmAdaptLoopParams *lp, LmVolume v, const double *wallf, double *fix, PetscBool *hasfix)
 {
   double *h, *nrm, mean = 0, cnt = 0, hmaxw = lp->wall_hmax > 0 ? lp->wall_hmax : (lp->hmax > 0 ? lp->hmax : 1e30);
@@ -62,6 +63,15 @@ static PetscErrorCode wall_metric(const LmAdaptLoopParams *lp, LmVolume v, const
   PetscFunctionBegin;
   PetscCall(PetscMalloc2(6 * (size_t)v->np + 6, &h, 3 * (size_t)v->np + 3, &nrm));
   PetscCall(LmRecoverSurfaceHessian(v, lp->nwall, lp->wall, wallf, h, nrm));
+  /* not on a cap rim: the WSS is singular at an inlet rim (the inflow profile meets the no-slip wall) */
+  for (LmInt b = 0; b < v->nbtri; b++) {
+    PetscBool w = PETSC_FALSE;
+    for (LmInt k = 0; k < lp->nwall; k++)
+      if (v->btri_tag[b] == lp->wall[k]) w = PETSC_TRUE;
+    if (!w)
+      for (int j = 0; j < 3; j++)
+        for (int k = 0; k < 3; k++) nrm[3 * v->btri[3 * b + j] + k] = 0;
+  }
   for (LmInt i = 0; i < v->np; i++)
     if (LmNorm3(&nrm[3 * i]) > 0) mean += PetscAbsReal(wallf[i]), cnt += 1;
   if (cnt > 0) mean /= cnt;
