@@ -12,6 +12,9 @@
 # Re 450 stagnates on the fine mesh (residual 9.1e-5 -> 7.8e-5 in 4 steps), and continuation in Re
 # (-ns_re_steps) costs a factorisation per step more than this machine has time for.
 #   bench/adapt_loop.sh [WORKDIR] [CYCLES]      (long: many minutes on 2 cores; not in the default suite)
+# MID_TRI=N (env): also solve on an intermediate isotropic mesh of N wall triangles (restarted from the start
+# mesh's solution) and print its L2 difference from the fine reference: is the reference converged?
+# (measured: N = 6000 -> 26.5k tets, 6.4 %; the 11.6k start mesh is 10.4 % off.)
 # Sizes (env): FINE_TRI (wall triangles of the fine surface, 9000: 47.7k tets), COARSE_TRI (start mesh,
 # 3000), COMPLEXITY (target metric complexity of the adapted meshes, 320: about 4.4k tets), SOLVER
 # (-ns_direct), LOOP_OPTS (extra options of the loop).  Steps whose outputs exist in WORKDIR are not redone.
@@ -42,6 +45,13 @@ if [ ! -s ref_reference_section.csv ] && [ -z "${SKIP_FINE:-}" ]; then
     -adapt_section "$plane" -adapt_section_ref "$ref" "${flow[@]}" -snes_monitor > fine_solve.log 2>&1
 fi
 [ -s ref_reference_section.csv ] && cp ref_reference_section.csv fine_section.csv
+# optional: the convergence check of the reference on an intermediate isotropic mesh
+if [ -n "${MID_TRI:-}" ] && [ ! -s mid_reference_section.csv ]; then
+  [ -s surf_mid.vtp ] || "$lumen" remesh rep.vtp -o surf_mid.vtp -remesh_map conformal -remesh_triangles "$MID_TRI" > remesh_mid.log 2>&1
+  [ -s mid.msh ] || "$lumen" volume surf_mid.vtp -o mid.msh -volume_no_layers > volume_mid.log 2>&1
+  t mid_solve "$lumen" adapt start.msh -o mid.mesh -adapt_cycles 0 -adapt_reference mid.msh -adapt_surface surf_mid.vtp \
+    -adapt_section "$plane" -adapt_section_ref "$ref" "${flow[@]}" -snes_monitor > mid_solve.log 2>&1
+fi
 # the loop: boundary points projected onto the fine surface (the reference geometry)
 if [ ! -s "adapt_cycle${cycles}_section.csv" ]; then
   t loop "$lumen" adapt start.msh -o adapt.mesh -adapt_cycles "$cycles" -adapt_complexity "$complexity" \
@@ -93,6 +103,11 @@ for c, pts, tets, newton, solve, rest, cpu in re.findall(r"adapt cycle (\d+): (\
     last = (c, e, tets, verdict)
     print("%5d %8d %9s %8.1f %7s %9s %9s %9s %12s %11s %6s" % (c, tets, wt.group(1) if wt else "?", fine_tets / tets, newton, solve, "%.2f" % adapt_s.get(c, 0.0), cpu,
           "%.2f%%" % (100 * e) if e is not None else "n/a", dp, verdict))
+if fine and os.path.exists("mid_reference_section.csv"):
+    mm = re.search(r"adapt reference -1: \d+ points, (\d+) tets", open("mid_solve.log").read())
+    print("adapt_loop: intermediate isotropic mesh (%s tets): WSS section L2 %.2f%% vs fine; start mesh %.2f%% vs fine"
+          % (mm.group(1) if mm else "?", 100 * l2(profile("mid_reference_section.csv"), fine),
+             100 * l2(profile("adapt_cycle0_section.csv"), fine) if os.path.exists("adapt_cycle0_section.csv") else float("nan")))
 if last and fine:
     c, e, tets, verdict = last
     print("adapt_loop: cycle %d: WSS section L2 %.2f%% vs fine (target <= 5%%), fine/adapted elements %.1f (target >= 10): %s" % (c, 100 * e, fine_tets / tets, verdict))
