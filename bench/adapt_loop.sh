@@ -17,7 +17,8 @@
 # (measured: N = 6000 -> 26.5k tets, 6.4 %; the 11.6k start mesh is 10.4 % off.)
 # Sizes (env): FINE_TRI (wall triangles of the fine surface, 9000: 47.7k tets), COARSE_TRI (start mesh,
 # 3000), COMPLEXITY (target metric complexity of the adapted meshes, 320: about 4.4k tets), SOLVER
-# (-ns_direct), LOOP_OPTS (extra options of the loop).  Steps whose outputs exist in WORKDIR are not redone.
+# (-ns_direct), WALL_ERR (-adapt_wall_err of the |WSS| wall metric, 0.005; 0: none), LOOP_OPTS (extra
+# options of the loop).  Steps whose outputs exist in WORKDIR are not redone.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 lumen=${LUMEN_EXE:-$here/build/lumen}
@@ -56,6 +57,7 @@ fi
 if [ ! -s "adapt_cycle${cycles}_section.csv" ]; then
   t loop "$lumen" adapt start.msh -o adapt.mesh -adapt_cycles "$cycles" -adapt_complexity "$complexity" \
     -adapt_surface surf_fine.vtp -adapt_bl -adapt_bl_first 0.5 -adapt_bl_thickness 4 -adapt_hmin 0.2 -adapt_hmax 10 -adapt_amax 20 \
+    -adapt_wall_err ${WALL_ERR:-0.005} -adapt_wall_hmax 8 \
     -adapt_section "$plane" -adapt_section_ref "$ref" "${flow[@]}" ${LOOP_OPTS:-} -snes_monitor > loop.log 2>&1
 fi
 fine_tets=$(grep -o '[0-9]* core tets' volume_fine.log | grep -o '[0-9]*')
