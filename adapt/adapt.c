@@ -372,6 +372,71 @@ static PetscErrorCode sweep_relocate(LmAMesh *M, double qbad, LmInt *count)
   PetscFunctionReturn(0);
 }
 
+/* final sliver removal: every tet still below qbad is attacked in turn by edge swaps and face swaps,
+   max-min relocation of its vertices, collapse of its edges (shortest first) and strict splits of its
+   edges (longest first, the split point searched and the new vertex relocated); every move is accepted
+   only when all touched tets stay positive and the worst quality of the cavity rises (swaps, relocation
+   and relaxed collapses test that themselves; the split through M->strict). */
+static PetscErrorCode sweep_sliver(LmAMesh *M, double qbad, PetscBool swap, LmInt *count, LmInt *left)
+{
+  LmInt nt = M->nt, nbad = 0;
+
+  PetscFunctionBegin;
+  *count = 0;
+  M->curstamp++;
+  M->relax  = PETSC_TRUE;
+  M->strict = PETSC_TRUE;
+  for (LmInt t = 0; t < nt; t++) {
+    PetscBool done = PETSC_FALSE;
+    LmInt    *c    = &M->tet[4 * t];
+    double    len[6];
+    int       order[6];
+    if (c[0] < 0 || M->qual[t] >= qbad) continue;
+    nbad++;
+    if (swap) {
+      for (int e = 0; e < 6 && !done; e++) PetscCall(LmAdaptSwapEdge(M, t, c[LmAEdge[e][0]], c[LmAEdge[e][1]], qbad, &done));
+      for (int f = 0; f < 4 && !done; f++) PetscCall(LmAdaptSwapFace(M, t, f, &done));
+    }
+    if (done) {
+      (*count)++;
+      continue;
+    }
+    {
+      LmInt v[4] = {c[0], c[1], c[2], c[3]};
+      for (int k = 0; k < 4; k++) {
+        PetscBool moved;
+        PetscCall(LmAdaptRelocateVertex(M, v[k], &moved));
+        if (moved) (*count)++;
+        if (M->tet[4 * t] != v[0] || M->qual[t] >= qbad) break;
+      }
+      if (M->qual[t] >= qbad) continue;
+    }
+    for (int e = 0; e < 6; e++) len[e] = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]), order[e] = e;
+    for (int i = 1; i < 6; i++)
+      for (int j = i; j > 0 && len[order[j]] < len[order[j - 1]]; j--) {
+        int s = order[j];
+        order[j] = order[j - 1], order[j - 1] = s;
+      }
+    for (int i = 0; i < 6 && !done; i++) { /* collapses, shortest edge first */
+      LmInt a = c[LmAEdge[order[i]][0]], b = c[LmAEdge[order[i]][1]];
+      PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
+      if (!done && M->tet[4 * t] >= 0) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
+    }
+    for (int i = 5; i >= 0 && !done && M->tet[4 * t] >= 0; i--) { /* strict splits, longest edge first */
+      PetscCall(LmAdaptSplitEdge(M, t, c[LmAEdge[order[i]][0]], c[LmAEdge[order[i]][1]], &done));
+      if (done) {
+        PetscBool moved;
+        PetscCall(LmAdaptRelocateVertex(M, M->np - 1, &moved));
+      }
+    }
+    if (done) (*count)++;
+  }
+  M->relax  = PETSC_FALSE;
+  M->strict = PETSC_FALSE;
+  *left     = nbad;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume *out, double **metout)
 {
   LmAMesh        M;
@@ -430,6 +495,12 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (nws && a->swap) PetscCall(sweep_swap(&M, a->qswap, &nw));
     if (nws && a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
     if (a->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: %d interior edges of all-boundary tets split\n", (int)nws));
+  }
+  for (int k = 0; k < 8; k++) { /* final sliver removal below the floor */
+    LmInt nmoves = 0, nleft = 0;
+    PetscCall(sweep_sliver(&M, 2 * a->qfloor, a->swap, &nmoves, &nleft));
+    PetscCall(PetscInfo(NULL, "sliver round %d: %d tets below %g, %d moves\n", k, (int)nleft, 2 * a->qfloor, (int)nmoves));
+    if (!nleft || !nmoves) break;
   }
   PetscCall(LmAMeshExport(&M, in, out, metout));
   PetscCall(PetscTime(&t1));

@@ -73,7 +73,10 @@ typedef struct {
   LmAdaptNormalFn  nfn;
   void            *nctx;
   double qfloor, lmax, lmin, lcollmax, cos_ridge, cos_bdy;
-  PetscBool relax; /* sliver removal: collapses judged on the worst quality only */
+  PetscBool relax;  /* sliver removal: collapses judged on the worst quality only */
+  PetscBool strict; /* final sliver stage: a split must raise the worst quality of its shell */
+  const double *movemet; /* relocation without a metric function: the moved vertex's metric at its start; a
+                           candidate's metric is interpolated in the ball tet containing it (LmAMeshStarQuality) */
   LmAdaptReport *rep;
 } LmAMesh;
 

@@ -90,8 +90,9 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
       double p = LmDot3(dir[d], nrm);
       for (int k = 0; k < 3; k++) dir[d][k] -= p * nrm[k];
     }
-  best = oldmin;
-  step = 0.4;
+  best       = oldmin;
+  step       = 0.4;
+  M->movemet = m0;
   for (int k = 0; k < 3; k++) xb[k] = x0[k];
   for (int it = 0; it < 60 && step > 0.01; it++) {
     double    xc[3], q, cand[3] = {0, 0, 0};
@@ -114,6 +115,7 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
   if (best > oldmin * 1.001 + 1e-12) {
     double q;
     PetscCall(LmAMeshStarQuality(M, v, ball, n, x0, xb, bdy, &q, NULL));
+    M->movemet = NULL;
     if (q > oldmin) {
       for (LmInt i = 0; i < n; i++) {
         M->qual[ball[i]]  = M->tq[i];
@@ -124,6 +126,7 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
       PetscFunctionReturn(0);
     }
   }
+  M->movemet = NULL;
   for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x0[k];
   for (int k = 0; k < 6; k++) M->met[6 * v + k] = m0[k];
   PetscFunctionReturn(0);

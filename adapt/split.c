@@ -91,7 +91,7 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
     }
   }
   PetscCall(children_quality(M, sh, nn, m, M->xyz + 3 * m, PETSC_FALSE, &newmin));
-  if (newmin < (M->relax ? 0.5 * oldmin : PetscMin(M->qfloor, oldmin)) && !(flag & (LM_AV_CORNER | LM_AV_RIDGE)) && M->relax && LmAMeshEdgeLength(M, a, b) > 1.6) {
+  if (newmin < (M->strict ? M->qfloor : M->relax ? 0.5 * oldmin : PetscMin(M->qfloor, oldmin)) && !(flag & (LM_AV_CORNER | LM_AV_RIDGE)) && M->relax && (M->strict || LmAMeshEdgeLength(M, a, b) > 1.6)) {
     /* the midpoint is not always the best place: search along the edge and across it (in the
        tangent plane for a boundary edge, then projected) for the position maximising the worst child */
     double x0[3], xb[3], dir[3][3], nrm[3] = {0, 0, 0}, step = 0.25, best = newmin, lam[3], vec[9];
@@ -145,7 +145,7 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
     PetscCall(PetscInfo(NULL, "split (%d,%d) length %g%s: quality %g, shell %g\n", (int)a, (int)b, LmAMeshEdgeLength(M, a, b), open ? " (boundary)" : "", newmin, oldmin));
     goto reject;
   }
-  if (newmin < 1e-3) goto reject;
+  if (newmin < 1e-3 || (M->strict && !(newmin > oldmin * 1.001 + 1e-9))) goto reject;
   PetscCall(LmAMeshReplace(M, n, sh, nn, M->tv, M->th, M->tr, M->tq, &ok));
   if (!ok) goto reject;
   M->rep->nsplit++;

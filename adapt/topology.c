@@ -146,6 +146,44 @@ PetscErrorCode LmAMeshStarQuality(LmAMesh *M, LmInt v, const LmInt *ball, LmInt 
   double q = 1e300, sum = 0;
 
   PetscFunctionBegin;
+  if (!M->mfn && M->movemet) { /* the metric at x: interpolated in the tet of the unmoved ball that contains x (or
+                                  is closest to containing it, negative weights clipped) */
+    double wbest[4] = {0, 0, 0, 0}, score = -1e300, mv[6 * 4];
+    LmInt  cbest[4] = {v, v, v, v};
+    for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x0[k];
+    for (int k = 0; k < 6; k++) M->met[6 * v + k] = M->movemet[k];
+    for (LmInt i = 0; i < n; i++) {
+      const LmInt *c = &M->tet[4 * ball[i]];
+      double       p[4][3], vol, w[4], wmin = 1e300;
+      for (int j = 0; j < 4; j++)
+        for (int k = 0; k < 3; k++) p[j][k] = M->xyz[3 * c[j] + k];
+      vol = LmOrient3d(p[0], p[1], p[2], p[3]);
+      if (!(vol > 0)) continue;
+      for (int j = 0; j < 4; j++) {
+        double q[3] = {p[j][0], p[j][1], p[j][2]};
+        for (int k = 0; k < 3; k++) p[j][k] = x[k];
+        w[j] = LmOrient3d(p[0], p[1], p[2], p[3]) / vol;
+        for (int k = 0; k < 3; k++) p[j][k] = q[k];
+        wmin = PetscMin(wmin, w[j]);
+      }
+      if (wmin > score) {
+        score = wmin;
+        for (int j = 0; j < 4; j++) wbest[j] = w[j], cbest[j] = c[j];
+      }
+      if (wmin >= 0) break;
+    }
+    {
+      double s = 0;
+      for (int j = 0; j < 4; j++) wbest[j] = PetscMax(wbest[j], 0.0), s += wbest[j];
+      if (s > 0) {
+        for (int j = 0; j < 4; j++) {
+          wbest[j] /= s;
+          for (int k = 0; k < 6; k++) mv[6 * j + k] = M->met[6 * cbest[j] + k];
+        }
+        LmMetricInterpolate(M->interp, 4, wbest, mv, &M->met[6 * v]);
+      }
+    }
+  }
   for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
   if (M->mfn) PetscCall(M->mfn(M->mctx, x, &M->met[6 * v]));
   for (LmInt i = 0; i < n && q > 0; i++) {
