@@ -498,8 +498,8 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
   }
   for (int k = 0; k < 8; k++) { /* final sliver removal below the floor */
     LmInt nmoves = 0, nleft = 0;
-    PetscCall(sweep_sliver(&M, 2 * a->qfloor, a->swap, &nmoves, &nleft));
-    PetscCall(PetscInfo(NULL, "sliver round %d: %d tets below %g, %d moves\n", k, (int)nleft, 2 * a->qfloor, (int)nmoves));
+    PetscCall(sweep_sliver(&M, 3 * a->qfloor, a->swap, &nmoves, &nleft));
+    PetscCall(PetscInfo(NULL, "sliver round %d: %d tets below %g, %d moves\n", k, (int)nleft, 3 * a->qfloor, (int)nmoves));
     if (!nleft || !nmoves) break;
   }
   PetscCall(LmAMeshExport(&M, in, out, metout));
