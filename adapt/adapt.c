@@ -377,7 +377,7 @@ static PetscErrorCode sweep_relocate(LmAMesh *M, double qbad, LmInt *count)
    edges (longest first, the split point searched and the new vertex relocated); every move is accepted
    only when all touched tets stay positive and the worst quality of the cavity rises (swaps, relocation
    and relaxed collapses test that themselves; the split through M->strict). */
-static PetscErrorCode sweep_sliver(LmAMesh *M, double qbad, PetscBool swap, LmInt *count, LmInt *left)
+static PetscErrorCode sweep_sliver(LmAMesh *M, double qbad, PetscBool swap, LmInt since, LmInt *count, LmInt *left)
 {
   LmInt nt = M->nt, nbad = 0;
 
@@ -393,6 +393,7 @@ static PetscErrorCode sweep_sliver(LmAMesh *M, double qbad, PetscBool swap, LmIn
     int       order[6];
     if (c[0] < 0 || M->qual[t] >= qbad) continue;
     nbad++;
+    if (M->stamp[t] < since) continue; /* attacked in an earlier round and unchanged since */
     if (swap) {
       for (int e = 0; e < 6 && !done; e++) PetscCall(LmAdaptSwapEdge(M, t, c[LmAEdge[e][0]], c[LmAEdge[e][1]], qbad, &done));
       for (int f = 0; f < 4 && !done; f++) PetscCall(LmAdaptSwapFace(M, t, f, &done));
@@ -496,9 +497,10 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (nws && a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
     if (a->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: %d interior edges of all-boundary tets split\n", (int)nws));
   }
-  for (int k = 0; k < 8; k++) { /* final sliver removal below the floor */
-    LmInt nmoves = 0, nleft = 0;
-    PetscCall(sweep_sliver(&M, 3 * a->qfloor, a->swap, &nmoves, &nleft));
+  for (int k = 0, since = 0; k < 8; k++) { /* final sliver removal below the floor */
+    LmInt nmoves = 0, nleft = 0, s0 = M.curstamp + 1;
+    PetscCall(sweep_sliver(&M, 3 * a->qfloor, a->swap, since, &nmoves, &nleft));
+    since = s0;
     PetscCall(PetscInfo(NULL, "sliver round %d: %d tets below %g, %d moves\n", k, (int)nleft, 3 * a->qfloor, (int)nmoves));
     if (!nleft || !nmoves) break;
   }

@@ -180,7 +180,7 @@ PetscErrorCode LmAMeshStarQuality(LmAMesh *M, LmInt v, const LmInt *ball, LmInt 
           wbest[j] /= s;
           for (int k = 0; k < 6; k++) mv[6 * j + k] = M->met[6 * cbest[j] + k];
         }
-        LmMetricInterpolate(M->interp, 4, wbest, mv, &M->met[6 * v]);
+        LmMetricInterpolate(LM_METRIC_INTERP_LINEAR, 4, wbest, mv, &M->met[6 * v]); /* linear: cheap, and SPD as a convex combination */
       }
     }
   }
