@@ -61,11 +61,17 @@ case "$mode" in
     deps; build
     bash cases/default/run.sh build/lumen out/default
     ;;
+  longtest)
+    deps; build
+    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+    run_suite build long --suite long
+    ;;
   test)
     deps; build
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
     rc=0
-    run_suite build release || rc=1
+    # suite 'long' (solver_arch_iterative, over 10 min on the current pipeline mesh) runs with `scripts/setup.sh longtest`
+    run_suite build release --no-suite long || rc=1
     build_asan
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       run_suite build-asan sanitizers --suite asan --timeout-multiplier 4 || rc=1
@@ -82,5 +88,5 @@ PY
     exit $rc
     ;;
   bench) deps; build; bash bench/run_all.sh ;;
-  *) echo "usage: scripts/setup.sh demo|test|deps|build|bench" >&2; exit 2 ;;
+  *) echo "usage: scripts/setup.sh demo|test|longtest|deps|build|bench" >&2; exit 2 ;;
 esac

@@ -7,7 +7,7 @@ test('solver_poiseuille', e, env : test_env, suite : ['solver'], timeout : 300)
 e = executable('test_parallel', 'test_parallel.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
 test('solver_parallel', find_program('mpiexec'), args : ['-n', '2', e], env : test_env, suite : ['solver'], timeout : 300)
 executable('solver_bench_mesh', 'solver_bench_mesh.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
-test('solver_arch_iterative', find_program('bash'), args : [files('test_arch_iterative.sh')], env : test_env, suite : ['solver'], timeout : 600)
+test('solver_arch_iterative', find_program('bash'), args : [files('test_arch_iterative.sh')], env : test_env, suite : ['solver', 'long'], timeout : 1800) # excluded from the default run: see docs/solver.md, 'arch at Re 450'
 e = executable('test_poiseuille_volume', 'test_poiseuille_volume.c', dependencies : lumen_dep, include_directories : test_inc)
 test('solver_poiseuille_volume', e, env : test_env, suite : ['solver'], timeout : 300)
 e = executable('test_inlet_profile', 'test_inlet_profile.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
