@@ -131,6 +131,9 @@ struct _p_LmNS {
   PetscInt    wss_method; /* LM_WSS_*: -ns_wss (auto: consistent on a curved wall, average on a straight-sided one) */
 };
 
+/* precond.c */
+PetscErrorCode LmNSDefaultOption(const char *, const char *);
+
 /* assemble.c */
 PetscErrorCode LmNSSetUpLayout(LmNS ns);
 PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J);

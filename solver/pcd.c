@@ -280,15 +280,6 @@ static PetscErrorCode pcd_destroy(Mat S)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode pcd_default(const char *name, const char *value)
-{
-  PetscBool set;
-  PetscFunctionBegin;
-  PetscCall(PetscOptionsHasName(NULL, NULL, name, &set));
-  if (!set) PetscCall(PetscOptionsSetValue(NULL, name, value));
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode LmNSCreateSchurPCD(LmNS ns, PetscBool use_pcd, Mat *S)
 {
   PCDCtx        *c;
@@ -300,15 +291,15 @@ PetscErrorCode LmNSCreateSchurPCD(LmNS ns, PetscBool use_pcd, Mat *S)
   c->use_pcd = use_pcd && ns->rho > 0;
   PetscCall(pcd_static(c));
   PetscCall(MatCreateVecs(c->Mp, &c->z, &c->w));
-  PetscCall(pcd_default("-ns_pcd_mp_ksp_type", "preonly"));
-  PetscCall(pcd_default("-ns_pcd_mp_pc_type", "jacobi"));
+  PetscCall(LmNSDefaultOption("-ns_pcd_mp_ksp_type", "preonly"));
+  PetscCall(LmNSDefaultOption("-ns_pcd_mp_pc_type", "jacobi"));
   PetscCall(KSPCreate(ns->comm, &c->kmp));
   PetscCall(KSPSetOptionsPrefix(c->kmp, "ns_pcd_mp_"));
   PetscCall(KSPSetOperators(c->kmp, c->Mp, c->Mp));
   PetscCall(KSPSetFromOptions(c->kmp));
   if (c->use_pcd) {
-    PetscCall(pcd_default("-ns_pcd_ap_ksp_type", "preonly"));
-    PetscCall(pcd_default("-ns_pcd_ap_pc_type", "gamg"));
+    PetscCall(LmNSDefaultOption("-ns_pcd_ap_ksp_type", "preonly"));
+    PetscCall(LmNSDefaultOption("-ns_pcd_ap_pc_type", "gamg"));
     PetscCall(KSPCreate(ns->comm, &c->kap));
     PetscCall(KSPSetOptionsPrefix(c->kap, "ns_pcd_ap_"));
     PetscCall(KSPSetOperators(c->kap, c->Ap, c->Ap));

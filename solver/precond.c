@@ -23,7 +23,8 @@
  * options database only where the user set nothing, so -fieldsplit_0_pc_type hypre, -ksp_monitor, ... still work. */
 #include "nsimpl.h"
 
-static PetscErrorCode default_option(const char *name, const char *value)
+/* sets option `name` to `value` in the global options database unless the user set it (not collective) */
+PetscErrorCode LmNSDefaultOption(const char *name, const char *value)
 {
   PetscBool set;
   PetscFunctionBegin;
@@ -102,12 +103,12 @@ static PetscErrorCode setup_fieldsplit(LmNS ns)
   PetscCall(MatDestroy(&Sp));
   PetscCall(ISDestroy(&isu));
   PetscCall(ISDestroy(&isp));
-  PetscCall(default_option("-fieldsplit_0_ksp_type", "gmres"));
-  PetscCall(default_option("-fieldsplit_0_ksp_max_it", "5"));
-  PetscCall(default_option("-fieldsplit_0_ksp_rtol", "1e-2"));
-  PetscCall(default_option("-fieldsplit_0_pc_type", "gamg"));
-  PetscCall(default_option("-fieldsplit_1_ksp_type", "preonly"));
-  PetscCall(default_option("-fieldsplit_1_pc_type", "mat"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_type", "gmres"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_max_it", "5"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_rtol", "1e-2"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_pc_type", "gamg"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_1_ksp_type", "preonly"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_1_pc_type", "mat"));
   PetscFunctionReturn(0);
 }
 
@@ -134,15 +135,15 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
        The Stokes initial guess is solved by the block preconditioner to -ns_guess_rtol (LmNSSolverSetStep): a
        guess needs no LU of its own. */
     PetscCall(setup_direct(ns));
-    PetscCall(default_option("-snes_lag_preconditioner", "-2"));
-    PetscCall(default_option("-snes_lag_preconditioner_persists", "1"));
+    PetscCall(LmNSDefaultOption("-snes_lag_preconditioner", "-2"));
+    PetscCall(LmNSDefaultOption("-snes_lag_preconditioner_persists", "1"));
     PetscCall(SNESSetMaxLinearSolveFailures(ns->snes, 1000));
     PetscCall(SNESSetApplicationContext(ns->snes, ns));
     PetscCall(SNESSetUpdate(ns->snes, direct_refactor));
     PetscFunctionReturn(0);
   }
   PetscCall(setup_fieldsplit(ns));
-  PetscCall(default_option("-snes_ksp_ew", "1"));
+  PetscCall(LmNSDefaultOption("-snes_ksp_ew", "1"));
   PetscFunctionReturn(0);
 }
 
