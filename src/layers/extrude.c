@@ -276,7 +276,7 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
   LmBLTopo               t;
   LmBLStack              st[2];
   int                    nst = o->wall > 0 ? 2 : 1;
-  LmInt                  ntot, *base, *owner, iter;
+  LmInt                  ntot, *base, *owner, iter, *captri, *captag;
   double                *P, *u;
   char                  *bad;
   double                *thr;
@@ -379,6 +379,27 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
   }
   r->iterations = iter + 1;
   r->nreach     = st[0].nreach;
+  /* ---- the inner caps: flips and smoothing in their planes (capsmooth.c) ---- */
+  {
+    LmInt nct = 0, k = 0, nf, nm;
+    double k0, k1;
+    char  *mov;
+    for (LmInt f = 0; f < s->ntri; f++) nct += s->tag[f] != LM_TAG_WALL;
+    PetscCall(PetscMalloc2(3 * (size_t)nct + 1, &captri, (size_t)nct + 1, &captag));
+    PetscCall(PetscCalloc1((size_t)ntot, &mov));
+    for (LmInt v = 0; v < t.np; v++) mov[v] = t.kind[v] == LM_BL_CAP;
+    for (LmInt f = 0; f < s->ntri; f++) {
+      const LmInt *v = &s->tri[3 * f];
+      if (s->tag[f] == LM_TAG_WALL) continue;
+      for (int i = 0; i < 3; i++) captri[3 * k + i] = t.widx[v[i]] >= 0 ? pid(&t, st, 0, v[i], st[0].nl) : v[i];
+      captag[k++] = s->tag[f];
+    }
+    PetscCall(LmBLImproveInnerCaps(&t, P, ntot, mov, nct, captri, captag, &nf, &nm, &k0, &k1));
+    r->cap_kappa_before = k0;
+    r->cap_kappa_after  = k1;
+    PetscCall(PetscInfo(NULL, "%s: inner caps: %d triangles, %d flips, %d point moves; smallest kappa %.3f -> %.3f\n", s->name, (int)nct, (int)nf, (int)nm, k0, k1));
+    PetscCall(PetscFree(mov));
+  }
   /* ---- the volume: points, cells, boundary faces ---- */
   PetscCall(LmVolumeCreate(&vol));
   PetscCall(PetscSNPrintf(vol->name, sizeof(vol->name), "%s", s->name));
@@ -442,13 +463,19 @@ PetscErrorCode LmLayersApply(LmLayers bl, LmSurface s, LmVolume *vol_out, LmSurf
   PetscCall(PetscArraycpy((*core_out)->xyz, P, 3 * (size_t)ntot));
   PetscCall(LmTagTableCopy(&s->tags, &(*core_out)->tags));
   PetscCall(PetscSNPrintf((*core_out)->name, sizeof((*core_out)->name), "%s (core boundary)", s->name));
-  for (LmInt f = 0; f < s->ntri; f++) {
+  for (LmInt f = 0, k = 0; f < s->ntri; f++) {
     const LmInt *v = &s->tri[3 * f];
     LmInt        q[3];
+    if (s->tag[f] != LM_TAG_WALL) { /* inner cap part (improved above) */
+      PetscCall(LmSurfaceAddTriangle(*core_out, captri[3 * k], captri[3 * k + 1], captri[3 * k + 2], captag[k], NULL));
+      PetscCall(LmVolumeAddBoundaryTri(vol, &captri[3 * k], captag[k], NULL));
+      k++;
+      continue;
+    }
     for (int i = 0; i < 3; i++) q[i] = t.widx[v[i]] >= 0 ? pid(&t, st, 0, v[i], st[0].nl) : v[i];
     PetscCall(LmSurfaceAddTriangle(*core_out, q[0], q[1], q[2], s->tag[f], NULL));
-    if (s->tag[f] != LM_TAG_WALL) PetscCall(LmVolumeAddBoundaryTri(vol, q, s->tag[f], NULL)); /* inner cap part */
   }
+  PetscCall(PetscFree2(captri, captag));
   /* ---- report ---- */
   r->nwall     = t.nw;
   r->min_scale = 1;

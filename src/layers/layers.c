@@ -81,6 +81,7 @@ PetscErrorCode LmLayersReportView(const LmLayersReport *r)
   if (r->wall_min_scale > 0) PetscCall(PetscPrintf(PETSC_COMM_SELF, "  wall stack: full on %d of %d wall vertices, smallest fraction %.3f\n", (int)r->wall_nfull, (int)r->nwall, r->wall_min_scale));
   if (r->nreduced) PetscCall(PetscPrintf(PETSC_COMM_SELF, "  causes: %d vertices limited by the reach (gap or crotch), shrink steps: %d flat cells, %d front crossings, %d folded inner caps\n", (int)r->nreach, (int)r->nshrink_flat, (int)r->nshrink_cross, (int)r->nshrink_cap));
   if (r->nflat_accepted) PetscCall(PetscPrintf(PETSC_COMM_SELF, "  %d layer cells flatter than -bl_min_ratio by their own directions at any height (a strongly folded wall): held to half their vanishing-height ratio\n", (int)r->nflat_accepted));
+  if (r->cap_kappa_before < 1) PetscCall(PetscPrintf(PETSC_COMM_SELF, "  inner caps: smallest triangle quality kappa %.3f after flips and smoothing in their planes (%.3f before)\n", r->cap_kappa_after, r->cap_kappa_before));
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "  worst direction-face angle %.1f deg, worst layer cell ratio 6V/(2Ah) %.3f, %d collision passes\n", acos(PetscMax(-1.0, PetscMin(1.0, r->min_direction_cos))) * 180 / PETSC_PI, r->min_cell_ratio, (int)r->iterations));
   PetscFunctionReturn(0);
 }

@@ -64,6 +64,9 @@ PETSC_INTERN PetscErrorCode LmBLMarkIntersections(LmSurface s, const LmInt *base
 PETSC_INTERN PetscErrorCode LmBLBallRadius(const LmBLTopo *t, const LmBLStack *st, const double *rmax, double *rad);
 PETSC_INTERN PetscErrorCode LmBLLimitGradient(const LmBLTopo *t, LmBLStack *st, double slope);
 
+/* capsmooth.c: flips and smoothing of the inner cap triangles in their planes (points with movable[] set) */
+PETSC_INTERN PetscErrorCode LmBLImproveInnerCaps(const LmBLTopo *t, double *P, LmInt np, const char *movable, LmInt nt, LmInt *tri, const LmInt *tag, LmInt *nflips, LmInt *nmoved, double *kmin0, double *kmin1);
+
 /* Orientation of (a,b,c,d): six times the signed volume with an exact sign (lmmesh.h convention). */
 static inline double LmBLOrient3d(const double *a, const double *b, const double *c, const double *d) { return LmOrient3d(a, b, c, d); }
 

@@ -59,6 +59,8 @@ typedef struct {
                               height ratio instead of shrinking the stack to nothing */
   LmInt  wall_nfull;       /* with -bl_wall: wall vertices with the full outward stack */
   double wall_min_scale;   /* with -bl_wall: smallest outward stack fraction */
+  double cap_kappa_before, cap_kappa_after; /* smallest kappa of the inner cap triangles before and after their
+                              flips and smoothing in the cap planes (1 when there are no caps) */
 } LmLayersReport;
 
 typedef struct _p_LmLayers *LmLayers;

@@ -26,6 +26,9 @@ typedef struct {
   PetscBool no_layers;   /* -volume_no_layers: fill the surface directly (no boundary layers) */
   PetscBool verbose;     /* -volume_verbose: TetGen statistics */
   char      tetgen[64];  /* -volume_tetgen: extra TetGen switches (e.g. "O10/7"), appended */
+  double    check_dihedral; /* -volume_check_dihedral: LmVolumeMesherApply fails (PETSC_ERR_USER_INPUT, naming the
+                               place) when the core's smallest dihedral is below this many degrees (default 10;
+                               0: no check) */
 } LmVolumeOptions;
 
 typedef struct {
@@ -62,7 +65,10 @@ PETSC_EXTERN PetscErrorCode LmVolumeMesherGetOptions(LmVolumeMesher vm, LmVolume
 /* LmVolumeMesherApply - meshes the volume inside the closed, capped, outward surface s (wall tagged
    LM_TAG_WALL, caps with other tags; s is not modified: a copy is meshed whose cap points, rims included,
    are first projected on their cap's plane, so the caps are planar to rounding).  Output: a new
-   volume *v (caller destroys). */
+   volume *v (caller destroys).  Errors: PETSC_ERR_USER_INPUT when s is unsuitable (no valid layer
+   direction, a crossing or degenerate core boundary) or when the core's smallest dihedral angle stays
+   below -volume_check_dihedral (the message names the place and the boundary triangles there, which
+   TetGen must keep: a needle or a fold of the surface); the report then still holds the figures. */
 PETSC_EXTERN PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s, LmVolume *v);
 PETSC_EXTERN PetscErrorCode LmVolumeMesherGetReport(LmVolumeMesher vm, LmVolumeReport *r);
 PETSC_EXTERN PetscErrorCode LmVolumeMesherReportView(LmVolumeMesher vm);

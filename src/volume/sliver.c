@@ -9,7 +9,6 @@
 #include "lmvolume.h"
 #include "predicates.h"
 #include <math.h>
-#include <stdlib.h>
 
 static double tet_min_dihedral(const double *a, const double *b, const double *c, const double *d)
 {
@@ -205,15 +204,18 @@ static LmInt face_nbr(const LmVolume v, LmInt region, const LmInt *off, const Lm
    sees every cavity face (all new tets positive) and the worst dihedral improves. */
 static PetscErrorCode insert_pass(LmVolume v, LmInt region, LmInt nfixed, double target, LmInt *ninserted)
 {
-  LmInt *off, *adj;
+  LmInt *off, *adj, np0 = v->np;
+  char  *dirty; /* points of the tets replaced in this pass: a cavity must avoid them (stale adjacency) */
 
   PetscFunctionBegin;
   *ninserted = 0;
   PetscCall(build_adj(v, region, &off, &adj));
+  PetscCall(PetscCalloc1(np0, &dirty));
   for (LmInt t = 0, nt0 = v->ntet; t < nt0; t++) {
     const LmInt *c = &v->tet[4 * t];
     if (v->tet_region[t] != region || q_of(v, c) >= target) continue;
     if (c[0] >= nfixed || c[1] >= nfixed || c[2] >= nfixed || c[3] >= nfixed) continue;
+    if (dirty[c[0]] || dirty[c[1]] || dirty[c[2]] || dirty[c[3]]) continue;
     double g[3] = {0, 0, 0}, h = 0, bestq = q_of(v, c), bx[3];
     LmInt  cav[64], ncav = 0, best = 0, bcav[64], nb = 0;
     for (int i = 0; i < 4; i++)
@@ -248,7 +250,7 @@ static PetscErrorCode insert_pass(LmVolume v, LmInt region, LmInt nfixed, double
             if (seen) continue;
             const LmInt *cw = &v->tet[4 * w2];
             if (LmInsphere(&v->xyz[3 * cw[0]], &v->xyz[3 * cw[1]], &v->xyz[3 * cw[2]], &v->xyz[3 * cw[3]], x) > 0) {
-              if (ncav == 64) ok = 0;
+              if (ncav == 64 || dirty[cw[0]] || dirty[cw[1]] || dirty[cw[2]] || dirty[cw[3]]) ok = 0;
               else cav[ncav++] = w2;
             }
           }
@@ -291,13 +293,17 @@ static PetscErrorCode insert_pass(LmVolume v, LmInt region, LmInt nfixed, double
           nnew++;
         }
       }
-      for (LmInt k = 0; k < nb; k++) v->tet_region[bcav[k]] = -1;
+      for (LmInt k = 0; k < nb; k++) {
+        v->tet_region[bcav[k]] = -1;
+        for (int i = 0; i < 4; i++) dirty[v->tet[4 * bcav[k] + i]] = 1;
+      }
       for (LmInt k = 0; k < nnew; k++) PetscCall(LmVolumeAddTet(v, &newt[4 * k], region, NULL));
       (*ninserted)++;
-      /* the adjacency is stale around the cavity: stop this pass */
-      break;
+      /* the adjacency is stale only around the cavity, whose points are now dirty: go on elsewhere */
+      c = &v->tet[4 * t];
     }
   }
+  PetscCall(PetscFree(dirty));
   PetscCall(PetscFree(off));
   PetscCall(PetscFree(adj));
   PetscFunctionReturn(0);
@@ -382,12 +388,17 @@ PetscErrorCode LmVolumeImproveSlivers(LmVolume v, LmInt region, LmInt nfixed, do
   PetscCall(PetscFree(adj));
   PetscCall(flip_pass(v, region, target, &nflips));
   PetscCall(compact(v));
-  for (int k = 0; k < 16; k++) { /* one insertion per pass (the adjacency is rebuilt in between) */
-    LmInt nins;
-    PetscCall(insert_pass(v, region, nfixed, target, &nins));
-    PetscCall(compact(v));
-    if (!nins) break;
-    nflips += nins;
+  {
+    LmInt nf = nflips, ni = 0;
+    for (int k = 0; k < 16; k++) { /* insertions away from each other per pass (the adjacency is rebuilt in between) */
+      LmInt nins;
+      PetscCall(insert_pass(v, region, nfixed, target, &nins));
+      PetscCall(compact(v));
+      if (!nins) break;
+      ni += nins;
+    }
+    nflips += ni;
+    PetscCall(PetscInfo(NULL, "sliver round %d: %d flips, %d Steiner points\n", round, (int)nf, (int)ni));
   }
   if (!nflips) break;
   }
@@ -397,7 +408,7 @@ PetscErrorCode LmVolumeImproveSlivers(LmVolume v, LmInt region, LmInt nfixed, do
     double q = tet_min_dihedral(&v->xyz[3 * c[0]], &v->xyz[3 * c[1]], &v->xyz[3 * c[2]], &v->xyz[3 * c[3]]);
     if (q < target) {
       left++;
-      if (getenv("LUMEN_SLIVER_DEBUG")) fprintf(stderr, "sliver %.2f deg, fixed vertices %d, at %g %g %g\n", q, (c[0] < nfixed) + (c[1] < nfixed) + (c[2] < nfixed) + (c[3] < nfixed), v->xyz[3 * c[0]], v->xyz[3 * c[0] + 1], v->xyz[3 * c[0] + 2]);
+      PetscCall(PetscInfo(NULL, "sliver %.2f deg left, %d fixed vertices, at (%g %g %g)\n", q, (int)((c[0] < nfixed) + (c[1] < nfixed) + (c[2] < nfixed) + (c[3] < nfixed)), v->xyz[3 * c[0]], v->xyz[3 * c[0] + 1], v->xyz[3 * c[0] + 2]));
     }
     wmin = PetscMin(wmin, q);
   }

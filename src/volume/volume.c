@@ -23,6 +23,7 @@ PetscErrorCode LmVolumeMesherCreate(LmVolumeMesher *vm)
   (*vm)->opt.mindihedral = 12;
   (*vm)->opt.maxdihedral = 150;
   (*vm)->opt.grading     = 1.3;
+  (*vm)->opt.check_dihedral = 10;
   (*vm)->sf_scale        = 1;
   PetscCall(LmSizeFieldCreate(&(*vm)->sf));
   PetscCall(LmLayersCreate(&(*vm)->bl));
@@ -77,11 +78,13 @@ PetscErrorCode LmVolumeMesherSetFromOptions(LmVolumeMesher vm)
   PetscCall(PetscOptionsReal("-volume_max_dihedral", "TetGen optimisation: largest dihedral angle to remove (degrees)", "LmVolumeMesherSetFromOptions", o->maxdihedral, &o->maxdihedral, NULL));
   PetscCall(PetscOptionsBool("-volume_no_layers", "no boundary layers: fill the surface directly", "LmVolumeMesherSetFromOptions", o->no_layers, &o->no_layers, NULL));
   PetscCall(PetscOptionsString("-volume_tetgen", "extra TetGen switches appended to the defaults", "LmVolumeMesherSetFromOptions", o->tetgen, o->tetgen, sizeof(o->tetgen), NULL));
+  PetscCall(PetscOptionsReal("-volume_check_dihedral", "fail when the core's smallest dihedral angle is below this (degrees; 0: no check)", "LmVolumeMesherSetFromOptions", o->check_dihedral, &o->check_dihedral, NULL));
   PetscCall(PetscOptionsBool("-volume_verbose", "print TetGen's statistics", "LmVolumeMesherSetFromOptions", o->verbose, &o->verbose, NULL));
   PetscOptionsEnd();
   PetscCheck(o->grading >= 1 && o->grading <= 10, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_grading %g: must be in [1,10]", o->grading);
   PetscCheck(o->ratio >= 1.0 && o->ratio <= 10, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_quality %g: must be in [1,10] (TetGen cannot reach below about 1.1)", o->ratio);
   PetscCheck(o->maxdihedral == 0 || (o->maxdihedral >= 120 && o->maxdihedral < 180), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_max_dihedral %g: must be 0 (default) or in [120,180)", o->maxdihedral);
+  PetscCheck(o->check_dihedral >= 0 && o->check_dihedral <= 30, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_check_dihedral %g: must be in [0,30] degrees", o->check_dihedral);
   PetscCheck(o->mindihedral >= 0 && o->mindihedral <= 18, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-volume_min_dihedral %g: must be in [0,18] degrees", o->mindihedral);
   PetscCall(LmLayersSetFromOptions(vm->bl));
   PetscFunctionReturn(0);
@@ -177,6 +180,83 @@ static PetscErrorCode match_field(LmVolumeMesher vm, LmSurface s)
   PetscFunctionReturn(0);
 }
 
+static void tet_dihedrals(const double *P, const LmInt *c, double *dmin, double *dmax);
+
+/* triangle quality kappa = 2 r_in / R_circ = (-a+b+c)(a-b+c)(a+b-c)/(abc) */
+static double tri_kappa(const double *a, const double *b, const double *c)
+{
+  double x = LmDist3(b, c), y = LmDist3(c, a), z = LmDist3(a, b);
+  if (!(x > 0 && y > 0 && z > 0)) return 0;
+  return PetscMax(0.0, (-x + y + z) * (x - y + z) * (x + y - z) / (x * y * z));
+}
+
+static void tri_unit_normal(const double *P, const LmInt *t, double n[3])
+{
+  double u[3], w[3], l;
+  LmSub3(&P[3 * t[1]], &P[3 * t[0]], u);
+  LmSub3(&P[3 * t[2]], &P[3 * t[0]], w);
+  LmCross3(u, w, n);
+  l = LmNorm3(n);
+  for (int i = 0; i < 3; i++) n[i] /= l > 0 ? l : 1;
+}
+
+/* What the check found, for its error: the worst core tet (where, how many below the bound), its faces and
+   points on the core boundary b (b's points are v's), the smallest quality of those boundary faces and the
+   largest turn of b's normal across their edges (a fold of the layer's inner surface). */
+static PetscErrorCode core_diagnose(LmVolume v, LmSurface b, double bound, char *what, size_t len)
+{
+  static const int tf[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  LmInt            worst = -1, nbelow = 0, nbf = 0, nbp = 0;
+  double           wq = 180, kmin = 1, turn = 0, g[3] = {0, 0, 0};
+  char            *onb;
+
+  PetscFunctionBegin;
+  for (LmInt t = 0; t < v->ntet; t++) {
+    double dmin = 180, dmax = 0;
+    if (v->tet_region[t] != LM_REGION_FLUID_CORE) continue;
+    tet_dihedrals(v->xyz, &v->tet[4 * t], &dmin, &dmax);
+    nbelow += dmin < bound;
+    if (dmin < wq) wq = dmin, worst = t;
+  }
+  if (worst < 0) {
+    PetscCall(PetscSNPrintf(what, len, "no core tet"));
+    PetscFunctionReturn(0);
+  }
+  const LmInt *c = &v->tet[4 * worst];
+  PetscCall(PetscCalloc1(v->np, &onb));
+  for (LmInt k = 0; k < 3 * b->ntri; k++) onb[b->tri[k]] = 1;
+  for (int i = 0; i < 4; i++) {
+    nbp += onb[c[i]];
+    for (int d = 0; d < 3; d++) g[d] += 0.25 * v->xyz[3 * c[i] + d];
+  }
+  for (LmInt f = 0; f < b->ntri; f++) {
+    const LmInt *q = &b->tri[3 * f];
+    for (int k = 0; k < 4; k++) {
+      LmInt a = c[tf[k][0]], e = c[tf[k][1]], h = c[tf[k][2]];
+      if (!((q[0] == a || q[1] == a || q[2] == a) && (q[0] == e || q[1] == e || q[2] == e) && (q[0] == h || q[1] == h || q[2] == h))) continue;
+      double n0[3];
+      nbf++;
+      kmin = PetscMin(kmin, tri_kappa(&v->xyz[3 * q[0]], &v->xyz[3 * q[1]], &v->xyz[3 * q[2]]));
+      tri_unit_normal(v->xyz, q, n0);
+      /* b's triangles across the edges of this face */
+      for (LmInt u = 0; u < b->ntri; u++) {
+        const LmInt *r = &b->tri[3 * u];
+        int          shared = 0;
+        double       n1[3];
+        if (u == f) continue;
+        for (int i = 0; i < 3; i++) shared += r[i] == q[0] || r[i] == q[1] || r[i] == q[2];
+        if (shared != 2) continue;
+        tri_unit_normal(v->xyz, r, n1);
+        turn = PetscMax(turn, acos(PetscMax(-1.0, PetscMin(1.0, LmDot3(n0, n1)))) * 180 / PETSC_PI);
+      }
+    }
+  }
+  PetscCall(PetscFree(onb));
+  if (nbf) PetscCall(PetscSNPrintf(what, len, "%d core tets below it, the worst at (%g %g %g) with %d of its faces on the core's boundary (the layer's inner surface or a cap, kept exactly), the worst of them of quality kappa %.3f, the boundary's normal turning by up to %.0f degrees across their edges", (int)nbelow, g[0], g[1], g[2], (int)nbf, kmin, turn));
+  else PetscCall(PetscSNPrintf(what, len, "%d core tets below it, the worst at (%g %g %g) with %d of its points on the core's boundary", (int)nbelow, g[0], g[1], g[2], (int)nbp));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s_in, LmVolume *vout)
 {
   LmVolume           v;
@@ -220,7 +300,6 @@ PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s_in, LmVolume *
     PetscCall(LmCoreFill(core, &o, LM_REGION_FLUID_CORE, v));
   }
   vm->rep.time_core = now() - t0;
-  PetscCall(LmSurfaceDestroy(&core));
   for (LmInt i = 0; i < v->ntet; i++) {
     vm->rep.ncore += v->tet_region[i] == LM_REGION_FLUID_CORE;
     vm->rep.nlayer += v->tet_region[i] == LM_REGION_FLUID_LAYER;
@@ -236,6 +315,16 @@ PetscErrorCode LmVolumeMesherApply(LmVolumeMesher vm, LmSurface s_in, LmVolume *
   vm->rep.core_max_dihedral = cf.max_dihedral;
   vm->rep.nnonpositive      = cf.nnonpositive;
   PetscCheck(cf.nnonpositive == 0 && cf.nfaces_overshared == 0 && cf.nboundary_untagged == 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "%s: the volume mesh is invalid (%d non-positive cells, %d over-shared faces, %d untagged boundary faces)", s->name, (int)cf.nnonpositive, (int)cf.nfaces_overshared, (int)cf.nboundary_untagged);
+  if (vm->opt.check_dihedral > 0 && vm->rep.core_min_dihedral < vm->opt.check_dihedral) {
+    char what[512], name[sizeof(s->name)];
+    PetscCall(core_diagnose(v, core, vm->opt.check_dihedral, what, sizeof(what)));
+    PetscCall(PetscStrncpy(name, s->name, sizeof(name)));
+    PetscCall(LmVolumeDestroy(&v));
+    PetscCall(LmSurfaceDestroy(&core));
+    PetscCall(LmSurfaceDestroy(&s));
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s: the core's smallest dihedral angle is %.2f degrees, below -volume_check_dihedral %g: %s; the surface is too coarse or folded there (remesh it finer or smoother; -volume_check_dihedral 0 accepts the mesh)", name, vm->rep.core_min_dihedral, vm->opt.check_dihedral, what);
+  }
+  PetscCall(LmSurfaceDestroy(&core));
   PetscCall(LmSurfaceDestroy(&s));
   *vout = v;
   PetscFunctionReturn(0);

@@ -113,6 +113,10 @@ int main(int argc, char **argv)
     VCHECK_EXPECT(v, ck, "gap");
     LM_EXPECT(rep.layers.nreduced > 0 && rep.layers.min_scale < 0.9, "gap: %d reduced vertices, min scale %g", (int)rep.layers.nreduced, rep.layers.min_scale);
     LM_EXPECT(rep.layers.min_scale > 0.2, "gap: the stack kept at least %g of its thickness", rep.layers.min_scale);
+    /* the squeezed inner caps (harmonic extension of a 45 % rim shift) are flipped and smoothed in their
+       planes: before that their worst triangle was flat (kappa 0.004) and the core's min dihedral 0.52 deg */
+    LM_EXPECT(rep.layers.cap_kappa_after > 0.3 && rep.layers.cap_kappa_after > rep.layers.cap_kappa_before, "gap: inner cap kappa %.3f after, %.3f before", rep.layers.cap_kappa_after, rep.layers.cap_kappa_before);
+    LM_EXPECT(rep.core_min_dihedral >= 10, "gap: core min dihedral %.2f", rep.core_min_dihedral);
     LM_TRY(LmVolumeDestroy(&v));
     LM_TRY(LmSurfaceDestroy(&s));
   }

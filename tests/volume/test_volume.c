@@ -155,6 +155,43 @@ int main(int argc, char **argv)
     LM_TRY(LmVolumeDestroy(&v));
     LM_TRY(LmSurfaceDestroy(&bad));
   }
+  /* 2b. the core's dihedral check: a closed wedge (a blade of 3 degrees along z) filled without layers
+     must fail with PETSC_ERR_USER_INPUT (every tet at the blade's edge has a dihedral <= 3 degrees, TetGen
+     must keep the boundary), and pass with -volume_check_dihedral 0, reporting the small angle */
+  {
+    LmVolumeMesher    vm;
+    LmVolumeOptions  *o;
+    LmVolumeReport    rep;
+    LmSurfaceTopology topo;
+    PetscErrorCode    e;
+    const double      a = 1.5 * PETSC_PI / 180;
+    const double      P[6][3] = {{0, 0, 0}, {cos(a), sin(a), 0}, {cos(a), -sin(a), 0}, {0, 0, 1}, {cos(a), sin(a), 1}, {cos(a), -sin(a), 1}};
+    const LmInt       F[8][3] = {{0, 1, 2}, {3, 5, 4}, {0, 4, 1}, {0, 3, 4}, {1, 5, 2}, {1, 4, 5}, {2, 3, 0}, {2, 5, 3}};
+    LM_TRY(LmSurfaceCreate(&bad));
+    LM_TRY(PetscSNPrintf(bad->name, sizeof(bad->name), "blade"));
+    LM_TRY(LmTagTableSetStandard(&bad->tags, LM_TAG_WALL));
+    for (int i = 0; i < 6; i++) LM_TRY(LmSurfaceAddPoint(bad, P[i], NULL));
+    for (int f = 0; f < 8; f++) LM_TRY(LmSurfaceAddTriangle(bad, F[f][0], F[f][1], F[f][2], LM_TAG_WALL, NULL));
+    LM_TRY(LmSurfaceComputeTopology(bad, &topo));
+    LM_EXPECT(topo.nboundary_edges == 0 && topo.volume > 0, "blade: %d open edges, volume %g", (int)topo.nboundary_edges, topo.volume);
+    LM_TRY(LmVolumeMesherCreate(&vm));
+    LM_TRY(LmVolumeMesherSetFromOptions(vm));
+    LM_TRY(LmVolumeMesherGetOptions(vm, &o, NULL));
+    o->no_layers = PETSC_TRUE;
+    v            = NULL;
+    LM_TRY(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    e = LmVolumeMesherApply(vm, bad, &v);
+    LM_TRY(PetscPopErrorHandler());
+    LM_EXPECT(e == PETSC_ERR_USER_INPUT && v == NULL, "3-degree blade: error %d (want %d, the core's dihedral check)", (int)e, (int)PETSC_ERR_USER_INPUT);
+    o->check_dihedral = 0;
+    LM_TRY(LmVolumeMesherApply(vm, bad, &v));
+    LM_TRY(LmVolumeMesherGetReport(vm, &rep));
+    LM_EXPECT(rep.core_min_dihedral > 0 && rep.core_min_dihedral <= 3.0 + 1e-9, "blade, no check: core min dihedral %.3f (the blade is 3 degrees)", rep.core_min_dihedral);
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "blade: refused by the check; with -volume_check_dihedral 0: %d tets, core dihedral %.3f..%.2f\n", (int)rep.ncore, rep.core_min_dihedral, rep.core_max_dihedral));
+    LM_TRY(LmVolumeDestroy(&v));
+    LM_TRY(LmVolumeMesherDestroy(&vm));
+    LM_TRY(LmSurfaceDestroy(&bad));
+  }
   /* 3. full pipeline (5 layers, D/sqrt(450)), written as MSH 4.1 and checked by meshcheck.py */
   {
     LmVolumeMesher   vm;
