@@ -94,7 +94,7 @@ PetscErrorCode LmCmdMesh(int argc, char **argv)
     PetscErrorCode ierr = 0;
     LmInt          t1 = -1, t2;
     double         where[3];
-    char           why[256] = "";
+    char           why[1024] = "";
     if (!no_remesh) {
       PetscCall(LmRemeshApply(rm, s, &rs));
       PetscCall(LmRemeshView(rm, PETSC_VIEWER_STDOUT_SELF));
