@@ -21,7 +21,8 @@ const char LmCmdRemeshUsage[] =
   "  -remesh_partition_max_triangles 20000, -remesh_partition_laplace_its 40   patch size cap, cut smoothing\n"
   "  -remesh_smooth 0              Taubin denoising iterations before mapping (staircase artefacts)\n"
   "  -remesh_optimise 8            rounds of edge swaps and smoothing\n"
-  "  -remesh_threads N             threads mapping and meshing the patches (default: cores, at most 4; same result)\n"
+  "  -remesh_threads N             threads mapping and meshing the patches (0: cores up to 4 from 250k input\n"
+  "                                triangles, else 1; same result); -repair_threads N the self-intersection search\n"
   "  -remesh_map_solver cholmod    map solves: CHOLMOD directly (thread-safe) or ksp (PETSc KSP, one thread)\n"
   "  -remesh_ksp_type, -remesh_pc_type   the KSP map solver (default Cholesky; e.g. cg + gamg)\n";
 

@@ -51,7 +51,7 @@ PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
   (*r)->laplace_its = 40;
   (*r)->maxtri      = 20000;
   (*r)->solver      = LM_MAP_SOLVER_CHOLMOD;
-  (*r)->nthreads    = LmTasksDefaultThreads();
+  (*r)->nthreads    = 0; /* auto: see LmRemeshApply */
   PetscCall(LmSizeFieldCreate(&(*r)->sf));
   PetscFunctionReturn(0);
 }
@@ -123,8 +123,8 @@ PetscErrorCode LmRemeshSetFromOptions(LmRemesh r)
     PetscInt    so = r->solver, nth = r->nthreads;
     PetscCall(PetscOptionsEList("-map_solver", "map systems: CHOLMOD called directly (thread-safe) or PETSc KSP (-remesh_ksp_type, -remesh_pc_type; one thread)", "", solvers, 2, solvers[so], &so, NULL));
     r->solver = (LmMapSolver)so;
-    PetscCall(PetscOptionsInt("-threads", "threads mapping and meshing patches (default: cores, at most 4; the result does not depend on it)", "", nth, &nth, NULL));
-    PetscCheck(nth >= 1 && nth <= 16, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_threads %d: must be in [1, 16]", (int)nth);
+    PetscCall(PetscOptionsInt("-threads", "threads mapping and meshing patches (0: the cores, at most 4, for inputs of 250k triangles or more, else 1; the result does not depend on it)", "", nth, &nth, NULL));
+    PetscCheck(nth >= 0 && nth <= 16, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_threads %d: must be in [0, 16]", (int)nth);
     r->nthreads = (LmInt)nth;
   }
   PetscOptionsEnd();
@@ -1023,7 +1023,12 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   PetscCall(PetscMemzero(&r->rep, sizeof(r->rep)));
   /* worker threads only where nothing global of PETSc is touched: the direct CHOLMOD solves, and no
      -info, -log_view, -malloc_debug or -remesh_verbose output from the patches */
-  PetscCall(LmTasksThreads(r->solver == LM_MAP_SOLVER_CHOLMOD && !r->verbose ? r->nthreads : 1, &r->nthreads_used));
+  {
+    /* auto: threads only for big inputs -- below, the maps and planar meshes take a few tenths of a
+       second and a second thread mostly adds CPU time (arch phantom 112k: 1.55 vs 1.51 s CPU, loaded) */
+    LmInt nth = r->nthreads ? r->nthreads : (in->ntri >= 250000 ? LmTasksDefaultThreads() : 1);
+    PetscCall(LmTasksThreads(r->solver == LM_MAP_SOLVER_CHOLMOD && !r->verbose ? nth : 1, &r->nthreads_used));
+  }
   r->rep.nthreads = r->nthreads_used;
   PetscCheck(in->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing to remesh (no triangles)", in->name);
   PetscCall(LmSurfaceCheck(in));

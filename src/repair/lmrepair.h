@@ -34,7 +34,7 @@ typedef struct {
   PetscBool flat_caps;       /* [-repair_flat_caps] on closed input, tag planar end faces as caps (true) */
   double    flat_angle;      /* [-repair_flat_angle] degrees: sharp-edge angle bounding flat end faces (60) */
   PetscBool selfint;         /* [-repair_selfintersections] detect self-intersections (true) */
-  LmInt     threads;         /* [-repair_threads N] threads of the self-intersection search (cores, at most 4) */
+  LmInt     threads;         /* [-repair_threads N] threads of the self-intersection search (0: cores, at most 4, from 250k triangles) */
 } LmRepairOptions;
 
 typedef struct {

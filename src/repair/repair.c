@@ -16,7 +16,7 @@ PetscErrorCode LmRepairCreate(LmRepair *r)
   (*r)->opt.flat_caps     = PETSC_TRUE;
   (*r)->opt.flat_angle    = 60;
   (*r)->opt.selfint       = PETSC_TRUE;
-  (*r)->opt.threads       = LmTasksDefaultThreads();
+  (*r)->opt.threads       = 0; /* auto: the cores for 250k triangles or more */
   PetscFunctionReturn(0);
 }
 
@@ -57,8 +57,8 @@ PetscErrorCode LmRepairSetFromOptions(LmRepair r)
   PetscCall(PetscOptionsBool("-repair_flat_caps", "on closed input, tag flat end faces bounded by sharp edges as caps", "LmRepairCapOpenEnds", o->flat_caps, &o->flat_caps, NULL));
   PetscCall(PetscOptionsReal("-repair_flat_angle", "sharp-edge angle (degrees) bounding flat end faces", "LmRepairCapOpenEnds", o->flat_angle, &o->flat_angle, NULL));
   PetscCall(PetscOptionsBool("-repair_selfintersections", "detect and report self-intersections", "LmRepairFindSelfIntersections", o->selfint, &o->selfint, NULL));
-  PetscCall(PetscOptionsInt("-repair_threads", "threads of the self-intersection search (the result does not depend on it)", "LmRepairFindSelfIntersections", o->threads, &o->threads, NULL));
-  PetscCheck(o->threads >= 1 && o->threads <= 16, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-repair_threads %d: must be in [1, 16]", (int)o->threads);
+  PetscCall(PetscOptionsInt("-repair_threads", "threads of the self-intersection search (0: the cores, at most 4, for 250k triangles or more, else 1; the result does not depend on it)", "LmRepairFindSelfIntersections", o->threads, &o->threads, NULL));
+  PetscCheck(o->threads >= 0 && o->threads <= 16, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-repair_threads %d: must be in [0, 16]", (int)o->threads);
   PetscOptionsEnd();
   if (set) {
     PetscCheck(n == 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "-repair_inlet_point needs three numbers x,y,z, got %d", (int)n);
@@ -150,7 +150,7 @@ PetscErrorCode LmRepairApply(LmRepair r, LmSurface s)
     for (LmInt k = 0; k < rep->ncaps; k++)
       if (!rep->caps[k].from_input) skip[nskip++] = rep->caps[k].tag;
     PetscCall(PetscMalloc1(20, &rep->intersections));
-    PetscCall(LmRepairFindSelfIntersections(s, nskip, skip, o->threads, 20, &rep->nselfintersections, rep->intersections));
+    PetscCall(LmRepairFindSelfIntersections(s, nskip, skip, o->threads ? o->threads : (s->ntri >= 250000 ? LmTasksDefaultThreads() : 1), 20, &rep->nselfintersections, rep->intersections));
     PetscCall(PetscFree(skip));
     rep->nintersections_listed = PetscMax(0, PetscMin(20, rep->nselfintersections));
   }
