@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Solver: the aortic-arch phantom (mm, 2000 wall triangles: at 1500 the merged remesher of session 3 gives a self-intersecting surface on this input, kappa_min 0.12; coarser remeshes of its five branches fold) meshed with a boundary layer (lumen mesh: repair, remesh, 2 prism layers
+# Solver (suite 'long', scripts/setup.sh longtest): the aortic-arch phantom (mm, 2000 wall triangles asked; on session 4's pipeline lumen mesh retries this twice, to 18,956 core tets and 155k unknowns; at 2450 triangles the default solve diverges, see docs/solver.md) meshed with a boundary layer (lumen mesh: repair, remesh, 2 prism layers
 # split into tets, TetGen core) solved at Re = 450 with the DEFAULT options (FGMRES + field-split Schur with the
 # grad-div Schur approximation, GAMG velocity block, inexact Newton) and again with -ns_direct (MUMPS).
 # Asserts: every continuation step converged (SNES reason CONVERGED_*), the residual dropped by >= 1e8 in the
