@@ -18,8 +18,11 @@
  * would change sides more than twice (a pinched side) gives its fan to the majority.  Everything works on
  * the surface's adjacency (s->nbr) with scratch arrays of the surface size, so a bisection costs
  * O(n log n) in the part's size and the whole partition O(n log n log P).
- * Pieces that are disconnected become separate patches. */
+ * Pieces that are disconnected become separate patches.  The recursion runs level by level: the parts
+ * of one level are checked and bisected as independent tasks on threads, and the part ids then come
+ * from a replay of the serial depth-first recursion, so the partition is the serial one. */
 #include "remeshimpl.h"
+#include "../mesh/lmtasks.h"
 #include <math.h>
 
 /* A part of the surface in local numbering: vertex graph (CSR, symmetric) with edge lengths and
@@ -90,11 +93,11 @@ static PetscErrorCode part_area_weights(Part *P, PetscBool weights)
   PetscFunctionReturn(0);
 }
 
-/* Build the part of the triangles gtri (all with part[] == part[gtri[0]]).  g2l: s->np scratch, all -1
-   on entry and on return.  weights: also compute the cotangent weights. */
-static PetscErrorCode part_build(LmSurface s, const LmInt *part, LmInt nt, const LmInt *gtri, LmInt *g2l, PetscBool weights, Part *P)
+/* Build the part of the triangles gtri (all with part[] == which; part[] is only read).  g2l: s->np
+   scratch, all -1 on entry and on return.  weights: also compute the cotangent weights. */
+static PetscErrorCode part_build(LmSurface s, const LmInt *part, LmInt which, LmInt nt, const LmInt *gtri, LmInt *g2l, PetscBool weights, Part *P)
 {
-  LmInt which = part[gtri[0]], *next, *fill;
+  LmInt *next, *fill;
 
   PetscFunctionBegin;
   PetscCall(PetscMemzero(P, sizeof(*P)));
@@ -283,45 +286,13 @@ PetscErrorCode LmPartitionAspect(LmSurface s, LmInt ntri, const LmInt *gtri, dou
   for (LmInt v = 0; v < s->np; v++) g2l[v] = -1;
   for (LmInt t = 0; t < s->ntri; t++) part[t] = 0;
   for (LmInt i = 0; i < ntri; i++) part[gtri[i]] = 1;
-  PetscCall(part_build(s, part, ntri, gtri, g2l, PETSC_FALSE, &P));
+  PetscCall(part_build(s, part, 1, ntri, gtri, g2l, PETSC_FALSE, &P));
   PetscCall(PetscMalloc1((size_t)P.nv + 1, &d));
   PetscCall(far_pair(&P, &A, &B, &D, d));
   *aspect = aspect_of(&P, D);
   PetscCall(PetscFree(d));
   part_free(&P);
   PetscCall(PetscFree2(g2l, part));
-  PetscFunctionReturn(0);
-}
-
-/* triangle components of the triangles gtri (by part equality across s->nbr); the second and later
-   components get new part ids.  seen: s->ntri scratch, zero on entry and on return. */
-static PetscErrorCode split_components(LmSurface s, LmInt *part, LmInt ntri, const LmInt *gtri, LmInt *npart, unsigned char *seen)
-{
-  LmInt    *stack;
-  PetscBool first = PETSC_TRUE;
-
-  PetscFunctionBegin;
-  PetscCall(PetscMalloc1((size_t)ntri + 1, &stack));
-  for (LmInt i = 0; i < ntri; i++) {
-    LmInt t0 = gtri[i];
-    if (seen[t0]) continue;
-    LmInt old = part[t0], id = first ? old : (*npart)++, n = 0;
-    first      = PETSC_FALSE;
-    stack[n++] = t0;
-    seen[t0]   = 1;
-    while (n) {
-      LmInt t = stack[--n];
-      part[t] = id;
-      for (int e = 0; e < 3; e++) {
-        LmInt u = s->nbr[3 * t + e];
-        if (u < 0 || seen[u] || part[u] != old) continue;
-        seen[u]    = 1;
-        stack[n++] = u;
-      }
-    }
-  }
-  for (LmInt i = 0; i < ntri; i++) seen[gtri[i]] = 0;
-  PetscCall(PetscFree(stack));
   PetscFunctionReturn(0);
 }
 
@@ -391,11 +362,101 @@ static PetscErrorCode sorted_order(LmInt n, const double *key, LmInt *idx)
   PetscFunctionReturn(0);
 }
 
-/* Bisect the triangles gtri (all of part `which`, built as P, with the far pair A, B and the distances
-   dA from A when known).  New part ids from *npart upwards. */
-static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *gtri, Part *P, LmInt A, LmInt B, double *dA, LmInt its, LmInt *npart, unsigned char *seen)
+PetscErrorCode LmPartListsFree(LmPartLists *L)
 {
-  LmInt          which = part[gtri[0]], newid, *pos, *idx;
+  PetscFunctionBegin;
+  for (LmInt i = 0; i < L->n; i++) PetscCall(PetscFree(L->tri[i]));
+  PetscCall(PetscFree(L->tri));
+  PetscCall(PetscFree(L->cnt));
+  PetscCall(PetscMemzero(L, sizeof(*L)));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode lists_grow(LmPartLists *L, LmInt n)
+{
+  PetscFunctionBegin;
+  if (n > L->cap) {
+    LmInt   cap = PetscMax(2 * L->cap, n + 16), *cnt;
+    LmInt **tri;
+    PetscCall(PetscCalloc1(cap, &cnt));
+    PetscCall(PetscCalloc1(cap, &tri));
+    if (L->n) {
+      PetscCall(PetscArraycpy(cnt, L->cnt, L->n));
+      PetscCall(PetscArraycpy(tri, L->tri, L->n));
+    }
+    PetscCall(PetscFree(L->cnt));
+    PetscCall(PetscFree(L->tri));
+    L->cnt = cnt, L->tri = tri, L->cap = cap;
+  }
+  for (LmInt i = L->n; i < n; i++) L->cnt[i] = 0, L->tri[i] = NULL;
+  if (n > L->n) L->n = n;
+  PetscFunctionReturn(0);
+}
+
+/* The recursion as a tree of nodes.  A node is a set of triangles (in list order) whose split depends
+   on those triangles only, not on the part ids: the nodes of one level of the tree (a wave) are checked
+   and bisected as independent tasks on the -remesh_threads pool, then a serial replay of the depth-first
+   stack of the serial recursion gives the part ids, so the partition does not depend on the thread
+   count.  While a wave runs, nodeof[] (the node of each triangle, -1 outside the recursion) is only
+   read; a task writes side[], seen[] and comp[] of its own triangles only, and reads them for a neighbour only
+   once nodeof[] says the neighbour is in its node. */
+typedef struct {
+  LmInt  nt, *tri; /* triangles, in list order */
+  LmInt *lab;      /* after a split: per triangle its piece, 0 .. nlab-1 (0 keeps the part id) */
+  LmInt  nlab;     /* 0: a leaf */
+  LmInt  child0;   /* the pieces' nodes: child0 .. child0 + nlab - 1 */
+} PNode;
+
+typedef struct {
+  LmSurface      s;
+  double         maxaspect, minarea;
+  LmInt          mintri, maxtri, its;
+  PetscBool      force; /* split every node of the wave (LmPartitionSplit) */
+  PNode         *nodes;
+  LmInt          w0;     /* first node of the wave */
+  LmInt         *nodeof; /* s->ntri */
+  unsigned char *side, *seen;
+  LmInt         *comp;
+  LmInt         *g2l; /* per thread: s->np, all -1 */
+} PCtx;
+
+/* components of one side of node `me` (the triangles list[0..n) with side[] == sd): comp[t] = 0 for
+   the first component in list order, 1, 2, ... for the later ones; *ncomp components */
+static PetscErrorCode side_components(const PCtx *c, LmInt me, unsigned char sd, LmInt n, const LmInt *list, LmInt *ncomp, LmInt *stack)
+{
+  LmSurface s = c->s;
+
+  PetscFunctionBegin;
+  *ncomp = 0;
+  for (LmInt i = 0; i < n; i++) {
+    LmInt t0 = list[i];
+    if (c->seen[t0]) continue;
+    LmInt id = (*ncomp)++, k = 0;
+    stack[k++]  = t0;
+    c->seen[t0] = 1;
+    while (k) {
+      LmInt t    = stack[--k];
+      c->comp[t] = id;
+      for (int e = 0; e < 3; e++) {
+        LmInt u = s->nbr[3 * t + e];
+        if (u < 0 || c->nodeof[u] != me || c->side[u] != sd || c->seen[u]) continue;
+        c->seen[u] = 1;
+        stack[k++] = u;
+      }
+    }
+  }
+  for (LmInt i = 0; i < n; i++) c->seen[list[i]] = 0;
+  PetscFunctionReturn(0);
+}
+
+/* Bisect node `me` (built as P, with the far pair A, B and the distances dA from A): N->lab, N->nlab.
+   Pieces: 0 and 1 the first components of the low and the high side, then the low side's further
+   components, then the high side's (the part ids a serial split hands out in that order). */
+static PetscErrorCode bisect(const PCtx *c, LmInt me, Part *P, LmInt A, LmInt B, double *dA)
+{
+  LmSurface      s = c->s;
+  PNode         *N = &c->nodes[me];
+  LmInt          ntri = N->nt, *gtri = N->tri, *pos, *idx;
   HeapEntry     *heap;
   double        *dB, *f, *key, cut = 0.5;
   unsigned char *fixed, *lt;
@@ -412,20 +473,20 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
   f[A] = 0;
   f[B] = 1;
   /* the Laplacian map from the geodesic guess: 60 CG steps smooth the small scales of the cut */
-  if (its > 0) PetscCall(laplace_cg(P, fixed, f, its, 1e-4));
+  if (c->its > 0) PetscCall(laplace_cg(P, fixed, f, c->its, 1e-4));
   /* area median of the triangle values */
   PetscCall(PetscMalloc3(ntri, &key, ntri, &idx, ntri, &lt));
   {
-    double  tot = 0, acc = 0, *area, *kr;
+    double  tot = 0, *area, *kr;
     PetscCall(PetscMalloc2(ntri, &area, ntri, &kr));
     for (LmInt t = 0; t < ntri; t++) {
       const LmInt *v = P->lt + 3 * t;
-      double       e1[3], e2[3], c[3];
+      double       e1[3], e2[3], cr[3];
       key[t] = (f[v[0]] + f[v[1]] + f[v[2]]) / 3;
       LmSub3(P->xyz + 3 * v[1], P->xyz + 3 * v[0], e1);
       LmSub3(P->xyz + 3 * v[2], P->xyz + 3 * v[0], e2);
-      LmCross3(e1, e2, c);
-      area[t] = 0.5 * sqrt(LmDot3(c, c));
+      LmCross3(e1, e2, cr);
+      area[t] = 0.5 * sqrt(LmDot3(cr, cr));
       tot += area[t];
       kr[t]  = key[t];
       idx[t] = t;
@@ -435,8 +496,6 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
     {
       LmInt  lo = 0, hi = ntri - 1;
       double below = 0, half = 0.5 * tot;
-      (void)acc;
-      for (LmInt i = 0; i < ntri; i++) kr[i] = key[i];
       while (lo < hi) {
         double a0 = kr[lo], a1 = kr[lo + (hi - lo) / 2], a2 = kr[hi], piv = a0 < a1 ? (a1 < a2 ? a1 : (a0 < a2 ? a2 : a0)) : (a0 < a2 ? a0 : (a1 < a2 ? a2 : a1));
         LmInt  lt_ = lo, i = lo, gt = hi; /* [lo, lt_) < piv, [lt_, i) == piv, (gt, hi] > piv */
@@ -472,8 +531,7 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
     }
     PetscCall(PetscFree2(area, kr));
   }
-  newid      = (*npart)++;
-  LmInt nhi  = 0;
+  LmInt nhi = 0;
   for (LmInt t = 0; t < ntri; t++) nhi += (lt[t] = key[t] > cut);
   if (nhi == 0 || nhi == ntri) { /* degenerate field: split by the field order */
     PetscCall(sorted_order(ntri, key, idx));
@@ -492,18 +550,18 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
     for (LmInt t = 0; t < 3 * ntri; t++) vt[fill[P->lt[t]]++] = t / 3;
     for (int pass = 0; pass < 8; pass++) {
       LmInt changed = 0;
-      for (LmInt t = 0; t < ntri; t++) part[gtri[t]] = lt[t] ? newid : which;
+      for (LmInt t = 0; t < ntri; t++) c->side[gtri[t]] = lt[t];
       for (LmInt t = 0; t < ntri; t++) {
         LmInt g = gtri[t], other = 0, same = 0;
         for (int e = 0; e < 3; e++) {
           LmInt u = s->nbr[3 * g + e];
-          if (u < 0 || (part[u] != which && part[u] != newid)) continue;
-          if (part[u] == part[g]) same++;
+          if (u < 0 || c->nodeof[u] != me) continue;
+          if (c->side[u] == c->side[g]) same++;
           else other++;
         }
         if (other >= 2 && same <= 1) {
-          lt[t] = !lt[t];
-          part[g] = lt[t] ? newid : which;
+          lt[t]       = !lt[t];
+          c->side[g] = lt[t];
           changed++;
         }
       }
@@ -515,18 +573,18 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
           for (int e = 0; e < 3; e++) { /* the two edges of t at v */
             if (P->lt[3 * t + e] != v && P->lt[3 * t + (e + 1) % 3] != v) continue;
             LmInt u = s->nbr[3 * g + e];
-            if (u < 0 || (part[u] != which && part[u] != newid)) nbd++;
-            else if (part[u] != part[g]) nch++;
+            if (u < 0 || c->nodeof[u] != me) nbd++;
+            else if (c->side[u] != c->side[g]) nch++;
           }
         }
         nch /= 2; /* each change seen from both triangles */
         if (nch > (nbd ? 1 : 2)) {
-          unsigned char side = 2 * n1 >= deg;
+          unsigned char sd = 2 * n1 >= deg;
           for (LmInt j = vs[v]; j < vs[v + 1]; j++) {
             LmInt t = vt[j];
-            if (lt[t] != side) {
-              lt[t]         = side;
-              part[gtri[t]] = side ? newid : which;
+            if (lt[t] != sd) {
+              lt[t]             = sd;
+              c->side[gtri[t]] = sd;
               changed++;
             }
           }
@@ -543,184 +601,211 @@ static PetscErrorCode bisect(LmSurface s, LmInt *part, LmInt ntri, const LmInt *
     PetscCall(sorted_order(ntri, key, idx));
     for (LmInt i = 0; i < ntri; i++) lt[idx[i]] = i >= ntri / 2;
   }
-  for (LmInt t = 0; t < ntri; t++) part[gtri[t]] = lt[t] ? newid : which;
+  for (LmInt t = 0; t < ntri; t++) c->side[gtri[t]] = lt[t];
   /* each side may fall apart into several components */
   {
-    LmInt *l0, *l1, n0 = 0, n1 = 0;
-    PetscCall(PetscMalloc2(ntri, &l0, ntri, &l1));
+    LmInt *l0, *l1, *stack, n0 = 0, n1 = 0, k0, k1;
+    PetscCall(PetscMalloc3(ntri, &l0, ntri, &l1, ntri + 1, &stack));
     for (LmInt t = 0; t < ntri; t++) {
       if (lt[t]) l1[n1++] = gtri[t];
       else l0[n0++] = gtri[t];
     }
-    if (n0) PetscCall(split_components(s, part, n0, l0, npart, seen));
-    if (n1) PetscCall(split_components(s, part, n1, l1, npart, seen));
-    PetscCall(PetscFree2(l0, l1));
+    PetscCall(side_components(c, me, 0, n0, l0, &k0, stack));
+    PetscCall(side_components(c, me, 1, n1, l1, &k1, stack));
+    PetscCall(PetscMalloc1(ntri + 1, &N->lab));
+    for (LmInt t = 0; t < ntri; t++) {
+      LmInt k = c->comp[gtri[t]];
+      N->lab[t] = lt[t] ? (k ? k0 + k : 1) : (k ? 1 + k : 0);
+    }
+    N->nlab = k0 + k1;
+    PetscCall(PetscFree3(l0, l1, stack));
   }
   PetscCall(PetscFree3(key, idx, lt));
   PetscCall(PetscFree3(dB, f, fixed));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPartListsFree(LmPartLists *L)
+/* one node of a wave: check it (as the serial recursion did) and bisect it when it fails */
+static PetscErrorCode node_task(void *ctx, LmInt k, LmInt thread)
 {
+  PCtx     *c = (PCtx *)ctx;
+  LmInt     me = c->w0 + k, nl = c->nodes[me].nt, A = -1, B = -1;
+  Part      P;
+  double   *dA, D;
+  PetscBool split;
+
   PetscFunctionBegin;
-  for (LmInt i = 0; i < L->n; i++) PetscCall(PetscFree(L->tri[i]));
-  PetscCall(PetscFree(L->tri));
-  PetscCall(PetscFree(L->cnt));
-  PetscCall(PetscMemzero(L, sizeof(*L)));
+  if (nl <= 1) PetscFunctionReturn(0);
+  PetscCall(part_build(c->s, c->nodeof, me, nl, c->nodes[me].tri, c->g2l + (size_t)thread * c->s->np, c->force && c->its > 0 ? PETSC_TRUE : PETSC_FALSE, &P));
+  PetscCall(PetscMalloc1((size_t)P.nv + 1, &dA));
+  split = c->force || !part_is_disc(&P);
+  if (!split && nl >= c->mintri && P.area > c->minarea) {
+    double bag = 4 * PETSC_PI * P.area / PetscMax(P.blen * P.blen, PETSC_SMALL);
+    PetscCall(far_pair(&P, &A, &B, &D, dA));
+    /* a bag-like disc (isoperimetric ratio 4 pi A / L^2 above 2.5; a hemisphere has 2, a flat disc 1)
+       maps with exponential area distortion (half of a closed vessel: 1e7 on the aorta) and would be
+       split after its map anyway: split it before solving the map */
+    split = aspect_of(&P, D) > c->maxaspect || bag > 2.5;
+    if (split) PetscCall(PetscInfo(NULL, "partition: node %d, %d triangles, aspect %g, isoperimetric ratio %g: split\n", (int)me, (int)nl, aspect_of(&P, D), bag));
+  } else if (split && !c->force) PetscCall(PetscInfo(NULL, "partition: node %d, %d triangles, chi %d, loops %d: split\n", (int)me, (int)nl, (int)(P.nv - P.ne + P.nt), (int)P.nloops));
+  if (!split && nl > c->maxtri) { /* the map's sparse Cholesky costs O(n^1.5) in the patch size, and big
+                                     patches of a fine input distort more */
+    split = PETSC_TRUE;
+    PetscCall(PetscInfo(NULL, "partition: node %d, %d triangles: split for its size\n", (int)me, (int)nl));
+  }
+  if (split) {
+    if (!P.w && c->its > 0) PetscCall(part_area_weights(&P, PETSC_TRUE));
+    if (A < 0) PetscCall(far_pair(&P, &A, &B, &D, dA));
+    PetscCall(bisect(c, me, &P, A, B, dA));
+  }
+  PetscCall(PetscFree(dA));
+  part_free(&P);
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode lists_grow(LmPartLists *L, LmInt n)
+static PetscErrorCode nodes_grow(PNode **nodes, LmInt *cap, LmInt n)
 {
   PetscFunctionBegin;
-  if (n > L->cap) {
-    LmInt   cap = PetscMax(2 * L->cap, n + 16), *cnt;
-    LmInt **tri;
-    PetscCall(PetscCalloc1(cap, &cnt));
-    PetscCall(PetscCalloc1(cap, &tri));
-    if (L->n) {
-      PetscCall(PetscArraycpy(cnt, L->cnt, L->n));
-      PetscCall(PetscArraycpy(tri, L->tri, L->n));
+  if (n > *cap) {
+    PNode *nn;
+    LmInt  c = PetscMax(2 * *cap, n + 64);
+    PetscCall(PetscCalloc1(c, &nn));
+    if (*nodes) PetscCall(PetscArraycpy(nn, *nodes, *cap));
+    PetscCall(PetscFree(*nodes));
+    *nodes = nn;
+    *cap   = c;
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Check parts `first` and [from, *npart) (and the parts their splits create) on nthreads threads: split
+   every part that is not a disc, or has an aspect ratio above maxaspect or is bag-like while its area
+   exceeds minarea and it has at least mintri triangles, or has more than maxtri triangles (force: split
+   `first` once, unconditionally, and nothing else).  The part ids are those of a serial depth-first
+   recursion on a stack (the parts a split makes pushed after the split part). */
+static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea, LmInt mintri, LmInt maxtri, LmInt its, PetscBool force, LmInt nthreads, LmInt *part, LmInt *npart, LmPartLists *L, LmInt first, LmInt from)
+{
+  PCtx   c;
+  LmInt  nnodes = 0, ncap = 0, *todo, ntodo = 0, cap, *pnode, pncap;
+  LmInt  nroot = (first >= 0) + (*npart - from), np_in = *npart;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(&c, sizeof(c)));
+  c.s = s, c.maxaspect = maxaspect, c.minarea = minarea, c.mintri = mintri, c.maxtri = maxtri, c.its = its, c.force = force;
+  nthreads = PetscMax(1, PetscMin(nthreads, 16));
+  PetscCall(PetscMalloc1((size_t)s->ntri + 1, &c.nodeof));
+  PetscCall(PetscMalloc1((size_t)s->ntri + 1, &c.comp));
+  PetscCall(PetscCalloc2((size_t)s->ntri + 1, &c.side, (size_t)s->ntri + 1, &c.seen));
+  PetscCall(PetscMalloc1((size_t)nthreads * s->np + 1, &c.g2l));
+  for (size_t v = 0; v < (size_t)nthreads * s->np; v++) c.g2l[v] = -1;
+  for (LmInt t = 0; t < s->ntri; t++) c.nodeof[t] = -1;
+  /* roots: the parts to check, in stack order (their lists move into the nodes) */
+  PetscCall(nodes_grow(&c.nodes, &ncap, nroot));
+  for (LmInt i = 0; i < nroot; i++) {
+    LmInt  q = (first >= 0) ? (i == 0 ? first : from + i - 1) : from + i;
+    PNode *N = &c.nodes[nnodes++];
+    N->nt = L->cnt[q], N->tri = L->tri[q];
+    L->tri[q] = NULL, L->cnt[q] = 0;
+    for (LmInt j = 0; j < N->nt; j++) c.nodeof[N->tri[j]] = nnodes - 1;
+  }
+  /* waves: the nodes of one level in parallel, then their pieces become the next level */
+  for (LmInt w0 = 0, w1 = nnodes; w0 < w1; w0 = w1, w1 = nnodes) {
+    c.w0 = w0;
+    PetscCall(LmTasksRun(nthreads, w1 - w0, node_task, &c));
+    for (LmInt m = w0; m < w1; m++) {
+      if (!c.nodes[m].nlab) continue;
+      LmInt nlab = c.nodes[m].nlab, *cnt;
+      PetscCall(nodes_grow(&c.nodes, &ncap, nnodes + nlab));
+      PNode *N = &c.nodes[m];
+      N->child0 = nnodes;
+      PetscCall(PetscCalloc1(nlab, &cnt));
+      for (LmInt j = 0; j < N->nt; j++) cnt[N->lab[j]]++;
+      for (LmInt l = 0; l < nlab; l++) {
+        c.nodes[nnodes + l].nt = 0;
+        PetscCall(PetscMalloc1(cnt[l] + 1, &c.nodes[nnodes + l].tri));
+      }
+      for (LmInt j = 0; j < N->nt; j++) {
+        PNode *C = &c.nodes[nnodes + N->lab[j]];
+        C->tri[C->nt++] = N->tri[j];
+        c.nodeof[N->tri[j]] = nnodes + N->lab[j];
+      }
+      nnodes += nlab;
+      PetscCall(PetscFree(cnt));
+      PetscCall(PetscFree(N->tri));
+      PetscCall(PetscFree(N->lab));
+      N->nt = 0;
     }
-    PetscCall(PetscFree(L->cnt));
-    PetscCall(PetscFree(L->tri));
-    L->cnt = cnt, L->tri = tri, L->cap = cap;
+    if (force) break; /* LmPartitionSplit: one level */
   }
-  for (LmInt i = L->n; i < n; i++) L->cnt[i] = 0, L->tri[i] = NULL;
-  if (n > L->n) L->n = n;
-  PetscFunctionReturn(0);
-}
-
-/* after a split of the triangles `list` (previously all part `which`): lists of which and new ids */
-static PetscErrorCode lists_update(LmPartLists *L, const LmInt *part, LmInt which, LmInt np0, LmInt np1, LmInt nl, const LmInt *list)
-{
-  PetscFunctionBegin;
-  PetscCall(lists_grow(L, np1));
-  L->cnt[which] = 0;
-  for (LmInt q = np0; q < np1; q++) L->cnt[q] = 0;
-  for (LmInt i = 0; i < nl; i++) L->cnt[part[list[i]]]++;
-  PetscCall(PetscFree(L->tri[which]));
-  PetscCall(PetscMalloc1(L->cnt[which] + 1, &L->tri[which]));
-  for (LmInt q = np0; q < np1; q++) PetscCall(PetscMalloc1(L->cnt[q] + 1, &L->tri[q]));
-  L->cnt[which] = 0;
-  for (LmInt q = np0; q < np1; q++) L->cnt[q] = 0;
-  for (LmInt i = 0; i < nl; i++) {
-    LmInt q = part[list[i]];
-    L->tri[q][L->cnt[q]++] = list[i];
+  /* replay of the serial stack: part ids, then every leaf's list becomes its part's list */
+  pncap = *npart + nnodes + 16;
+  PetscCall(PetscMalloc1(pncap, &pnode));
+  cap = nroot + nnodes + 16;
+  PetscCall(PetscMalloc1(cap, &todo));
+  for (LmInt i = 0; i < nroot; i++) {
+    LmInt q  = (first >= 0) ? (i == 0 ? first : from + i - 1) : from + i;
+    pnode[q] = i;
+    if (!force) todo[ntodo++] = q;
   }
-  PetscFunctionReturn(0);
-}
-
-/* split part `which` (built as P, far pair known when A >= 0) and update the lists */
-static PetscErrorCode split_part(LmSurface s, LmInt *part, LmInt which, LmInt *npart, LmPartLists *L, Part *P, LmInt A, LmInt B, double *dA, LmInt its, LmInt *g2l, unsigned char *seen)
-{
-  LmInt  n = L->cnt[which], *list, np0 = *npart;
-  double D;
-
-  PetscFunctionBegin;
-  PetscCall(PetscMalloc1(n, &list));
-  PetscCall(PetscArraycpy(list, L->tri[which], n));
-  if (!P->w && its > 0) PetscCall(part_area_weights(P, PETSC_TRUE));
-  if (A < 0) PetscCall(far_pair(P, &A, &B, &D, dA));
-  PetscCall(bisect(s, part, n, list, P, A, B, dA, its, npart, seen));
-  PetscCall(lists_update(L, part, which, np0, *npart, n, list));
-  PetscCall(PetscFree(list));
+  if (force) { /* one split of `first`: its pieces are parts first, *npart, *npart + 1, ... */
+    PNode *N = &c.nodes[0];
+    for (LmInt l = 0; l < N->nlab; l++) {
+      LmInt id  = l ? (*npart)++ : first;
+      pnode[id] = N->child0 + l;
+    }
+  }
+  while (ntodo) {
+    LmInt  which = todo[--ntodo], np0 = *npart;
+    PNode *N     = &c.nodes[pnode[which]];
+    if (!N->nlab) continue;
+    for (LmInt l = 0; l < N->nlab; l++) {
+      LmInt id  = l ? (*npart)++ : which;
+      pnode[id] = N->child0 + l;
+    }
+    todo[ntodo++] = which;
+    for (LmInt q = np0; q < *npart; q++) todo[ntodo++] = q;
+  }
+  PetscCall(lists_grow(L, *npart));
+  for (LmInt i = 0; i < nroot + (*npart - np_in); i++) {
+    LmInt  q = i < nroot ? ((first >= 0) ? (i == 0 ? first : from + i - 1) : from + i) : np_in + i - nroot;
+    PNode *N = &c.nodes[pnode[q]];
+    PetscCall(PetscFree(L->tri[q]));
+    L->tri[q] = N->tri, L->cnt[q] = N->nt;
+    N->tri    = NULL;
+    for (LmInt j = 0; j < L->cnt[q]; j++) part[L->tri[q][j]] = q;
+  }
+  for (LmInt m = 0; m < nnodes; m++) { /* nothing is left but in case of an early error path */
+    PetscCall(PetscFree(c.nodes[m].tri));
+    PetscCall(PetscFree(c.nodes[m].lab));
+  }
+  PetscCall(PetscFree(c.nodes));
+  PetscCall(PetscFree(c.nodeof));
+  PetscCall(PetscFree(c.comp));
+  PetscCall(PetscFree2(c.side, c.seen));
+  PetscCall(PetscFree(c.g2l));
+  PetscCall(PetscFree(todo));
+  PetscCall(PetscFree(pnode));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *npart, LmPartLists *L, LmInt its)
 {
-  LmInt         *g2l;
-  unsigned char *seen;
-  double        *dA;
-  Part           P;
-
   PetscFunctionBegin;
   PetscCall(LmSurfaceBuildAdjacency(s));
   if (L->cnt[which] <= 1) PetscFunctionReturn(0);
-  PetscCall(PetscMalloc1(s->np, &g2l));
-  PetscCall(PetscCalloc1(s->ntri, &seen));
-  for (LmInt v = 0; v < s->np; v++) g2l[v] = -1;
-  PetscCall(part_build(s, part, L->cnt[which], L->tri[which], g2l, its > 0 ? PETSC_TRUE : PETSC_FALSE, &P));
-  PetscCall(PetscMalloc1((size_t)P.nv + 1, &dA));
-  PetscCall(split_part(s, part, which, npart, L, &P, -1, -1, dA, its, g2l, seen));
-  PetscCall(PetscFree(dA));
-  part_free(&P);
-  PetscCall(PetscFree(seen));
-  PetscCall(PetscFree(g2l));
+  PetscCall(check_parts(s, 0, 0, 16, 0, its, PETSC_TRUE, 1, part, npart, L, which, *npart));
   PetscFunctionReturn(0);
 }
 
-/* Check parts `first` and [from, *npart) (and the parts their splits create): split every part that
-   is not a disc, or has an aspect ratio above maxaspect or is bag-like while its area exceeds minarea
-   and it has at least mintri triangles, or has more than maxtri triangles. */
-static PetscErrorCode check_parts(LmSurface s, double maxaspect, double minarea, LmInt mintri, LmInt maxtri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt first, LmInt from)
-{
-  LmInt         *g2l, *todo, ntodo = 0, cap;
-  unsigned char *seen;
-
-  PetscFunctionBegin;
-  PetscCall(PetscMalloc1(s->np, &g2l));
-  PetscCall(PetscCalloc1(s->ntri, &seen));
-  for (LmInt v = 0; v < s->np; v++) g2l[v] = -1;
-  cap = PetscMax(64, 2 * (*npart - from + 1));
-  PetscCall(PetscMalloc1(cap, &todo));
-  if (first >= 0) todo[ntodo++] = first;
-  for (LmInt q = from; q < *npart; q++) todo[ntodo++] = q;
-  while (ntodo) {
-    LmInt which = todo[--ntodo], nl = L->cnt[which], np0 = *npart, A = -1, B = -1;
-    Part  P;
-    if (nl <= 1) continue;
-    PetscCall(part_build(s, part, nl, L->tri[which], g2l, PETSC_FALSE, &P));
-    PetscBool split = !part_is_disc(&P);
-    double   *dA;
-    PetscCall(PetscMalloc1((size_t)P.nv + 1, &dA));
-    if (!split && nl >= mintri && P.area > minarea) {
-      double D, bag = 4 * PETSC_PI * P.area / PetscMax(P.blen * P.blen, PETSC_SMALL);
-      PetscCall(far_pair(&P, &A, &B, &D, dA));
-      /* a bag-like disc (isoperimetric ratio 4 pi A / L^2 above 2.5; a hemisphere has 2, a flat disc 1)
-         maps with exponential area distortion (half of a closed vessel: 1e7 on the aorta) and would be
-         split after its map anyway: split it before solving the map */
-      split = aspect_of(&P, D) > maxaspect || bag > 2.5;
-      if (split) PetscCall(PetscInfo(NULL, "partition: part %d, %d triangles, aspect %g, isoperimetric ratio %g: split\n", (int)which, (int)nl, aspect_of(&P, D), bag));
-    } else if (split) PetscCall(PetscInfo(NULL, "partition: part %d, %d triangles, chi %d, loops %d: split\n", (int)which, (int)nl, (int)(P.nv - P.ne + P.nt), (int)P.nloops));
-    if (!split && nl > maxtri) { /* the map's sparse Cholesky costs O(n^1.5) in the patch size, and big
-                                    patches of a fine input distort more */
-      split = PETSC_TRUE;
-      PetscCall(PetscInfo(NULL, "partition: part %d, %d triangles: split for its size\n", (int)which, (int)nl));
-    }
-    if (split) {
-      PetscCall(split_part(s, part, which, npart, L, &P, A, B, dA, its, g2l, seen));
-      if (ntodo + 1 + (*npart - np0) > cap) {
-        LmInt *n;
-        cap = 2 * (ntodo + 1 + (*npart - np0)) + 64;
-        PetscCall(PetscMalloc1(cap, &n));
-        PetscCall(PetscArraycpy(n, todo, ntodo));
-        PetscCall(PetscFree(todo));
-        todo = n;
-      }
-      todo[ntodo++] = which;
-      for (LmInt q = np0; q < *npart; q++) todo[ntodo++] = q;
-    }
-    PetscCall(PetscFree(dA));
-    part_free(&P);
-  }
-  PetscCall(PetscFree(todo));
-  PetscCall(PetscFree(seen));
-  PetscCall(PetscFree(g2l));
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from)
+PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt its, LmInt nthreads, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from)
 {
   PetscFunctionBegin;
   PetscCall(LmSurfaceBuildAdjacency(s));
-  PetscCall(check_parts(s, maxaspect, minarea, 16, maxtri, its, part, npart, L, which, from));
+  PetscCall(check_parts(s, maxaspect, minarea, 16, maxtri, its, PETSC_FALSE, nthreads, part, npart, L, which, from));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt its, LmInt *part, LmInt *npart, LmPartLists *L)
+PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt its, LmInt nthreads, LmInt *part, LmInt *npart, LmPartLists *L)
 {
   LmInt *stack, n;
 
@@ -756,6 +841,6 @@ PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea,
   }
   for (LmInt t = 0; t < s->ntri; t++) L->tri[part[t]][L->cnt[part[t]]++] = t;
   /* recursive bisection */
-  PetscCall(check_parts(s, maxaspect, minarea, 16, maxtri, its, part, npart, L, -1, 0));
+  PetscCall(check_parts(s, maxaspect, minarea, 16, maxtri, its, PETSC_FALSE, nthreads, part, npart, L, -1, 0));
   PetscFunctionReturn(0);
 }

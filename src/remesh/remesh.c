@@ -353,7 +353,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       LmInt np0 = *npart;
       PetscCall(LmPatchFree(&q->p));
       PetscCall(LmPartitionSplit(s, part, which, npart, L, r->laplace_its));
-      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, part, npart, L, which, np0));
+      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, r->nthreads_used, part, npart, L, which, np0));
       which--;
       continue;
     }
@@ -365,7 +365,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       PetscCall(LmPatchFree(&q->p));
       PetscCall(PetscFree(q->uv));
       PetscCall(LmPartitionSplit(s, part, which, npart, L, r->laplace_its));
-      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, part, npart, L, which, np0));
+      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, r->nthreads_used, part, npart, L, which, np0));
       r->rep.nfold_splits++;
       which--;
       continue;
@@ -1065,7 +1065,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   PetscCall(PetscMalloc1((size_t)s->ntri + 1, &part));
   LmPartLists L;
   r->minarea = 8 * r->rep.h * r->rep.h * hscale * hscale; /* about 18 output triangles */
-  PetscCall(LmPartitionSurface(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, part, &npart, &L));
+  PetscCall(LmPartitionSurface(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, r->nthreads_used, part, &npart, &L));
   PetscCall(PetscTime(&t1));
   r->rep.t_partition = t1 - t0 - r->rep.t_sizefield;
   c1                 = cpu_now();

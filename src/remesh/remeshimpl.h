@@ -77,15 +77,17 @@ typedef struct {
 PetscErrorCode LmPartListsFree(LmPartLists *L);
 /* Partition s (with adjacency) into patches that are discs (genus 0, one boundary loop) of aspect
    ratio <= maxaspect and not bag-like (patches of area below minarea are not split for those), with at
-   most maxtri triangles; tags are patch boundaries.  part: ntri output, *npart, L: the lists. */
-PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt laplace_its, LmInt *part, LmInt *npart, LmPartLists *L);
+   most maxtri triangles; tags are patch boundaries.  part: ntri output, *npart, L: the lists.  The parts
+   of one level of the recursion are checked and split on nthreads threads (LmTasksRun); the result
+   does not depend on nthreads. */
+PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt laplace_its, LmInt nthreads, LmInt *part, LmInt *npart, LmPartLists *L);
 /* Split part `which` into two or more new parts (median cut of the Laplacian map between its two
    geodesically farthest vertices: the geodesic field dA/(dA+dB) improved by laplace_its CG steps;
    cut smoothed, no pinched vertex); new part ids from *npart upwards; L updated. */
 PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *npart, LmPartLists *L, LmInt laplace_its);
 /* After LmPartitionSplit(which) made parts [from, *npart): split them (and `which`) again until each is a
    disc within the aspect bound, as LmPartitionSurface does. */
-PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt laplace_its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from);
+PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt laplace_its, LmInt nthreads, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from);
 /* Geometric aspect ratio pi D^2 / (4 A) of a set of triangles (D: geodesic diameter estimate). */
 PetscErrorCode LmPartitionAspect(LmSurface s, LmInt ntri, const LmInt *gtri, double *aspect);
 

@@ -46,7 +46,7 @@ static PetscErrorCode partition_check(LmSurface s, double maxaspect, double mina
   PetscCall(LmSurfaceBuildAdjacency(s));
   PetscCall(PetscMalloc1(s->ntri, &part));
   double t0 = cpu_now();
-  PetscCall(LmPartitionSurface(s, maxaspect, minarea, maxtri, 40, part, &npart, &L));
+  PetscCall(LmPartitionSurface(s, maxaspect, minarea, maxtri, 40, 1, part, &npart, &L));
   *cpu = cpu_now() - t0;
   /* lists agree with part[] */
   {
