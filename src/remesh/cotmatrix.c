@@ -223,33 +223,99 @@ PetscErrorCode LmCotmatrixTriplets(const LmPatch *p, const LmInt *dof, LmInt ndo
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, const double *fixedval, Mat *A, Vec *rhs)
+/* Compressed rows of the triplets: duplicates summed in triplet order (as MatSetValues with ADD_VALUES
+   sums them), columns sorted in each row; rs: n+1, cj, cv: rs[n] entries (PetscMalloc'ed). */
+static PetscErrorCode triplets_csr(const LmTriplets *T, PetscInt **rs_out, PetscInt **cj_out, PetscScalar **cv_out)
 {
-  LmInt       *cnt, bs = lscm ? 2 : 1;
-  PetscInt    *nnz;
+  LmInt        n = T->n, *rstart, *order, *mark;
+  PetscInt    *rs, *cj;
+  PetscScalar *cv;
+
+  PetscFunctionBegin;
+  PetscCall(PetscCalloc1((size_t)n + 1, &rstart));
+  for (LmInt k = 0; k < T->nz; k++) rstart[T->i[k] + 1]++;
+  for (LmInt r = 0; r < n; r++) rstart[r + 1] += rstart[r];
+  PetscCall(PetscMalloc1((size_t)T->nz + 1, &order));
+  {
+    LmInt *fill;
+    PetscCall(PetscMalloc1((size_t)n + 1, &fill));
+    PetscCall(PetscArraycpy(fill, rstart, n));
+    for (LmInt k = 0; k < T->nz; k++) order[fill[T->i[k]]++] = k; /* stable: triplet order in a row */
+    PetscCall(PetscFree(fill));
+  }
+  PetscCall(PetscMalloc1((size_t)n + 1, &mark));
+  for (LmInt c = 0; c < n; c++) mark[c] = -1;
+  PetscCall(PetscMalloc1((size_t)n + 1, &rs));
+  PetscCall(PetscMalloc2((size_t)T->nz + 1, &cj, (size_t)T->nz + 1, &cv));
+  rs[0] = 0;
+  PetscInt m = 0;
+  for (LmInt r = 0; r < n; r++) {
+    PetscInt r0 = m;
+    for (LmInt q = rstart[r]; q < rstart[r + 1]; q++) {
+      LmInt k = order[q], c = T->j[k];
+      if (mark[c] < r0) {
+        mark[c] = (LmInt)m;
+        cj[m]   = c;
+        cv[m++] = T->v[k];
+      } else cv[mark[c]] += T->v[k];
+    }
+    for (PetscInt a = r0 + 1; a < m; a++) { /* insertion sort of the short row by column */
+      PetscInt    c = cj[a];
+      PetscScalar v = cv[a];
+      PetscInt    b = a - 1;
+      while (b >= r0 && cj[b] > c) {
+        cj[b + 1] = cj[b];
+        cv[b + 1] = cv[b];
+        b--;
+      }
+      cj[b + 1] = c;
+      cv[b + 1] = v;
+    }
+    for (PetscInt a = r0; a < m; a++) mark[cj[a]] = -1;
+    rs[r + 1] = m;
+  }
+  PetscCall(PetscFree(mark));
+  PetscCall(PetscFree(order));
+  PetscCall(PetscFree(rstart));
+  *rs_out = rs, *cj_out = cj, *cv_out = cv;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, Mat *A, Vec *rhs)
+{
+  LmInt        bs = lscm ? 2 : 1, n = ndof * bs;
   PetscScalar *r = NULL;
   LmTriplets   T;
 
   PetscFunctionBegin;
-  PetscCall(PetscCalloc1((size_t)p->nv + 1, &cnt));
-  for (LmInt t = 0; t < p->ntri; t++)
-    for (int k = 0; k < 3; k++) cnt[p->tri[3 * t + k]]++;
-  PetscCall(PetscMalloc1((size_t)ndof * bs + 1, &nnz));
-  for (LmInt v = 0; v < p->nv; v++)
-    if (dof[v] >= 0)
-      for (LmInt c = 0; c < bs; c++) nnz[bs * dof[v] + c] = PetscMin((cnt[v] + 2) * bs, ndof * bs);
-  PetscCall(PetscFree(cnt));
-  PetscCall(MatCreateSeqAIJ(PETSC_COMM_SELF, ndof * bs, ndof * bs, 0, nnz, A));
-  PetscCall(PetscFree(nnz));
-  PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
+  if (rhs) PetscCall(PetscMalloc1((size_t)n * nrhs + 1, &r));
+  PetscCall(LmCotmatrixTriplets(p, dof, ndof, lscm, positive, uniform, nrhs, fixedval, &T, r));
   if (rhs) {
-    PetscCall(VecCreateSeq(PETSC_COMM_SELF, ndof * bs, rhs));
-    PetscCall(VecGetArray(*rhs, &r));
+    for (LmInt c = 0; c < nrhs; c++) {
+      PetscScalar *ra;
+      PetscCall(VecCreateSeq(PETSC_COMM_SELF, n, &rhs[c]));
+      PetscCall(VecGetArray(rhs[c], &ra));
+      PetscCall(PetscArraycpy(ra, r + (size_t)c * n, n));
+      PetscCall(VecRestoreArray(rhs[c], &ra));
+    }
+    PetscCall(PetscFree(r));
   }
-  PetscCall(LmCotmatrixTriplets(p, dof, ndof, lscm, positive, uniform, 1, fixedval, &T, r));
-  if (rhs) PetscCall(VecRestoreArray(*rhs, &r));
-  for (LmInt k = 0; k < T.nz; k++) PetscCall(MatSetValue(*A, T.i[k], T.j[k], T.v[k], ADD_VALUES));
+  /* the matrix from compressed rows (the entries MatSetValue(ADD_VALUES) of each triplet would make,
+     summed in the same order, so the matrix is bitwise that of the triplet loop, at a fraction of its
+     cost) */
+  {
+    PetscInt    *rs = NULL, *cj = NULL;
+    PetscScalar *cv = NULL;
+    PetscCall(triplets_csr(&T, &rs, &cj, &cv));
+    PetscCall(MatCreate(PETSC_COMM_SELF, A));
+    PetscCall(MatSetSizes(*A, n, n, n, n));
+    PetscCall(MatSetType(*A, MATSEQAIJ));
+    PetscCall(MatSeqAIJSetPreallocationCSR(*A, rs, cj, cv));
+    PetscCall(PetscFree(rs));
+    PetscCall(PetscFree2(cj, cv));
+  }
   PetscCall(LmTripletsFree(&T));
+  PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
   /* rows with no entry (a vertex only in degenerate triangles): identity keeps the system regular */
   PetscCall(MatAssemblyBegin(*A, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(*A, MAT_FINAL_ASSEMBLY));

@@ -7,7 +7,7 @@
 #include "predicates.h"
 #include <math.h>
 
-PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd)
+PetscErrorCode LmRemeshSolve(Mat A, LmInt nrhs, Vec *b, Vec *x, PetscBool spd)
 {
   KSP                ksp;
   PC                 pc;
@@ -34,8 +34,11 @@ PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd)
 #endif
   PetscCall(KSPSetTolerances(ksp, 1e-10, 1e-14, PETSC_DEFAULT, 2000));
   PetscCall(KSPSetFromOptions(ksp));
-  PetscCall(KSPSolve(ksp, b, x));
-  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  for (LmInt c = 0; c < nrhs; c++) { /* one factorisation for every right-hand side */
+    PetscCall(KSPSolve(ksp, b[c], x[c]));
+    PetscCall(KSPGetConvergedReason(ksp, &reason));
+    if (reason < 0) break;
+  }
   PetscCall(KSPDestroy(&ksp));
   PetscCheck(reason >= 0, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "remesh: parametrization solve failed (%s)", KSPConvergedReasons[reason]);
   PetscFunctionReturn(0);
@@ -46,7 +49,7 @@ PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver so
   LmInt   *dof, ndof = 0, outer = -1;
   double   best = -1, *fix;
   Mat      A;
-  Vec      b[2], x;
+  Vec      b[2];
 
   PetscFunctionBegin;
   PetscCheck(p->nloops > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "harmonic map: patch has no boundary loop");
@@ -88,29 +91,21 @@ PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver so
       if (dof[v] >= 0)
         for (int c = 0; c < 2; c++) fix[2 * v + c] = xs[c * ndof + dof[v]];
     PetscCall(PetscFree2(rhs, xs));
-  } else if (ndof > 0) {
-    double *fu, *fv;
-    PetscCall(PetscMalloc2(p->nv, &fu, p->nv, &fv));
-    for (LmInt v = 0; v < p->nv; v++) {
-      fu[v] = fix[2 * v];
-      fv[v] = fix[2 * v + 1];
-    }
-    PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_FALSE, PETSC_FALSE, uniform, fu, &A, &b[0]));
-    Mat A2;
-    PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_FALSE, PETSC_FALSE, uniform, fv, &A2, &b[1]));
-    PetscCall(MatDestroy(&A2));
-    PetscCall(PetscFree2(fu, fv));
-    PetscCall(VecDuplicate(b[0], &x));
+  } else if (ndof > 0) { /* one matrix and one factorisation, both coordinates */
+    Vec xx[2];
+    PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_FALSE, PETSC_FALSE, uniform, 2, fix, &A, b));
+    PetscCall(VecDuplicate(b[0], &xx[0]));
+    PetscCall(VecDuplicate(b[0], &xx[1]));
+    PetscCall(LmRemeshSolve(A, 2, b, xx, PETSC_TRUE));
     for (int c = 0; c < 2; c++) {
       const PetscScalar *xa;
-      PetscCall(LmRemeshSolve(A, b[c], x, PETSC_TRUE));
-      PetscCall(VecGetArrayRead(x, &xa));
+      PetscCall(VecGetArrayRead(xx[c], &xa));
       for (LmInt v = 0; v < p->nv; v++)
         if (dof[v] >= 0) fix[2 * v + c] = xa[dof[v]];
-      PetscCall(VecRestoreArrayRead(x, &xa));
+      PetscCall(VecRestoreArrayRead(xx[c], &xa));
       PetscCall(VecDestroy(&b[c]));
+      PetscCall(VecDestroy(&xx[c]));
     }
-    PetscCall(VecDestroy(&x));
     PetscCall(MatDestroy(&A));
   }
   PetscCall(PetscArraycpy(uv, fix, 2 * p->nv));

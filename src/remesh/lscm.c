@@ -56,9 +56,9 @@ PetscErrorCode LmLSCMMap(const LmPatch *p, LmMapSolver solver, double *uv)
     PetscCall(PetscFree(dof));
     PetscFunctionReturn(0);
   }
-  PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, fix, &A, &b));
+  PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, 1, fix, &A, &b));
   PetscCall(VecDuplicate(b, &x));
-  PetscCall(LmRemeshSolve(A, b, x, PETSC_TRUE));
+  PetscCall(LmRemeshSolve(A, 1, &b, &x, PETSC_TRUE));
   {
     const PetscScalar *xa;
     PetscCall(VecGetArrayRead(x, &xa));

@@ -34,9 +34,10 @@ PetscErrorCode LmPatchFree(LmPatch *p);
 void LmPatchGenus(const LmPatch *p, LmInt *chi, LmInt *genus);
 
 /* Assemble the cotangent stiffness matrix of a patch on the unknowns dof[v] >= 0 (dof[v] < 0: fixed),
-   optionally as 2x2 blocks for (u,v) with the LSCM coupling C (eq. 5).  rhs (may be NULL) gets
-   -K_{free,fixed} * fixedval (fixedval: 1 or 2 values per vertex).  Weights clamped when `positive`. */
-PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, const double *fixedval, Mat *A, Vec *rhs);
+   optionally as 2x2 blocks for (u,v) with the LSCM coupling C (eq. 5).  rhs (may be NULL): nrhs new
+   vectors -K_{free,fixed} * fixedval (fixedval[nrhs*v + c]; LSCM: nrhs 1, 2 values per vertex).
+   Weights clamped when `positive`.  The matrix is built from compressed rows of the triplets. */
+PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, Mat *A, Vec *rhs);
 /* The same matrix as coordinate triplets (duplicates to be summed, in the order LmCotmatrixAssemble adds
    them) and nrhs right-hand sides rhs[c*n + row] from fixedval[nrhs*v + c] (LSCM: nrhs 1, fixedval 2 per
    vertex).  No PETSc object: callable from worker threads. */
@@ -53,11 +54,12 @@ PetscErrorCode LmTripletsFree(LmTriplets *T);
 PetscErrorCode LmSparseCholeskySolve(const LmTriplets *T, LmInt nrhs, const double *b, double *x);
 
 /* ---- harmonic.c / lscm.c -------------------------------------------------------------------- */
-/* How the map systems are solved: CHOLMOD directly (default; thread-safe) or PETSc KSP (prefix remesh_,
-   -remesh_ksp_type / -remesh_pc_type; main thread only). */
+/* How the map systems are solved: PETSc KSP (default; prefix remesh_, -remesh_ksp_type /
+   -remesh_pc_type; main thread only) or CHOLMOD directly (thread-safe). */
 typedef enum { LM_MAP_SOLVER_CHOLMOD = 0, LM_MAP_SOLVER_KSP = 1 } LmMapSolver;
-/* Solve A x = b with the stage's KSP (prefix remesh_; default Cholesky). */
-PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd);
+/* Solve A x[c] = b[c], c < nrhs, with one KSP of the stage (prefix remesh_; default Cholesky, factored
+   once for all right-hand sides). */
+PetscErrorCode LmRemeshSolve(Mat A, LmInt nrhs, Vec *b, Vec *x, PetscBool spd);
 /* Harmonic map of a patch (eq. 2, 6): longest loop on the unit circle by arc length, other loops free
    (Neumann).  uniform = Tutte (uniform) weights, the one-to-one fallback.  uv: 2*nv output. */
 PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver solver, double *uv);
