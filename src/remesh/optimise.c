@@ -27,12 +27,21 @@ PetscErrorCode LmProjectorCreate(LmSurface in, LmProjector *pr)
   PetscCall(PetscArraycpy(fill, pr->vtstart, in->np));
   for (LmInt k = 0; k < 3 * in->ntri; k++) pr->vt[fill[in->tri[k]]++] = k / 3;
   PetscCall(PetscFree(fill));
+  /* single precision (half the memory traffic of the walk's culls, which are bound by cache misses on
+     a fine input): the centre is rounded to float and the radius, measured from the rounded centre in
+     double, rounded up, so the sphere still contains the triangle and the cull stays conservative */
   PetscCall(PetscMalloc1(4 * (size_t)in->ntri + 1, &pr->sph));
   for (LmInt t = 0; t < in->ntri; t++) {
-    double *c = pr->sph + 4 * t, r2 = 0;
-    for (int i = 0; i < 3; i++) c[i] = (in->xyz[3 * in->tri[3 * t] + i] + in->xyz[3 * in->tri[3 * t + 1] + i] + in->xyz[3 * in->tri[3 * t + 2] + i]) / 3;
-    for (int k = 0; k < 3; k++) r2 = PetscMax(r2, LmDist3(c, in->xyz + 3 * in->tri[3 * t + k]));
-    c[3] = r2 * (1 + 1e-12) + 1e-300; /* rounded up: the cull stays conservative */
+    float *c = pr->sph + 4 * t;
+    double cd[3], r = 0;
+    for (int i = 0; i < 3; i++) {
+      c[i]  = (float)((in->xyz[3 * in->tri[3 * t] + i] + in->xyz[3 * in->tri[3 * t + 1] + i] + in->xyz[3 * in->tri[3 * t + 2] + i]) / 3);
+      cd[i] = c[i];
+    }
+    for (int k = 0; k < 3; k++) r = PetscMax(r, LmDist3(cd, in->xyz + 3 * in->tri[3 * t + k]));
+    r    = r * (1 + 1e-6) + 1e-30;
+    c[3] = (float)r;
+    while ((double)c[3] < r) c[3] = nextafterf(c[3], HUGE_VALF);
   }
   PetscFunctionReturn(0);
 }
@@ -74,8 +83,8 @@ void LmProjectorProject(const LmProjector *pr, const double q[3], LmInt *host, d
         const LmInt *uv = tri + 3 * u;
         if (u == t) continue;
         { /* no point of u's bounding sphere is closer than best: u cannot be */
-          const double *c = pr->sph + 4 * u;
-          double        ex = q[0] - c[0], ey = q[1] - c[1], ez = q[2] - c[2], rb = best + c[3];
+          const float *c = pr->sph + 4 * u;
+          double       ex = q[0] - (double)c[0], ey = q[1] - (double)c[1], ez = q[2] - (double)c[2], rb = best + (double)c[3];
           if (ex * ex + ey * ey + ez * ez > rb * rb * (1 + 1e-12)) continue;
         }
         {

@@ -152,7 +152,7 @@ PetscErrorCode LmPlanarFrontalPoint(const LmDel2 *d, LmInt t, LmInt edge, double
 typedef struct {
   LmSurface      in;     /* surface points live on (with adjacency) */
   LmInt         *vtstart, *vt; /* vertex -> incident triangles of `in` */
-  double        *sph;    /* 4 per triangle: bounding sphere centre and radius (culls the walk's tests) */
+  float         *sph;    /* 4 per triangle: bounding sphere centre and radius, rounded outwards (culls the walk's tests) */
 } LmProjector;
 PetscErrorCode LmProjectorCreate(LmSurface in, LmProjector *pr);
 PetscErrorCode LmProjectorFree(LmProjector *pr);
