@@ -281,40 +281,70 @@ static PetscErrorCode triplets_csr(const LmTriplets *T, PetscInt **rs_out, Petsc
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode LmCotmatrixCSR(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, LmCSR *M, double *rhs)
+{
+  LmTriplets T;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(M, sizeof(*M)));
+  PetscCall(LmCotmatrixTriplets(p, dof, ndof, lscm, positive, uniform, nrhs, fixedval, &T, rhs));
+  M->n = T.n;
+  PetscCall(triplets_csr(&T, &M->rs, &M->cj, &M->cv));
+  PetscCall(LmTripletsFree(&T));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmCSRFree(LmCSR *M)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree(M->rs));
+  PetscCall(PetscFree2(M->cj, M->cv));
+  PetscCall(PetscMemzero(M, sizeof(*M)));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, Mat *A, Vec *rhs)
 {
   LmInt        bs = lscm ? 2 : 1, n = ndof * bs;
   PetscScalar *r = NULL;
-  LmTriplets   T;
+  LmCSR        M;
 
   PetscFunctionBegin;
   if (rhs) PetscCall(PetscMalloc1((size_t)n * nrhs + 1, &r));
-  PetscCall(LmCotmatrixTriplets(p, dof, ndof, lscm, positive, uniform, nrhs, fixedval, &T, r));
+  PetscCall(LmCotmatrixCSR(p, dof, ndof, lscm, positive, uniform, nrhs, fixedval, &M, r));
   if (rhs) {
-    for (LmInt c = 0; c < nrhs; c++) {
-      PetscScalar *ra;
-      PetscCall(VecCreateSeq(PETSC_COMM_SELF, n, &rhs[c]));
-      PetscCall(VecGetArray(rhs[c], &ra));
-      PetscCall(PetscArraycpy(ra, r + (size_t)c * n, n));
-      PetscCall(VecRestoreArray(rhs[c], &ra));
-    }
+    for (LmInt c = 0; c < nrhs; c++) PetscCall(LmCotmatrixVec(n, r + (size_t)c * n, &rhs[c]));
     PetscCall(PetscFree(r));
   }
-  /* the matrix from compressed rows (the entries MatSetValue(ADD_VALUES) of each triplet would make,
-     summed in the same order, so the matrix is bitwise that of the triplet loop, at a fraction of its
-     cost) */
-  {
-    PetscInt    *rs = NULL, *cj = NULL;
-    PetscScalar *cv = NULL;
-    PetscCall(triplets_csr(&T, &rs, &cj, &cv));
-    PetscCall(MatCreate(PETSC_COMM_SELF, A));
-    PetscCall(MatSetSizes(*A, n, n, n, n));
-    PetscCall(MatSetType(*A, MATSEQAIJ));
-    PetscCall(MatSeqAIJSetPreallocationCSR(*A, rs, cj, cv));
-    PetscCall(PetscFree(rs));
-    PetscCall(PetscFree2(cj, cv));
-  }
-  PetscCall(LmTripletsFree(&T));
+  PetscCall(LmCotmatrixMat(&M, A));
+  PetscCall(LmCSRFree(&M));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmCotmatrixVec(LmInt n, const double *a, Vec *v)
+{
+  PetscScalar *ra;
+
+  PetscFunctionBegin;
+  PetscCall(VecCreateSeq(PETSC_COMM_SELF, n, v));
+  PetscCall(VecGetArray(*v, &ra));
+  PetscCall(PetscArraycpy(ra, a, n));
+  PetscCall(VecRestoreArray(*v, &ra));
+  PetscFunctionReturn(0);
+}
+
+/* the matrix from compressed rows (the entries MatSetValue(ADD_VALUES) of each triplet would make,
+   summed in the same order, so the matrix is bitwise that of the triplet loop, at a fraction of its
+   cost) */
+PetscErrorCode LmCotmatrixMat(const LmCSR *M, Mat *A)
+{
+  PetscInt n = M->n;
+
+  PetscFunctionBegin;
+  PetscCall(MatCreate(PETSC_COMM_SELF, A));
+  PetscCall(MatSetSizes(*A, n, n, n, n));
+  PetscCall(MatSetType(*A, MATSEQAIJ));
+  PetscCall(MatSeqAIJSetPreallocationCSR(*A, M->rs, M->cj, M->cv));
   PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
   /* rows with no entry (a vertex only in degenerate triangles): identity keeps the system regular */
   PetscCall(MatAssemblyBegin(*A, MAT_FINAL_ASSEMBLY));
@@ -322,7 +352,6 @@ PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndo
   {
     Vec d;
     PetscScalar *dd;
-    PetscInt     n;
     PetscCall(MatCreateVecs(*A, &d, NULL));
     PetscCall(MatGetDiagonal(*A, d));
     PetscCall(VecGetLocalSize(d, &n));

@@ -231,6 +231,7 @@ typedef struct {
   int     computed, disc;
   LmInt   nf;
   double  dist;
+  LmLSCMSystem sys; /* KSP path: the conformal system built in a worker thread, solved by the driver */
 } PatchMap;
 
 typedef struct {
@@ -296,9 +297,37 @@ static PetscErrorCode map_task(void *ctx, LmInt k, LmInt thread)
   q->computed = 1;
   if (!q->disc && c->L->cnt[which] > 1) PetscFunctionReturn(0); /* to be split */
   PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &q->uv));
+  if (c->r->solver == LM_MAP_SOLVER_KSP) { /* the solve is left to the driver (map_solve), on the main thread */
+    if (c->r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMPrepare(&q->p, &q->sys));
+    PetscFunctionReturn(0);
+  }
   if (c->r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, c->r->solver, q->uv));
   else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, c->r->solver, q->uv));
   PetscCall(LmMapCheck(&q->p, q->uv, &q->nf, &q->dist));
+  PetscFunctionReturn(0);
+}
+
+/* KSP path, after map_task: the solves on the calling thread (PETSc objects), then the checks as tasks */
+static PetscErrorCode map_check_task(void *ctx, LmInt k, LmInt thread)
+{
+  MapCtx   *c = (MapCtx *)ctx;
+  PatchMap *q = &c->pm[c->ids[k]];
+
+  PetscFunctionBegin;
+  if (q->disc || c->L->cnt[c->ids[k]] <= 1) PetscCall(LmMapCheck(&q->p, q->uv, &q->nf, &q->dist));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode map_solve(MapCtx *c, LmInt nid)
+{
+  PetscFunctionBegin;
+  for (LmInt k = 0; k < nid; k++) {
+    PatchMap *q = &c->pm[c->ids[k]];
+    if (!q->disc && c->L->cnt[c->ids[k]] > 1) continue;
+    if (c->r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMSolve(&q->p, &q->sys, q->uv));
+    else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, c->r->solver, q->uv));
+  }
+  PetscCall(LmTasksRun(c->r->nthreads_used, nid, map_check_task, c));
   PetscFunctionReturn(0);
 }
 
@@ -343,8 +372,10 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
         ids[nid++] = w;
       }
       MapCtx ctx = {r, s, L, pm, ids};
-      /* PETSc is not thread-safe here: KSP map solves stay on this thread, CHOLMOD ones use the pool */
-      PetscCall(LmTasksRun(r->solver == LM_MAP_SOLVER_CHOLMOD ? r->nthreads_used : 1, nid, map_task, &ctx));
+      /* PETSc is not thread-safe here: KSP map solves stay on this thread (patches and systems are
+         built, and the maps checked, on the pool), CHOLMOD ones use the pool */
+      PetscCall(LmTasksRun(r->nthreads_used, nid, map_task, &ctx));
+      if (r->solver == LM_MAP_SOLVER_KSP) PetscCall(map_solve(&ctx, nid));
     }
     q->computed = 0;
     LmInt  nf = q->nf;

@@ -48,6 +48,18 @@ typedef struct {
 } LmTriplets;
 PetscErrorCode LmCotmatrixTriplets(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, LmTriplets *T, double *rhs);
 PetscErrorCode LmTripletsFree(LmTriplets *T);
+/* The matrix of LmCotmatrixAssemble in compressed rows (duplicates summed in triplet order, columns
+   sorted) and its right-hand sides as in LmCotmatrixTriplets: no PETSc object, callable from worker
+   threads; LmCotmatrixMat then makes the PETSc matrix (main thread), LmCotmatrixVec a vector. */
+typedef struct {
+  PetscInt     n;
+  PetscInt    *rs, *cj;
+  PetscScalar *cv;
+} LmCSR;
+PetscErrorCode LmCotmatrixCSR(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, LmCSR *M, double *rhs);
+PetscErrorCode LmCotmatrixMat(const LmCSR *M, Mat *A);
+PetscErrorCode LmCotmatrixVec(LmInt n, const double *a, Vec *v);
+PetscErrorCode LmCSRFree(LmCSR *M);
 /* cholesky.c: solve T x = b (T symmetric positive definite, upper triangle used) for nrhs right-hand
    sides (column-major, n each) by CHOLMOD's simplicial Cholesky with AMD ordering, directly (thread-safe:
    a private cholmod_common, no PETSc object). */
@@ -65,6 +77,15 @@ PetscErrorCode LmRemeshSolve(Mat A, LmInt nrhs, Vec *b, Vec *x, PetscBool spd);
 PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver solver, double *uv);
 /* Least-squares conformal map (eq. 3, 5): the two farthest boundary vertices pinned, free boundary. */
 PetscErrorCode LmLSCMMap(const LmPatch *p, LmMapSolver solver, double *uv);
+/* LmLSCMMap with the KSP solver in two steps: LmLSCMPrepare builds the system (plain C, callable from a
+   worker thread), LmLSCMSolve solves it with KSP on the main thread, writes uv and frees S. */
+typedef struct {
+  LmInt   ndof, *dof;
+  double *fix, *rhs;
+  LmCSR   M;
+} LmLSCMSystem;
+PetscErrorCode LmLSCMPrepare(const LmPatch *p, LmLSCMSystem *S);
+PetscErrorCode LmLSCMSolve(const LmPatch *p, LmLSCMSystem *S, double *uv);
 /* Number of folded (non-positive, LmOrient2d) triangles of the patch in uv, after making the total
    area positive (flipping v if needed).  Also the max/min ratio of (3D area / uv area), `distortion`. */
 PetscErrorCode LmMapCheck(const LmPatch *p, double *uv, LmInt *nfolded, double *distortion);
