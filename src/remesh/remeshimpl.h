@@ -34,9 +34,10 @@ PetscErrorCode LmPatchFree(LmPatch *p);
 void LmPatchGenus(const LmPatch *p, LmInt *chi, LmInt *genus);
 
 /* Assemble the cotangent stiffness matrix of a patch on the unknowns dof[v] >= 0 (dof[v] < 0: fixed),
-   optionally as 2x2 blocks for (u,v) with the LSCM coupling C (eq. 5).  rhs (may be NULL) gets
-   -K_{free,fixed} * fixedval (fixedval: 1 or 2 values per vertex).  Weights clamped when `positive`. */
-PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, const double *fixedval, Mat *A, Vec *rhs);
+   optionally as 2x2 blocks for (u,v) with the LSCM coupling C (eq. 5).  rhs (may be NULL): nrhs new
+   vectors -K_{free,fixed} * fixedval (fixedval[nrhs*v + c]; LSCM: nrhs 1, 2 values per vertex).
+   Weights clamped when `positive`.  The matrix is built from compressed rows of the triplets. */
+PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, Mat *A, Vec *rhs);
 /* The same matrix as coordinate triplets (duplicates to be summed, in the order LmCotmatrixAssemble adds
    them) and nrhs right-hand sides rhs[c*n + row] from fixedval[nrhs*v + c] (LSCM: nrhs 1, fixedval 2 per
    vertex).  No PETSc object: callable from worker threads. */
@@ -47,22 +48,44 @@ typedef struct {
 } LmTriplets;
 PetscErrorCode LmCotmatrixTriplets(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, LmTriplets *T, double *rhs);
 PetscErrorCode LmTripletsFree(LmTriplets *T);
+/* The matrix of LmCotmatrixAssemble in compressed rows (duplicates summed in triplet order, columns
+   sorted) and its right-hand sides as in LmCotmatrixTriplets: no PETSc object, callable from worker
+   threads; LmCotmatrixMat then makes the PETSc matrix (main thread), LmCotmatrixVec a vector. */
+typedef struct {
+  PetscInt     n;
+  PetscInt    *rs, *cj;
+  PetscScalar *cv;
+} LmCSR;
+PetscErrorCode LmCotmatrixCSR(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, LmInt nrhs, const double *fixedval, LmCSR *M, double *rhs);
+PetscErrorCode LmCotmatrixMat(const LmCSR *M, Mat *A);
+PetscErrorCode LmCotmatrixVec(LmInt n, const double *a, Vec *v);
+PetscErrorCode LmCSRFree(LmCSR *M);
 /* cholesky.c: solve T x = b (T symmetric positive definite, upper triangle used) for nrhs right-hand
    sides (column-major, n each) by CHOLMOD's simplicial Cholesky with AMD ordering, directly (thread-safe:
    a private cholmod_common, no PETSc object). */
 PetscErrorCode LmSparseCholeskySolve(const LmTriplets *T, LmInt nrhs, const double *b, double *x);
 
 /* ---- harmonic.c / lscm.c -------------------------------------------------------------------- */
-/* How the map systems are solved: CHOLMOD directly (default; thread-safe) or PETSc KSP (prefix remesh_,
-   -remesh_ksp_type / -remesh_pc_type; main thread only). */
+/* How the map systems are solved: PETSc KSP (default; prefix remesh_, -remesh_ksp_type /
+   -remesh_pc_type; main thread only) or CHOLMOD directly (thread-safe). */
 typedef enum { LM_MAP_SOLVER_CHOLMOD = 0, LM_MAP_SOLVER_KSP = 1 } LmMapSolver;
-/* Solve A x = b with the stage's KSP (prefix remesh_; default Cholesky). */
-PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd);
+/* Solve A x[c] = b[c], c < nrhs, with one KSP of the stage (prefix remesh_; default Cholesky, factored
+   once for all right-hand sides). */
+PetscErrorCode LmRemeshSolve(Mat A, LmInt nrhs, Vec *b, Vec *x, PetscBool spd);
 /* Harmonic map of a patch (eq. 2, 6): longest loop on the unit circle by arc length, other loops free
    (Neumann).  uniform = Tutte (uniform) weights, the one-to-one fallback.  uv: 2*nv output. */
 PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver solver, double *uv);
 /* Least-squares conformal map (eq. 3, 5): the two farthest boundary vertices pinned, free boundary. */
 PetscErrorCode LmLSCMMap(const LmPatch *p, LmMapSolver solver, double *uv);
+/* LmLSCMMap with the KSP solver in two steps: LmLSCMPrepare builds the system (plain C, callable from a
+   worker thread), LmLSCMSolve solves it with KSP on the main thread, writes uv and frees S. */
+typedef struct {
+  LmInt   ndof, *dof;
+  double *fix, *rhs;
+  LmCSR   M;
+} LmLSCMSystem;
+PetscErrorCode LmLSCMPrepare(const LmPatch *p, LmLSCMSystem *S);
+PetscErrorCode LmLSCMSolve(const LmPatch *p, LmLSCMSystem *S, double *uv);
 /* Number of folded (non-positive, LmOrient2d) triangles of the patch in uv, after making the total
    area positive (flipping v if needed).  Also the max/min ratio of (3D area / uv area), `distortion`. */
 PetscErrorCode LmMapCheck(const LmPatch *p, double *uv, LmInt *nfolded, double *distortion);
@@ -77,15 +100,17 @@ typedef struct {
 PetscErrorCode LmPartListsFree(LmPartLists *L);
 /* Partition s (with adjacency) into patches that are discs (genus 0, one boundary loop) of aspect
    ratio <= maxaspect and not bag-like (patches of area below minarea are not split for those), with at
-   most maxtri triangles; tags are patch boundaries.  part: ntri output, *npart, L: the lists. */
-PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt laplace_its, LmInt *part, LmInt *npart, LmPartLists *L);
+   most maxtri triangles; tags are patch boundaries.  part: ntri output, *npart, L: the lists.  The parts
+   of one level of the recursion are checked and split on nthreads threads (LmTasksRun); the result
+   does not depend on nthreads. */
+PetscErrorCode LmPartitionSurface(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt laplace_its, LmInt nthreads, LmInt *part, LmInt *npart, LmPartLists *L);
 /* Split part `which` into two or more new parts (median cut of the Laplacian map between its two
    geodesically farthest vertices: the geodesic field dA/(dA+dB) improved by laplace_its CG steps;
    cut smoothed, no pinched vertex); new part ids from *npart upwards; L updated. */
 PetscErrorCode LmPartitionSplit(LmSurface s, LmInt *part, LmInt which, LmInt *npart, LmPartLists *L, LmInt laplace_its);
 /* After LmPartitionSplit(which) made parts [from, *npart): split them (and `which`) again until each is a
    disc within the aspect bound, as LmPartitionSurface does. */
-PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt laplace_its, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from);
+PetscErrorCode LmPartitionRefine(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt laplace_its, LmInt nthreads, LmInt *part, LmInt *npart, LmPartLists *L, LmInt which, LmInt from);
 /* Geometric aspect ratio pi D^2 / (4 A) of a set of triangles (D: geodesic diameter estimate). */
 PetscErrorCode LmPartitionAspect(LmSurface s, LmInt ntri, const LmInt *gtri, double *aspect);
 
@@ -148,7 +173,7 @@ PetscErrorCode LmPlanarFrontalPoint(const LmDel2 *d, LmInt t, LmInt edge, double
 typedef struct {
   LmSurface      in;     /* surface points live on (with adjacency) */
   LmInt         *vtstart, *vt; /* vertex -> incident triangles of `in` */
-  double        *sph;    /* 4 per triangle: bounding sphere centre and radius (culls the walk's tests) */
+  float         *sph;    /* 4 per triangle: bounding sphere centre and radius, rounded outwards (culls the walk's tests) */
 } LmProjector;
 PetscErrorCode LmProjectorCreate(LmSurface in, LmProjector *pr);
 PetscErrorCode LmProjectorFree(LmProjector *pr);
