@@ -72,11 +72,16 @@ if have_fine:
     fr = ap.frame(fpts, refpoint)
     fsam = ap.sample(ap.profile(fpts, fr))
     ft = open(fine + ".time").read().strip() if os.path.exists(fine + ".time") else "?"
+    ext = None
+    if os.path.exists(fine + "_extrapolated.csv"):  # from bench/adapt_reference.sh
+        import csv
+        ext = [float(r["wss_magnitude"]) for r in csv.DictReader(open(fine + "_extrapolated.csv"))]
+        print("adapt_loop: Richardson-extrapolated profile %s_extrapolated.csv: the fine one is %.2f%% off it" % (fine, 100 * ap.l2(fsam, ext)))
     print("adapt_loop: fine isotropic reference %s: %d tets, %s wall triangles, %s unknowns, %s Newton its (%s); section %d points, mean |WSS| %.4g Pa"
           % (fine, fine_tets, m.group(5), m.group(2), m.group(3), ft, len(fpts), sum(fsam) / len(fsam)))
 else:
     print("adapt_loop: no fine reference solve (%s_reference_section.csv or its log missing): only cycle-to-cycle differences" % fine)
-print("%5s %8s %9s %8s %7s %9s %9s %9s %8s %8s %12s %8s %11s %6s" % ("cycle", "tets", "wall_tri", "fine/ad", "newton", "solve_s", "adapt_s", "cpu_s", "edge_mm", "h1_mm", "wss_L2_fine", "bias", "L2_vs_prev", "5%"))
+print("%5s %8s %9s %8s %7s %9s %9s %9s %8s %8s %12s %8s %10s %11s %6s" % ("cycle", "tets", "wall_tri", "fine/ad", "newton", "solve_s", "adapt_s", "cpu_s", "edge_mm", "h1_mm", "wss_L2_fine", "bias", "L2_extrap", "L2_vs_prev", "5%"))
 adapt_s = {int(a): float(b) for a, b in re.findall(r"adapt cycle (\d+): \d+ -> \d+ tets, [0-9.]+% unit edges, worst metric quality [0-9.e+-]+, ([0-9.]+) s", log)}
 prev = last = None
 for c, pts, tets, newton, solve, rest, cpu in re.findall(r"adapt cycle (\d+): (\d+) points, (\d+) tets, \d+ unknowns, (\d+) Newton its, \d+ Krylov its, solve ([0-9.e+]+) s wall(.*?)loop ([0-9.]+) s cpu", log):
@@ -91,11 +96,11 @@ for c, pts, tets, newton, solve, rest, cpu in re.findall(r"adapt cycle (\d+): (\
     last = (c, e, tets, verdict)
     st = am.stats("%s_cycle%d.mesh" % (name, c)) if os.path.exists("%s_cycle%d.mesh" % (name, c)) else None
     bias = "%+.1f%%" % (100 * (sum(cur) / sum(fsam) - 1)) if have_fine else "-"
-    print("%5d %8d %9s %8s %7s %9s %9s %9s %8s %8s %12s %8s %11s %6s" % (c, tets, wt.group(1) if wt else "?", "%.1f" % (fine_tets / tets) if have_fine else "-", newton, solve,
+    print("%5d %8d %9s %8s %7s %9s %9s %9s %8s %8s %12s %8s %10s %11s %6s" % (c, tets, wt.group(1) if wt else "?", "%.1f" % (fine_tets / tets) if have_fine else "-", newton, solve,
           "%.2f" % adapt_s.get(c, 0.0), cpu, "%.2f" % st["edge"] if st else "?", "%.2f" % st["height"] if st else "?",
-          "%.2f%%" % (100 * e) if e is not None else "n/a", bias, dp, verdict))
+          "%.2f%%" % (100 * e) if e is not None else "n/a", bias, "%.2f%%" % (100 * ap.l2(cur, ext)) if have_fine and ext else "-", dp, verdict))
 print("(edge_mm: mean wall-triangle edge, h1_mm: mean wall-normal height of the tets on the wall, both within 6 mm of the section plane;"
-      " bias: mean |WSS| on the section vs the fine one's)")
+      " bias: mean |WSS| on the section vs the fine one's; L2_extrap: vs the Richardson-extrapolated profile of bench/adapt_reference.sh, if there)")
 if last and have_fine:
     c, e, tets, verdict = last
     print("adapt_loop: cycle %d: WSS section L2 %.2f%% vs fine (target <= 5%%), fine/adapted elements %.1f (target >= 10): %s" % (c, 100 * e, fine_tets / tets, verdict))

@@ -75,5 +75,10 @@ if len(rows) >= 3:
             if g(p) > 0: hi = p
             else: lo = p
     est = d23 / (r23 ** p - 1) if p == p else float("nan")
+    if p == p:  # the Richardson-extrapolated profile f3 + (f3 - f2)/(r23^p - 1) on the common angles
+        with open("iso%s%s_extrapolated.csv" % (tris[-1], tag), "w") as f:
+            f.write("angle_deg,wss_magnitude\n")
+            for a, w2, w3 in zip(ap.GRID, S[-2], S[-1]): f.write("%.6f,%.8g\n" % (a, w3 + (w3 - w2) / (r23 ** p - 1)))
+        print("adapt_reference: wrote iso%s%s_extrapolated.csv (angles about the finest profile's centre)" % (tris[-1], tag))
     print("adapt_reference: d12 %.2f%%, d23 %.2f%% (h ratios %.2f, %.2f): observed order p = %.2f; Richardson estimate of the finest mesh's own L2 error %.2f%%" % (100 * d12, 100 * d23, r12, r23, p, 100 * est))
 PY
