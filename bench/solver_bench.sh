@@ -84,7 +84,7 @@ if ! command -v FreeFem++ > /dev/null; then
 fi
 export FF_LOADPATH=${FF_LOADPATH:-/usr/lib/freefem++}
 "$gen" "$work/medium.mesh" 1.5 15 6 48 6 > /dev/null
-read -r tau _ _ < "$ref/summary.json.tau"
+read -r tau _ _ < "$ref/summary.json.tau" || true
 Q=$(python3 -c "import json; print(-json.load(open('$ref/summary.json'))['flow_rates']['inlet'])")
 A=$(python3 -c "import json; print(json.load(open('$ref/summary.json'))['areas']['inlet'])")
 cat > "$work/ns.edp" <<EOF2
@@ -135,10 +135,10 @@ cout << "FFWSSERR " << err << endl;
 EOF2
 /usr/bin/time -f "%e %M %U %S" -o "$work/fftime" FreeFem++ -nw "$work/ns.edp" > "$work/fflog" 2>&1 || { echo "FreeFem++ failed:"; tail -5 "$work/fflog"; exit 0; }
 read -r fft ffmem ffu ffs < "$work/fftime"
-fferr=$(grep FFWSSERR "$work/fflog" | awk '{print $2}')
+fferr=$(grep "^FFWSSERR" "$work/fflog" | tail -n 1 | awk '{print $2}')
 for mode in $MODES; do
   [ -f "$work/out${mode}1/summary.json.tau" ] || continue
-  read -r _ lerr lcpu < "$work/out${mode}1/summary.json.tau"
+  read -r _ lerr lcpu < "$work/out${mode}1/summary.json.tau" || true
   lt=$(python3 -c "import json; print(json.load(open('$work/out${mode}1/summary.json'))['solver']['time_s'])")
   python3 - "$lt" "$lerr" "$fft" "$fferr" "$ffmem" "$lcpu" "$ffu" "$ffs" "$mode" <<'PY'
 import sys
