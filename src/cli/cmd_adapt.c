@@ -3,7 +3,6 @@
 #include "cli.h"
 #include "lmio.h"
 #include "lmadapt.h"
-#include "aabb.h"
 #include "lmsolver.h"
 #include <stdlib.h>
 #include <string.h>
@@ -21,47 +20,6 @@ const char LmCmdAdaptUsage[] = "usage: lumen adapt IN.mesh -adapt_metric M.sol -
                                "  last mesh, OUT_cycleK.mesh each intermediate one; -adapt_section x,y,z,nx,ny,nz [-adapt_section_ref x,y,z]\n"
                                "  writes OUT_cycleK_section.csv (WSS along the wall cut by that plane, as `lumen section`);\n"
                                "  -adapt_reference FINE.mesh then solves on FINE from the last solution (OUT_reference_section.csv).\n";
-
-typedef struct {
-  LmSurface  s;
-  LmAABBTree tree;
-} ProjCtx;
-
-/* closest point on the reference surface among the triangles of the same tag (any tag if none) */
-static PetscErrorCode project_closest(void *ctx, LmInt tag, const double x[3], double y[3])
-{
-  ProjCtx  *p = (ProjCtx *)ctx;
-  LmAABBHit hit;
-
-  PetscFunctionBegin;
-  PetscCall(LmAABBTreeClosestPoint(p->tree, x, tag, 0, &hit));
-  if (hit.tri < 0) PetscCall(LmAABBTreeClosestPoint(p->tree, x, LM_AABB_ANY_TAG, 0, &hit));
-  if (hit.tri >= 0)
-    for (int k = 0; k < 3; k++) y[k] = hit.x[k];
-  else if (y != x)
-    for (int k = 0; k < 3; k++) y[k] = x[k];
-  PetscFunctionReturn(0);
-}
-
-/* normal of the closest triangle of the same tag (any tag if none) */
-static PetscErrorCode normal_closest(void *ctx, LmInt tag, const double x[3], double n[3])
-{
-  ProjCtx *p = (ProjCtx *)ctx;
-  LmAABBHit hit;
-
-  PetscFunctionBegin;
-  PetscCall(LmAABBTreeClosestPoint(p->tree, x, tag, 0, &hit));
-  if (hit.tri < 0) PetscCall(LmAABBTreeClosestPoint(p->tree, x, LM_AABB_ANY_TAG, 0, &hit));
-  n[0] = n[1] = n[2] = 0;
-  if (hit.tri >= 0) {
-    const LmInt *c = &p->s->tri[3 * hit.tri];
-    double       u[3], w[3];
-    LmSub3(&p->s->xyz[3 * c[1]], &p->s->xyz[3 * c[0]], u);
-    LmSub3(&p->s->xyz[3 * c[2]], &p->s->xyz[3 * c[0]], w);
-    LmCross3(u, w, n);
-  }
-  PetscFunctionReturn(0);
-}
 
 typedef struct {
   LmInt a, b, id;
@@ -155,12 +113,13 @@ static PetscErrorCode loop_summary(void *ctx, LmInt cycle, LmVolume mesh, LmInt 
   char        path[PETSC_MAX_PATH_LEN], base[PETSC_MAX_PATH_LEN];
   double      umax = 0, wmean = 0, wmax = 0;
   LmWallField w;
-  LmInt       nsec = 0;
+  LmInt       nsec = 0, nwtri;
 
   PetscFunctionBegin;
   (void)ne, (void)edges, (void)p;
   for (LmInt i = 0; i < mesh->np; i++) umax = PetscMax(umax, LmNorm3(&u[3 * i]));
   PetscCall(LmNSComputeWSS(c->ns, &w));
+  nwtri = w.ntri;
   for (LmInt i = 0; i < w.nnode; i++) {
     double m = LmNorm3(&w.wss[3 * i]);
     wmean += m / w.nnode, wmax = PetscMax(wmax, m);
@@ -181,11 +140,62 @@ static PetscErrorCode loop_summary(void *ctx, LmInt cycle, LmVolume mesh, LmInt 
     PetscCall(PetscFree(wss));
   }
   PetscCall(LmWallFieldDestroy(&w));
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "adapt %s %d: %d points, %d tets, %d unknowns, %d Newton its, %d Krylov its, solve %.3g s wall; max |u| %.4g m/s, wall WSS mean %.4g max %.4g Pa; %d section points; loop %.1f s cpu so far\n", cycle < 0 ? "reference" : "cycle", (int)cycle, (int)mesh->np, (int)mesh->ntet, (int)c->st.ndofs, (int)c->st.newton_its, (int)c->st.krylov_its, c->st.time_solve, umax, wmean, wmax, (int)nsec, (double)(clock() - c->c0) / CLOCKS_PER_SEC));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "adapt %s %d: %d points, %d tets, %d unknowns, %d Newton its, %d Krylov its, solve %.3g s wall; max |u| %.4g m/s, %d wall triangles, wall WSS mean %.4g max %.4g Pa; %d section points; loop %.1f s cpu so far\n", cycle < 0 ? "reference" : "cycle", (int)cycle, (int)mesh->np, (int)mesh->ntet, (int)c->st.ndofs, (int)c->st.newton_its, (int)c->st.krylov_its, c->st.time_solve, umax, (int)nwtri, wmean, wmax, (int)nsec, (double)(clock() - c->c0) / CLOCKS_PER_SEC));
   if (cycle >= 0) {
     PetscCall(PetscSNPrintf(path, sizeof(path), "%s_cycle%d.mesh", base, (int)cycle));
     PetscCall(LmVolumeWrite(mesh, path));
   }
+  PetscFunctionReturn(0);
+}
+
+typedef struct {
+  double x[3];
+  LmInt  id;
+} PtKey;
+
+static int pt_cmp(const void *a, const void *b)
+{
+  const PtKey *p = (const PtKey *)a, *q = (const PtKey *)b;
+  for (int k = 0; k < 3; k++)
+    if (p->x[k] != q->x[k]) return p->x[k] < q->x[k] ? -1 : 1;
+  return 0;
+}
+
+/* the wall field of the loop's wall metric: |WSS| of the last solve at the mesh's wall vertices (matched by
+   coordinates: the solver's wall nodes are the mesh's points, up to the unit conversion's round-off) */
+static PetscErrorCode loop_wall(void *ctx, LmVolume mesh, double *f)
+{
+  LoopCtx    *c = (LoopCtx *)ctx;
+  LmWallField w;
+  PtKey      *k;
+  double      scale = 0;
+
+  PetscFunctionBegin;
+  PetscCall(LmNSComputeWSS(c->ns, &w));
+  PetscCall(PetscMalloc1((size_t)mesh->np + 1, &k));
+  for (LmInt i = 0; i < mesh->np; i++) {
+    for (int d = 0; d < 3; d++) k[i].x[d] = mesh->xyz[3 * i + d], scale = PetscMax(scale, PetscAbsReal(mesh->xyz[3 * i + d]));
+    k[i].id = i;
+  }
+  qsort(k, (size_t)mesh->np, sizeof(PtKey), pt_cmp);
+  for (LmInt t = 0; t < w.ntri; t++)
+    for (int j = 0; j < 3; j++) {
+      LmInt   n = w.tri[w.tri_nodes * t + j], lo = 0, hi = mesh->np;
+      const double *x = &w.xyz[3 * n];
+      double  tol = 1e-9 * (scale + 1);
+      while (lo < hi) { /* first key with x[0] >= x - tol */
+        LmInt mid = (lo + hi) / 2;
+        if (k[mid].x[0] < x[0] - tol) lo = mid + 1;
+        else hi = mid;
+      }
+      for (LmInt q = lo; q < mesh->np && k[q].x[0] <= x[0] + tol; q++)
+        if (PetscAbsReal(k[q].x[1] - x[1]) <= tol && PetscAbsReal(k[q].x[2] - x[2]) <= tol) {
+          f[k[q].id] = LmNorm3(&w.wss[3 * n]);
+          break;
+        }
+    }
+  PetscCall(PetscFree(k));
+  PetscCall(LmWallFieldDestroy(&w));
   PetscFunctionReturn(0);
 }
 
@@ -200,7 +210,7 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
   double       *met = NULL, *mo = NULL, *raw = NULL;
   LmInt         np;
   int           ncomp;
-  ProjCtx       pc = {NULL, NULL};
+  LmSurface     bsurf = NULL;
   LoopCtx       lc;
   PetscInt      nplane = 6, nref = 3;
 
@@ -228,13 +238,9 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
   PetscCall(LmCliRequireOutput("adapt", out, sizeof(out)));
   PetscCall(LmVolumeRead(in, &v));
   /* boundary projection: onto -adapt_surface, or IN's own boundary */
-  if (surf[0]) PetscCall(LmSurfaceRead(surf, &pc.s));
-  else PetscCall(LmVolumeBoundarySurface(v, &pc.s));
-  if (pc.s->ntri) {
-    PetscCall(LmAABBTreeCreate(pc.s, &pc.tree));
-    PetscCall(LmAdaptSetProjection(ad, project_closest, &pc));
-    PetscCall(LmAdaptSetSurfaceNormal(ad, normal_closest, &pc));
-  }
+  if (surf[0]) PetscCall(LmSurfaceRead(surf, &bsurf));
+  else PetscCall(LmVolumeBoundarySurface(v, &bsurf));
+  PetscCall(LmAdaptSetSurface(ad, bsurf));
   if (!(hasmet && metpath[0])) { /* the solve -> metric -> adapt loop */
     LmAdaptLoopParams lp;
     LmAdaptSolver     sv;
@@ -247,6 +253,7 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
     lc.c0      = clock();
     sv.solve   = loop_solve;
     sv.summary = loop_summary;
+    sv.wall    = loop_wall;
     sv.ctx     = &lc;
     PetscCall(LmAdaptLoop(ad, &lp, &sv, &v, &uv, &pv));
     PetscCall(LmVolumeWrite(v, out));
@@ -271,10 +278,9 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
     PetscCall(PetscFree(uv));
     PetscCall(PetscFree(pv));
     PetscCall(LmNSDestroy(&lc.ns));
-    PetscCall(LmAABBTreeDestroy(&pc.tree));
-    PetscCall(LmSurfaceDestroy(&pc.s));
-    PetscCall(LmVolumeDestroy(&v));
     PetscCall(LmAdaptDestroy(&ad));
+    PetscCall(LmSurfaceDestroy(&bsurf));
+    PetscCall(LmVolumeDestroy(&v));
     PetscFunctionReturn(0);
   }
   PetscCheck(v->ntet > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: no tetrahedra to adapt", in);
@@ -305,13 +311,12 @@ PetscErrorCode LmCmdAdapt(int argc, char **argv)
     PetscCall(LmSolWrite(metout, w->np, 6, mo));
   }
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: wrote %s (%d points, %d tets, %d boundary triangles)\n", out, (int)w->np, (int)w->ntet, (int)w->nbtri));
-  PetscCall(LmAABBTreeDestroy(&pc.tree));
-  PetscCall(LmSurfaceDestroy(&pc.s));
+  PetscCall(LmAdaptDestroy(&ad));
+  PetscCall(LmSurfaceDestroy(&bsurf));
   PetscCall(PetscFree(raw));
   PetscCall(PetscFree(met));
   PetscCall(PetscFree(mo));
   PetscCall(LmVolumeDestroy(&v));
   PetscCall(LmVolumeDestroy(&w));
-  PetscCall(LmAdaptDestroy(&ad));
   PetscFunctionReturn(0);
 }
