@@ -4,8 +4,10 @@
 # iterations, Krylov iterations per Newton step, Jacobian assembly rate, time, peak memory, unknowns per second and
 # the WSS error against 4 mu Q / (pi R_h^3) (R_h from the discrete inlet area).  Then the same P2-P1 problem on the
 # medium mesh with FreeFEM++ (Newton, its default sparse direct solver), printing both times, both WSS errors and
-# the ratio (lumen: max over all wall nodes of the middle third; FreeFEM: max over the wall vertices there, against
-# 4 mu Q_h / (pi R_h^3) of its own inflow).  Meshes come from lumen's test generator
+# the ratio (both: max over the wall vertices of the middle third, each against 4 mu Q_h / (pi R_h^3) of its own
+# discrete inflow and inlet area; lumen's WSS by its default recovery, FreeFEM's from the P2 gradient of a tet at the
+# vertex).  Both times are of the whole process (mesh read, Stokes start, Newton, WSS, output), CPU = user + sys;
+# both codes stop Newton at comparable accuracy (lumen: residual 1e-9 relative, FreeFEM: update 1e-7 relative).  Meshes come from lumen's test generator
 # (build/tests/solver/solver_bench_mesh: graded rings, prisms split into tets).  Time is wall time (report CPU
 # separately on a shared machine: both are printed, and the FreeFEM ratio is given for both).  "krylov/newton" is the
 # outer FGMRES count per Newton step (Newton steps at full Re, not the Stokes guess); "vel/outer" the mean number
@@ -52,10 +54,10 @@ for i in $lv; do
   set -- ${levels[$i]}
   [ -f "$work/${names[$i]}.msh" ] || "$gen" "$work/${names[$i]}.msh" 1.5 15 "$1" "$2" "$3" > /dev/null
   k=$mode$i
-  /usr/bin/time -f "%M %U %S" -o "$work/mem$k" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$k" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" -fieldsplit_0_ksp_converged_reason $opt $EXTRA > "$work/log$k" 2>&1 || { echo "${names[$i]} ($mode): lumen solve failed:"; grep -v fieldsplit_0_ "$work/log$k" | tail -5; continue; }
-  read -r mem ucpu scpu < "$work/mem$k"
+  /usr/bin/time -f "%M %U %S %e" -o "$work/mem$k" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$k" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" -fieldsplit_0_ksp_converged_reason $opt $EXTRA > "$work/log$k" 2>&1 || { echo "${names[$i]} ($mode): lumen solve failed:"; grep -v fieldsplit_0_ "$work/log$k" | tail -5; continue; }
+  read -r mem ucpu scpu wall < "$work/mem$k"
   inner=$(grep "fieldsplit_0_ solve" "$work/log$k" | awk '{s += $NF} END {print s + 0}')
-  python3 - "$work/out$k/summary.json" "$work/out$k/wall.vtp" "${names[$i]}/$mode" "$mem" "$ucpu" "$scpu" "$inner" <<'PY'
+  python3 - "$work/out$k/summary.json" "$work/out$k/wall.vtp" "${names[$i]}/$mode" "$mem" "$ucpu" "$scpu" "$inner" "$wall" <<'PY'
 import json, sys, math, re
 s = json.load(open(sys.argv[1])); name = sys.argv[3]; mem = int(sys.argv[4]) / 1024
 cpu = float(sys.argv[5]) + float(sys.argv[6]); inner = int(sys.argv[7])
@@ -69,8 +71,8 @@ L = 15.0; errs = [abs(w[i] - tau) / tau for i in range(len(w)) if L / 3 <= pts[3
 sv = s["solver"]; newton = sv["newton_its"]; steps = [h for h in s["history"] if h["step"] == "newton"]
 kpn = sum(h["krylov_its"] for h in steps) / max(1, sum(h["newton_its"] for h in steps))
 vpo = inner / max(1, sv["krylov_its"])
-print("%-14s %8d %9d %7d %14.1f %10.1f %12.0f %8.1f %8.1f %8.1f %9.0f %8.3f" % (name, s["mesh"]["tetrahedra"], s["mesh"]["unknowns"], newton, kpn, vpo, sv["jacobian_tets_per_s"], sv["time_s"], cpu, mem, s["mesh"]["unknowns"] / cpu, 100 * max(errs)))
-open(sys.argv[1] + ".tau", "w").write("%.12g %.12g %.6g" % (tau, max(errs), cpu))
+print("%-14s %8d %9d %7d %14.1f %10.1f %12.0f %8.1f %8.1f %8.1f %9.0f %8.3f" % (name, s["mesh"]["tetrahedra"], s["mesh"]["unknowns"], newton, kpn, vpo, sv["jacobian_tets_per_s"], float(sys.argv[8]), cpu, mem, s["mesh"]["unknowns"] / cpu, 100 * max(errs)))
+open(sys.argv[1] + ".tau", "w").write("%.12g %.12g %.6g %s" % (tau, max(errs), cpu, sys.argv[8]))
 PY
 done
 done
@@ -136,14 +138,15 @@ EOF2
 /usr/bin/time -f "%e %M %U %S" -o "$work/fftime" FreeFem++ -nw "$work/ns.edp" > "$work/fflog" 2>&1 || { echo "FreeFem++ failed:"; tail -5 "$work/fflog"; exit 0; }
 read -r fft ffmem ffu ffs < "$work/fftime"
 fferr=$(grep "^FFWSSERR" "$work/fflog" | tail -n 1 | awk '{print $2}')
+ffnewton=$(grep -c "^newton " "$work/fflog" || true)
 for mode in $MODES; do
   [ -f "$work/out${mode}1/summary.json.tau" ] || continue
-  read -r _ lerr lcpu < "$work/out${mode}1/summary.json.tau" || true
-  lt=$(python3 -c "import json; print(json.load(open('$work/out${mode}1/summary.json'))['solver']['time_s'])")
-  python3 - "$lt" "$lerr" "$fft" "$fferr" "$ffmem" "$lcpu" "$ffu" "$ffs" "$mode" <<'PY'
+  read -r _ lerr lcpu lt < "$work/out${mode}1/summary.json.tau" || true
+  python3 - "$lt" "$lerr" "$fft" "$fferr" "$ffmem" "$lcpu" "$ffu" "$ffs" "$mode" "$ffnewton" <<'PY'
 import sys
 lt, le, ft, fe, fm = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5]) / 1024
 lc, fc = float(sys.argv[6]), float(sys.argv[7]) + float(sys.argv[8])
-print("medium mesh, lumen %s: %.2f s wall, %.2f s CPU (WSS error %.3f %%); FreeFEM++ %.2f s wall, %.2f s CPU, %.0f MB (WSS error %.3f %%): lumen %.1fx faster (wall), %.1fx (CPU)" % (sys.argv[9], lt, lc, 100 * le, ft, fc, fm, 100 * fe, ft / lt, fc / lc))
+print("medium mesh, lumen %s: %.2f s wall, %.2f s CPU (WSS error %.3f %%); FreeFEM++ (%s Newton steps) %.2f s wall, %.2f s CPU, %.0f MB (WSS error %.3f %%): lumen %.1fx faster (wall), %.1fx (CPU)" % (sys.argv[9], lt, lc, 100 * le, sys.argv[10], ft, fc, fm, 100 * fe, ft / lt, fc / lc))
+print("target (>= 10x CPU at equal or better WSS error), lumen %s: %s" % (sys.argv[9], "met" if fc / lc >= 10 and le <= fe else "NOT met"))
 PY
 done

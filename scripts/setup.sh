@@ -23,6 +23,26 @@ deps() {
     $SUDO apt-get update -q
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
   fi
+  blas_openblas
+}
+
+# OpenBLAS (serial) for the solver benchmark: bench/solver_bench.sh loads it for lumen's MUMPS and FreeFEM++'s
+# UMFPACK alike through LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/openblas-serial.  Installed after the rest and
+# without changing the system-wide BLAS/LAPACK: the package's postinst would make it the default alternative
+# (priority 90 over the reference BLAS's 10), so the alternatives are set back to what they were before.
+blas_openblas() {
+  local p=libopenblas0-serial SUDO="" a
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" && return 0
+  [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  local alts=(libblas.so.3-x86_64-linux-gnu liblapack.so.3-x86_64-linux-gnu) before=()
+  for a in "${alts[@]}"; do before+=("$(update-alternatives --query "$a" 2>/dev/null | awk '/^Value:/ {print $2}')"); done
+  echo "setup: installing $p (for bench/solver_bench.sh; the system BLAS stays as it is)"
+  $SUDO apt-get update -q > /dev/null || true
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "$p" || { echo "setup: $p not installed; the solver bench uses the system BLAS"; return 0; }
+  for i in "${!alts[@]}"; do
+    [ -n "${before[$i]}" ] || continue
+    [ "$(update-alternatives --query "${alts[$i]}" 2>/dev/null | awk '/^Value:/ {print $2}')" = "${before[$i]}" ] || $SUDO update-alternatives --set "${alts[$i]}" "${before[$i]}"
+  done
 }
 
 build() {

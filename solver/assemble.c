@@ -208,6 +208,52 @@ static PetscErrorCode vec_add(Vec F, PetscInt n, const PetscInt *idx, const doub
   PetscFunctionReturn(0);
 }
 
+/* adds the 34 x 34 element matrix K (rows/columns with idx < 0 dropped) with its indices sorted: MatSetValues of
+   SeqAIJ then finds each row's entries by one forward scan instead of a search per entry (the element order of
+   the nodes is arbitrary); the Jacobian assembly went from 10 % to ~3 % of a -ns_direct run */
+typedef struct {
+  const PetscInt *ia, *ja; /* CSR pattern of an assembled SeqAIJ matrix (NULL: insert with MatSetValues) */
+  PetscScalar    *a;
+} LmCSR;
+
+static PetscErrorCode mat_add_sorted(Mat P, const LmCSR *csr, const PetscInt idx[34], const double K[34 * 34])
+{
+  PetscInt si[34], perm[34], n = 0;
+  double   Ks[34 * 34];
+
+  PetscFunctionBegin;
+  for (int i = 0; i < 34; i++)
+    if (idx[i] >= 0) {
+      PetscInt j = n++;
+      /* insertion sort of the kept indices, perm[] their local positions */
+      while (j > 0 && si[j - 1] > idx[i]) {
+        si[j]   = si[j - 1];
+        perm[j] = perm[j - 1];
+        j--;
+      }
+      si[j]   = idx[i];
+      perm[j] = i;
+    }
+  for (PetscInt a = 0; a < n; a++) {
+    const double *Kr = &K[34 * perm[a]];
+    for (PetscInt b = 0; b < n; b++) Ks[n * a + b] = Kr[perm[b]];
+  }
+  if (csr) {
+    /* the pattern is fixed after the first assembly (every Jacobian inserts the same 34 x 34 blocks): add into the
+       value array directly, one forward scan of each sorted row */
+    for (PetscInt r = 0; r < n; r++) {
+      PetscInt k = csr->ia[si[r]];
+      const PetscInt kend = csr->ia[si[r] + 1];
+      for (PetscInt b = 0; b < n; b++) {
+        while (k < kend && csr->ja[k] < si[b]) k++;
+        PetscCheck(k < kend && csr->ja[k] == si[b], PETSC_COMM_SELF, PETSC_ERR_PLIB, "Jacobian: entry (%d, %d) is not in the matrix pattern", (int)si[r], (int)si[b]);
+        csr->a[k] += Ks[n * r + b];
+      }
+    }
+  } else PetscCall(MatSetValues(P, n, si, n, si, Ks, ADD_VALUES));
+  PetscFunctionReturn(0);
+}
+
 static void kernel_params(LmNS ns, LmNSKernelParams *k)
 {
   k->rho       = ns->rho * ns->conv_scale;
@@ -278,6 +324,8 @@ PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
   const PetscScalar *x;
   LmNSKernelParams   kp;
   double             t0, t1;
+  LmCSR              csr = {NULL, NULL, NULL}, *pcsr = NULL;
+  PetscBool          seq;
 
   PetscFunctionBegin;
   kernel_params(ns, &kp);
@@ -285,6 +333,18 @@ PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
   PetscCall(VecScatterEnd(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
   t0 = cpu_seconds(); /* CPU time: the rate per core, independent of other load on the machine */
   PetscCall(MatZeroEntries(P));
+  /* serial and assembled before: direct insertion into the CSR arrays (PetscObjectStateIncrease through
+     MatSeqAIJRestoreArray, so the preconditioner sees the new values) */
+  PetscCall(PetscObjectTypeCompare((PetscObject)P, MATSEQAIJ, &seq));
+  if (seq) PetscCall(MatAssembled(P, &seq));
+  if (seq) {
+    PetscInt  nr;
+    PetscBool done;
+    PetscCall(MatGetRowIJ(P, 0, PETSC_FALSE, PETSC_FALSE, &nr, &csr.ia, &csr.ja, &done));
+    PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Jacobian: MatGetRowIJ failed");
+    PetscCall(MatSeqAIJGetArray(P, &csr.a));
+    pcsr = &csr;
+  }
   PetscCall(VecGetArrayRead(ns->Xall, &x));
   for (PetscInt it = ns->tstart; it < ns->tend; it++) {
     const LmInt t = ns->tperm[it];
@@ -296,9 +356,15 @@ PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
       LmP2MeshTetX(&ns->m, t, X10);
       LmP2P1JacobianIso(X10, ue, &kp, K);
     } else LmP2P1Jacobian(X4, ue, &kp, K);
-    PetscCall(MatSetValues(P, 34, idx, 34, idx, K, ADD_VALUES));
+    PetscCall(mat_add_sorted(P, pcsr, idx, K));
   }
   PetscCall(VecRestoreArrayRead(ns->Xall, &x));
+  if (pcsr) {
+    PetscInt  nr;
+    PetscBool done;
+    PetscCall(MatSeqAIJRestoreArray(P, &csr.a));
+    PetscCall(MatRestoreRowIJ(P, 0, PETSC_FALSE, PETSC_FALSE, &nr, &csr.ia, &csr.ja, &done));
+  }
   for (PetscInt n = 0; n < ns->nnode; n++) {
     const PetscInt u0 = ns->udof[n];
     if (!ns->isdir[n] || u0 < ns->rstart || u0 >= ns->rend) continue;

@@ -265,6 +265,10 @@ static PetscErrorCode ns_setup(LmNS ns)
   PetscCall(SNESSetFunction(ns->snes, ns->F, LmNSFormFunction, ns));
   PetscCall(SNESSetJacobian(ns->snes, ns->J, ns->J, LmNSFormJacobian, ns));
   PetscCall(SNESSetTolerances(ns->snes, ns->atol, ns->rtol, 1e-14, ns->max_it, 100000));
+  /* -ns_direct: the Stokes guess by the MUMPS LU as well (measured on the medium bench pipe: 1 GMRES iteration and
+     a numeric-only second factorisation, ~1 s CPU less than the block-preconditioned guess to 1e-3 with its GAMG
+     set-up; docs/solver.md); -ns_guess_rtol R > 0 brings the block-preconditioned guess back */
+  if (ns->direct) PetscCall(LmNSDefaultOption("-ns_guess_rtol", "0"));
   PetscCall(LmNSSetUpSolver(ns));
   PetscCall(SNESSetFromOptions(ns->snes));
   PetscFunctionReturn(0);
@@ -311,6 +315,10 @@ static PetscErrorCode solve_step(LmNS ns, const char *what)
     PetscCall(KSPSetTolerances(ksp, krtol, 0.1 * floor_, kdtol, kmax));
   }
   PetscCall(LmNSSolverSetStep(ns, ns->conv_scale == 0 && ns->rho > 0 && !ns->guess_u));
+  /* -ns_direct with the Stokes guess by the LU (-ns_guess_rtol 0): the kept LU is the Stokes one, which does not
+     precondition the Newton Jacobian at Re 450; factorise again at the first Newton iteration (numeric only: the
+     pattern is the same, so MUMPS keeps its analysis and workspace) */
+  if (ns->direct && ns->conv_scale > 0 && ns->nhist > 0 && ns->hist_scale[ns->nhist - 1] == 0) PetscCall(SNESSetLagPreconditioner(ns->snes, -2));
   PetscCall(SNESSolve(ns->snes, NULL, ns->X));
   PetscCall(SNESGetConvergedReason(ns->snes, &reason));
   PetscCall(SNESGetIterationNumber(ns->snes, &its));
