@@ -16,7 +16,9 @@
 # FREEFEM (1; 0 skips the comparison).
 # Each level is solved twice: "iter" (the default block preconditioner) and "direct" (-ns_direct: GMRES + one kept
 # MUMPS LU, the Stokes guess by the block preconditioner); MODES (default "iter direct") picks them, ITER_LEVELS /
-# DIRECT_LEVELS (default LEVELS) the levels per mode.  BLAS: the dense kernels of MUMPS (and of FreeFEM++'s UMFPACK)
+# DIRECT_LEVELS (default LEVELS) the levels per mode; mode direct_gd0 is -ns_direct without the grad-div term
+# (-ns_gamma 0), i.e. the discrete problem FreeFEM++ solves.  REPEAT (1): lumen runs per level and mode, the one
+# with the median CPU time is printed (the FreeFEM++ run, 1-4 minutes, is done once).  BLAS: the dense kernels of MUMPS (and of FreeFEM++'s UMFPACK)
 # run ~4x faster with OpenBLAS than with Debian's default reference BLAS; if libopenblas0-serial is installed, both
 # codes run with it (LD_LIBRARY_PATH, BLAS=openblas, the default when present), BLAS=netlib keeps the system one.
 # Usage: bench/solver_bench.sh [BUILD_DIR]
@@ -34,6 +36,7 @@ names=(coarse medium fine)
 LEVELS=${LEVELS:-0 1 2}
 EXTRA=${EXTRA:-}
 MODES=${MODES:-iter direct}
+REPEAT=${REPEAT:-1}
 ITER_LEVELS=${ITER_LEVELS:-$LEVELS}
 DIRECT_LEVELS=${DIRECT_LEVELS:-$LEVELS}
 obdir=/usr/lib/x86_64-linux-gnu/openblas-serial
@@ -43,20 +46,26 @@ if [ "$BLAS" = openblas ]; then
   export LD_LIBRARY_PATH=$obdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 fi
 echo "BLAS: $BLAS (lumen and FreeFEM++ alike)"
-printf "%-14s %8s %9s %7s %14s %10s %12s %8s %8s %8s %9s %8s\n" level tets unknowns newton "krylov/newton" "vel/outer" "jac tets/s" wall_s cpu_s mem_MB "unk/s" wss_err%
+printf "%-18s %8s %9s %7s %14s %10s %12s %8s %8s %8s %9s %8s\n" level tets unknowns newton "krylov/newton" "vel/outer" "jac tets/s" wall_s cpu_s mem_MB "unk/s" wss_err%
 for mode in $MODES; do
   case $mode in
     iter) lv=$ITER_LEVELS; opt="" ;;
     direct) lv=$DIRECT_LEVELS; opt="-ns_direct" ;;
-    *) echo "MODES: unknown mode $mode (iter, direct)"; exit 1 ;;
+    direct_gd0) lv=$DIRECT_LEVELS; opt="-ns_direct -ns_gamma 0" ;;
+    *) echo "MODES: unknown mode $mode (iter, direct, direct_gd0)"; exit 1 ;;
   esac
 for i in $lv; do
   set -- ${levels[$i]}
   [ -f "$work/${names[$i]}.msh" ] || "$gen" "$work/${names[$i]}.msh" 1.5 15 "$1" "$2" "$3" > /dev/null
   k=$mode$i
-  /usr/bin/time -f "%M %U %S %e" -o "$work/mem$k" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$k" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" -fieldsplit_0_ksp_converged_reason $opt $EXTRA > "$work/log$k" 2>&1 || { echo "${names[$i]} ($mode): lumen solve failed:"; grep -v fieldsplit_0_ "$work/log$k" | tail -5; continue; }
-  read -r mem ucpu scpu wall < "$work/mem$k"
-  inner=$(grep "fieldsplit_0_ solve" "$work/log$k" | awk '{s += $NF} END {print s + 0}')
+  ok=1
+  for r in $(seq 1 "$REPEAT"); do
+    /usr/bin/time -f "%M %U %S %e" -o "$work/mem$k.$r" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$k" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" -fieldsplit_0_ksp_converged_reason $opt $EXTRA > "$work/log$k" 2>&1 || { echo "${names[$i]} ($mode): lumen solve failed:"; grep -v fieldsplit_0_ "$work/log$k" | tail -5; ok=0; break; }
+  done
+  [ $ok = 1 ] || continue
+  # the run with the median CPU time (user + sys) of the REPEAT runs
+  read -r mem ucpu scpu wall < <(for r in $(seq 1 "$REPEAT"); do cat "$work/mem$k.$r"; echo; done | awk 'NF == 4 {print $2 + $3, $0}' | sort -n | awk '{l[NR] = $2 " " $3 " " $4 " " $5} END {print l[int((NR + 1) / 2)]}')
+  inner=$( (grep "fieldsplit_0_ solve" "$work/log$k" || true) | awk '{s += $NF} END {print s + 0}')  # none with -ns_direct
   python3 - "$work/out$k/summary.json" "$work/out$k/wall.vtp" "${names[$i]}/$mode" "$mem" "$ucpu" "$scpu" "$inner" "$wall" <<'PY'
 import json, sys, math, re
 s = json.load(open(sys.argv[1])); name = sys.argv[3]; mem = int(sys.argv[4]) / 1024
@@ -71,7 +80,7 @@ L = 15.0; errs = [abs(w[i] - tau) / tau for i in range(len(w)) if L / 3 <= pts[3
 sv = s["solver"]; newton = sv["newton_its"]; steps = [h for h in s["history"] if h["step"] == "newton"]
 kpn = sum(h["krylov_its"] for h in steps) / max(1, sum(h["newton_its"] for h in steps))
 vpo = inner / max(1, sv["krylov_its"])
-print("%-14s %8d %9d %7d %14.1f %10.1f %12.0f %8.1f %8.1f %8.1f %9.0f %8.3f" % (name, s["mesh"]["tetrahedra"], s["mesh"]["unknowns"], newton, kpn, vpo, sv["jacobian_tets_per_s"], float(sys.argv[8]), cpu, mem, s["mesh"]["unknowns"] / cpu, 100 * max(errs)))
+print("%-18s %8d %9d %7d %14.1f %10.1f %12.0f %8.1f %8.1f %8.1f %9.0f %8.3f" % (name, s["mesh"]["tetrahedra"], s["mesh"]["unknowns"], newton, kpn, vpo, sv["jacobian_tets_per_s"], float(sys.argv[8]), cpu, mem, s["mesh"]["unknowns"] / cpu, 100 * max(errs)))
 open(sys.argv[1] + ".tau", "w").write("%.12g %.12g %.6g %s" % (tau, max(errs), cpu, sys.argv[8]))
 PY
 done
