@@ -86,6 +86,67 @@ PetscErrorCode LmNSSetUpLayout(LmNS ns)
   PetscFunctionReturn(0);
 }
 
+/* serial: the exact CSR pattern of the Jacobian (what the element insertion with Dirichlet elimination produces:
+   a Dirichlet velocity row holds its diagonal only; every other row the velocity dofs of the non-Dirichlet nodes and
+   the pressures of the vertices of its node's tets), set with MatSeqAIJSetPreallocationCSR, so that the first
+   Jacobian already takes the direct CSR insertion (LmNSFormJacobian) */
+static PetscErrorCode create_seq_pattern(LmNS ns, Mat J)
+{
+  LmP2Mesh *m = &ns->m;
+  PetscInt *ia, *ja, *mark, *list, *cols, nz = 0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscCalloc1(ns->ndof + 1, &ia));
+  PetscCall(PetscMalloc1(ns->nnode, &mark));
+  PetscCall(PetscMalloc1(ns->nnode, &list));
+  PetscCall(PetscMalloc1(4 * ns->nnode, &cols));
+  for (int pass = 0; pass < 2; pass++) {
+    for (PetscInt i = 0; i < ns->nnode; i++) mark[i] = -1;
+    for (PetscInt n = 0; n < ns->nnode; n++) {
+      PetscInt nl = 0, nc = 0;
+      for (PetscInt k = m->n2t_off[n]; k < m->n2t_off[n + 1]; k++) {
+        LmInt nodes[10];
+        LmP2TetNodes(m, m->n2t[k], nodes);
+        for (int a = 0; a < 10; a++)
+          if (mark[nodes[a]] != n) {
+            mark[nodes[a]] = n;
+            list[nl++]     = nodes[a];
+          }
+      }
+      for (PetscInt a = 0; a < nl; a++) {
+        const PetscInt j = list[a];
+        if (!ns->isdir[j])
+          for (int c = 0; c < 3; c++) cols[nc++] = ns->udof[j] + c;
+        if (j < m->nv) cols[nc++] = ns->pdof[j];
+      }
+      if (pass == 0) {
+        for (int c = 0; c < 3; c++) ia[ns->udof[n] + c + 1] = ns->isdir[n] ? 1 : nc;
+        if (n < m->nv) ia[ns->pdof[n] + 1] = nc;
+        continue;
+      }
+      PetscCall(PetscSortInt(nc, cols));
+      for (int c = 0; c < 3; c++) {
+        PetscInt *row = &ja[ia[ns->udof[n] + c]];
+        if (ns->isdir[n]) row[0] = ns->udof[n] + c;
+        else PetscCall(PetscArraycpy(row, cols, nc));
+      }
+      if (n < m->nv) PetscCall(PetscArraycpy(&ja[ia[ns->pdof[n]]], cols, nc));
+    }
+    if (pass == 0) {
+      for (PetscInt r = 0; r < ns->ndof; r++) ia[r + 1] += ia[r];
+      nz = ia[ns->ndof];
+      PetscCall(PetscMalloc1(nz, &ja));
+    }
+  }
+  PetscCall(MatSeqAIJSetPreallocationCSR(J, ia, ja, NULL));
+  PetscCall(PetscFree(ia));
+  PetscCall(PetscFree(ja));
+  PetscCall(PetscFree(mark));
+  PetscCall(PetscFree(list));
+  PetscCall(PetscFree(cols));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
 {
   LmP2Mesh *m = &ns->m;
@@ -136,8 +197,8 @@ PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
   PetscCall(MatCreate(ns->comm, J));
   PetscCall(MatSetSizes(*J, nloc, nloc, ns->ndof, ns->ndof));
   PetscCall(MatSetType(*J, MATAIJ));
-  PetscCall(MatSeqAIJSetPreallocation(*J, 0, dnz));
-  PetscCall(MatMPIAIJSetPreallocation(*J, 0, dnz, 0, onz));
+  if (ns->size == 1) PetscCall(create_seq_pattern(ns, *J));
+  else PetscCall(MatMPIAIJSetPreallocation(*J, 0, dnz, 0, onz));
   PetscCall(MatSetOption(*J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
   PetscCall(PetscFree(dnz));
   PetscCall(PetscFree(onz));
