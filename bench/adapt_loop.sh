@@ -13,7 +13,7 @@
 # The meshes are WORKDIR/iso<T>.msh (isotropic, no layers, remeshed walls of T triangles), shared with
 # bench/adapt_reference.sh (the convergence of the reference itself); existing outputs are not redone.
 # Env: FINE_TRI (wall triangles of the fine mesh, 9000: 47.7k tets), COARSE_TRI (start mesh, 3000: 11.6k tets),
-# COMPLEXITY (target metric complexity, 200), FLOW_OPTS (solver options, "-ns_direct -ns_curved_wall"), TAG
+# COMPLEXITY (target metric complexity, 100), FLOW_OPTS (solver options, "-ns_direct -ns_curved_wall"), TAG
 # (suffix of the reference's outputs, "c"), SURF (surface the boundary points are projected on,
 # surf_iso<FINE_TRI>.vtp), METRIC_OPTS (the metric options; default below), LOOP_OPTS (more options), NAME
 # (output prefix of the loop, "loop"), SKIP_FINE (do not run the reference solve).
@@ -24,12 +24,15 @@ work=${1:-/tmp/lumen_adapt_loop}
 cycles=${2:-4}
 fine_tri=${FINE_TRI:-9000}
 coarse_tri=${COARSE_TRI:-3000}
-complexity=${COMPLEXITY:-200}
-# the metric (docs/adapt.md, variant lay2): a 2 mm wall-normal size kept by -adapt_bl_fixed (not scaled with the
-# complexity), tangential sizes from the |WSS| wall metric up to 8 mm, gradation 3 so that the core jumps from the
-# thin wall tets to 14 mm; only the flow (velocity Hessian) metric is scaled to COMPLEXITY
-metric="-adapt_bl -adapt_bl_fixed -adapt_bl_first 2.0 -adapt_bl_growth 0 -adapt_bl_thickness 0.5 -adapt_bl_aspect 4 -adapt_gradation 3"
-metric+=" -adapt_hmin 0.5 -adapt_hmax 14 -adapt_amax 20 -adapt_wall_err 0.04 -adapt_wall_hmax 8"
+complexity=${COMPLEXITY:-100}
+# the metric (docs/adapt.md, variant lay2g4: the best measured at >= 10x): a 2 mm wall-normal size kept by
+# -adapt_bl_fixed (not scaled with the complexity), tangential sizes from the |WSS| wall metric up to 14 mm,
+# gradation 4 so that the core jumps from the thin wall tets to 16 mm; only the flow (velocity Hessian) metric
+# is scaled to COMPLEXITY.  (The best profile, 5.6 % at 8.1x, is variant lay2: METRIC_OPTS="-adapt_bl
+# -adapt_bl_fixed -adapt_bl_first 2 -adapt_bl_growth 0 -adapt_bl_thickness 0.5 -adapt_bl_aspect 4 -adapt_gradation 3
+# -adapt_hmin 0.5 -adapt_hmax 14 -adapt_amax 20 -adapt_wall_err 0.04 -adapt_wall_hmax 8" COMPLEXITY=200.)
+metric="-adapt_bl -adapt_bl_fixed -adapt_bl_first 2.0 -adapt_bl_growth 0 -adapt_bl_thickness 0.5 -adapt_bl_aspect 7 -adapt_gradation 4"
+metric+=" -adapt_hmin 0.5 -adapt_hmax 16 -adapt_amax 20 -adapt_wall_err 0.05 -adapt_wall_hmax 14"
 flowopts=${FLOW_OPTS:--ns_direct -ns_curved_wall}
 tag=${TAG:-c}
 plane=13,28,30,0,0,1     # across the descending aorta, 20 mm below the arch's centre
