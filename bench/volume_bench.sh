@@ -41,7 +41,12 @@ echo "surface $surf: $NL layers, growth $G, thickness $T (first $h0), core size 
 
 # CPU time (user + system) is the figure compared: the machine may be shared, wall clock is printed too
 cpu() { python3 -c "import sys; e, u, s = open(sys.argv[1]).read().split(); print(f'{float(u) + float(s):.2f} {float(e):.2f}')" "$1"; }
-/usr/bin/time -f "%e %U %S" -o "$out/lumen.time" "$lumen" volume "$surf" -o "$out/lumen.msh" -bl_layers "$NL" -bl_growth "$G" -bl_thickness "$T" "${vs[@]}" | sed 's/^/  /'
+# -volume_check_dihedral: the remeshed phantom at 24000 triangles has a 0.084-long cap rim edge (needle cap
+# triangles, kappa 0.11) near (-31.1, -18.7, 127.2), which leaves 6 core tets below 10 degrees (4.17 at
+# worst; docs/volume.md), so lumen volume's default check would refuse it: this timing benchmark switches
+# the check off (CHECK=10 restores it) and prints the core's dihedral range.
+CHECK=${CHECK:-0}
+/usr/bin/time -f "%e %U %S" -o "$out/lumen.time" "$lumen" volume "$surf" -o "$out/lumen.msh" -bl_layers "$NL" -bl_growth "$G" -bl_thickness "$T" -volume_check_dihedral "$CHECK" "${vs[@]}" | sed 's/^/  /'
 read -r tl wl <<< "$(cpu "$out/lumen.time")"
 gmsh_ok=1
 /usr/bin/time -f "%e %U %S" -o "$out/gmsh.time" /usr/bin/python3 "$here/bench/volume_bench_gmsh.py" "$surf" "$out/gmsh.msh" "$NL" "$h0" "$G" "$size" | sed 's/^/  /' || gmsh_ok=0
