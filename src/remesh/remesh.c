@@ -371,11 +371,16 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
         }
         ids[nid++] = w;
       }
-      MapCtx ctx = {r, s, L, pm, ids};
       /* PETSc is not thread-safe here: KSP map solves stay on this thread (patches and systems are
-         built, and the maps checked, on the pool), CHOLMOD ones use the pool */
-      PetscCall(LmTasksRun(r->nthreads_used, nid, map_task, &ctx));
-      if (r->solver == LM_MAP_SOLVER_KSP) PetscCall(map_solve(&ctx, nid));
+         built, and the maps checked, on the pool, a few patches at a time so that the systems waiting
+         for their solve stay few), CHOLMOD ones use the pool */
+      LmInt chunk = r->solver == LM_MAP_SOLVER_KSP ? 4 * r->nthreads_used : nid;
+      for (LmInt k0 = 0; k0 < nid; k0 += chunk) {
+        LmInt  nk  = PetscMin(chunk, nid - k0);
+        MapCtx ctx = {r, s, L, pm, ids + k0};
+        PetscCall(LmTasksRun(r->nthreads_used, nk, map_task, &ctx));
+        if (r->solver == LM_MAP_SOLVER_KSP) PetscCall(map_solve(&ctx, nk));
+      }
     }
     q->computed = 0;
     LmInt  nf = q->nf;
