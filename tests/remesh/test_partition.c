@@ -5,7 +5,7 @@
  * no part is bag-like (isoperimetric ratio 4 pi A / L^2 <= 2.5, the criterion that spares maps that
  * would be rejected for their distortion), the cuts are smoothed (no triangle with two neighbours in
  * one other part), and the part lists agree
- * with part[]. */
+ * with part[]; on 2 threads the partition (ids and lists) is the serial one. */
 #include "remeshimpl.h"
 #include "lmio.h"
 #include "lmtest.h"
@@ -133,6 +133,29 @@ static PetscErrorCode partition_check(LmSurface s, double maxaspect, double mina
   PetscFunctionReturn(0);
 }
 
+/* the partition on 1 and on 2 threads: the number of triangles whose part differs (and of parts) */
+static PetscErrorCode partition_threads_diff(LmSurface s, double maxaspect, double minarea, LmInt maxtri, LmInt *ndiff, LmInt *np1, LmInt *np2)
+{
+  LmInt      *p1, *p2;
+  LmPartLists L1, L2;
+
+  PetscFunctionBegin;
+  PetscCall(LmSurfaceBuildAdjacency(s));
+  PetscCall(PetscMalloc2(s->ntri, &p1, s->ntri, &p2));
+  PetscCall(LmPartitionSurface(s, maxaspect, minarea, maxtri, 40, 1, p1, np1, &L1));
+  PetscCall(LmPartitionSurface(s, maxaspect, minarea, maxtri, 40, 2, p2, np2, &L2));
+  *ndiff = 0;
+  for (LmInt t = 0; t < s->ntri; t++) *ndiff += p1[t] != p2[t];
+  for (LmInt q = 0; q < PetscMin(*np1, *np2); q++) {
+    *ndiff += L1.cnt[q] != L2.cnt[q];
+    for (LmInt i = 0; i < PetscMin(L1.cnt[q], L2.cnt[q]); i++) *ndiff += L1.tri[q][i] != L2.tri[q][i];
+  }
+  PetscCall(LmPartListsFree(&L1));
+  PetscCall(LmPartListsFree(&L2));
+  PetscCall(PetscFree2(p1, p2));
+  PetscFunctionReturn(0);
+}
+
 #define EXPECT_VALID(name, c, bound) \
   do { \
     LM_EXPECT((c).ndisc == (c).nparts, "%s: %d of %d parts are discs", name, (int)(c).ndisc, (int)(c).nparts); \
@@ -162,6 +185,13 @@ int main(int argc, char **argv)
   printf("open tube, at most 1000 triangles a part: %d parts, largest %d triangles\n", (int)c2.nparts, (int)c2.ntri_max);
   EXPECT_VALID("open tube / 1000 triangles", c2, 4);
   LM_EXPECT(c2.ntri_max <= 1000 && c2.nparts >= 28, "open tube: %d parts, largest %d triangles for the cap 1000", (int)c2.nparts, (int)c2.ntri_max);
+  /* ... the same parts, ids and lists on 2 threads (the levels of the recursion run as tasks) */
+  {
+    LmInt nd = -1, n1 = 0, n2 = 0;
+    LM_TRY(partition_threads_diff(in, 4, 0.05, 1000, &nd, &n1, &n2));
+    printf("open tube / 1000 triangles on 1 and 2 threads: %d and %d parts, %d differences\n", (int)n1, (int)n2, (int)nd);
+    LM_EXPECT(nd == 0 && n1 == n2 && n1 >= 28, "open tube: 2-thread partition differs from the serial one (%d vs %d parts, %d differences)", (int)n1, (int)n2, (int)nd);
+  }
   LM_TRY(LmSurfaceDestroy(&in));
   /* 1b. a long strip (already a disc, aspect pi (W^2 + L^2) / (4 W L) = 9.6): split under the bound 4,
          kept whole under the bound 12.  (A bound below pi cannot be guaranteed: a right-angled
