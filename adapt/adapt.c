@@ -167,7 +167,10 @@ static PetscErrorCode sweep_split(LmAMesh *M, LmInt *count)
       l = LmALogMean(lx, ly);
       if (l > lbest) lbest = l, ebest = e;
     }
-    if (ebest < 0) continue;
+    if (ebest < 0) { /* no long edge: skipped until the tet changes */
+      M->fail[0][t] = M->curstamp;
+      continue;
+    }
     a = c[LmAEdge[ebest][0]], b = c[LmAEdge[ebest][1]];
     if (LmAMeshEdgeFailed(M, a, b)) { /* refused from another tet of its shell in this sweep */
       M->fail[0][t] = M->curstamp;
@@ -202,7 +205,10 @@ static PetscErrorCode sweep_collapse(LmAMesh *M, LmInt *count)
       l = LmALogMean(lx, ly);
       if (l < lbest) lbest = l, ebest = e;
     }
-    if (ebest < 0) continue;
+    if (ebest < 0) { /* no short edge: skipped until the tet changes */
+      M->fail[1][t] = M->curstamp;
+      continue;
+    }
     a = c[LmAEdge[ebest][0]], b = c[LmAEdge[ebest][1]];
     if (LmAMeshEdgeFailed(M, a, b)) {
       M->fail[1][t] = M->curstamp;
@@ -248,11 +254,13 @@ static PetscErrorCode sweep_smooth(LmAMesh *M, double qsmooth, LmInt *count)
   for (LmInt t = 0; t < M->nt; t++)
     if (M->tet[4 * t] >= 0 && M->qual[t] < qsmooth)
       for (int k = 0; k < 4; k++) M->vmark[M->tet[4 * t + k]] = -G;
+  M->smemo = PETSC_TRUE;
   for (LmInt v = 0; v < np; v++) {
     PetscBool done;
     if (M->vmark[v] != -G) continue;
     PetscCall(LmAdaptSmoothVertex(M, v, &done));
   }
+  M->smemo = PETSC_FALSE;
   *count = M->rep->nsmooth - c0;
   PetscFunctionReturn(0);
 }

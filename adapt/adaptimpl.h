@@ -33,6 +33,7 @@ typedef struct {
   LmInt   np, pcap;
   double *xyz, *met;
   LmInt  *vflag, *vtag, *v2t, *vmark;
+  LmInt  *vtry; /* sweep stamp of the last smoothing attempt of the vertex (sweep_smooth: retried only when its ball changed) */
   LmInt   vgen;
   /* tets */
   LmInt   nt, tcap, nalive;
@@ -75,8 +76,11 @@ typedef struct {
   double qfloor, lmax, lmin, lcollmax, cos_ridge, cos_bdy;
   PetscBool relax;  /* sliver removal: collapses judged on the worst quality only */
   PetscBool strict; /* final sliver stage: a split must raise the worst quality of its shell */
+  PetscBool smemo;  /* sweep_smooth: skip vertices whose ball is unchanged since their last attempt (vtry) */
   const double *movemet; /* relocation without a metric function: the moved vertex's metric at its start; a
                            candidate's metric is interpolated in the ball tet containing it (LmAMeshStarQuality) */
+  double *rs;   /* relocation scratch (relocate.c): 16 doubles per ball tet */
+  LmInt   rscap;
   LmAdaptReport *rep;
 } LmAMesh;
 
@@ -170,6 +174,40 @@ static inline PetscBool LmAMeshEdgeShorter(const LmAMesh *M, LmInt a, LmInt b, d
   if (lx * ly >= thr * thr) return PETSC_FALSE;
   if (0.5 * (lx + ly) < thr) return PETSC_TRUE;
   return LmALogMean(lx, ly) < thr ? PETSC_TRUE : PETSC_FALSE;
+}
+/* metric radius ratio of the tet (a,b,c,d) in the constant metric m (quality.c explains the formula) */
+static inline double LmARadiusRatio(const double *a, const double *b, const double *c, const double *d, const double m[6])
+{
+  double e[6][3], n[4][3], l[6], adj[6], S = 0, V, det, P, p, q, r;
+
+  LmSub3(b, a, e[0]); /* ab */
+  LmSub3(c, a, e[1]); /* ac */
+  LmSub3(d, a, e[2]); /* ad */
+  LmSub3(c, b, e[3]); /* bc */
+  LmSub3(d, b, e[4]); /* bd */
+  LmSub3(d, c, e[5]); /* cd */
+  for (int k = 0; k < 6; k++) l[k] = sqrt(LmALength2(m, e[k]));
+  LmCross3(e[1], e[2], n[0]);
+  V   = LmDot3(e[0], n[0]) / 6.0;
+  det = m[0] * (m[2] * m[5] - m[4] * m[4]) - m[1] * (m[1] * m[5] - m[4] * m[3]) + m[3] * (m[1] * m[4] - m[2] * m[3]);
+  if (!(det > 0)) return 0.0;
+  V *= sqrt(det);
+  LmCross3(e[0], e[1], n[1]); /* abc */
+  LmCross3(e[0], e[2], n[2]); /* abd */
+  LmCross3(e[3], e[4], n[3]); /* bcd */
+  adj[0] = m[2] * m[5] - m[4] * m[4];
+  adj[1] = m[3] * m[4] - m[1] * m[5];
+  adj[2] = m[0] * m[5] - m[3] * m[3];
+  adj[3] = m[1] * m[4] - m[2] * m[3];
+  adj[4] = m[1] * m[3] - m[0] * m[4];
+  adj[5] = m[0] * m[2] - m[1] * m[1];
+  for (int k = 0; k < 4; k++) S += 0.5 * sqrt(PetscMax(LmALength2(adj, n[k]), 0.0));
+  p = l[0] * l[5]; /* ab.cd */
+  q = l[1] * l[4]; /* ac.bd */
+  r = l[2] * l[3]; /* ad.bc */
+  P = (p + q + r) * (p + q - r) * (p - q + r) * (-p + q + r);
+  if (!(P > 0) || !(S > 0)) return 0.0;
+  return 216.0 * V * fabs(V) / (S * sqrt(P));
 }
 static inline int LmALocal(const LmInt *c, LmInt v) { return c[0] == v ? 0 : c[1] == v ? 1 : c[2] == v ? 2 : c[3] == v ? 3 : -1; }
 

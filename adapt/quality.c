@@ -8,48 +8,14 @@
 
 const double LmAdaptHistEdges[LM_ADAPT_HIST_BINS + 1] = {0, 0.3, 0.5, 0.6, 0.70710678118654752, 1.0, 1.41421356237309505, 1.7, 2.0, 3.0, 1e300};
 
-static inline double radius_ratio(const double *a, const double *b, const double *c, const double *d, const double m[6])
-{
-  double e[6][3], n[4][3], l[6], adj[6], S = 0, V, det, P, p, q, r;
-
-  LmSub3(b, a, e[0]); /* ab */
-  LmSub3(c, a, e[1]); /* ac */
-  LmSub3(d, a, e[2]); /* ad */
-  LmSub3(c, b, e[3]); /* bc */
-  LmSub3(d, b, e[4]); /* bd */
-  LmSub3(d, c, e[5]); /* cd */
-  for (int k = 0; k < 6; k++) l[k] = sqrt(LmALength2(m, e[k]));
-  LmCross3(e[1], e[2], n[0]);
-  V   = LmDot3(e[0], n[0]) / 6.0;
-  det = m[0] * (m[2] * m[5] - m[4] * m[4]) - m[1] * (m[1] * m[5] - m[4] * m[3]) + m[3] * (m[1] * m[4] - m[2] * m[3]);
-  if (!(det > 0)) return 0.0;
-  V *= sqrt(det);
-  LmCross3(e[0], e[1], n[1]); /* abc */
-  LmCross3(e[0], e[2], n[2]); /* abd */
-  LmCross3(e[3], e[4], n[3]); /* bcd */
-  adj[0] = m[2] * m[5] - m[4] * m[4];
-  adj[1] = m[3] * m[4] - m[1] * m[5];
-  adj[2] = m[0] * m[5] - m[3] * m[3];
-  adj[3] = m[1] * m[4] - m[2] * m[3];
-  adj[4] = m[1] * m[3] - m[0] * m[4];
-  adj[5] = m[0] * m[2] - m[1] * m[1];
-  for (int k = 0; k < 4; k++) S += 0.5 * sqrt(PetscMax(LmALength2(adj, n[k]), 0.0));
-  p = l[0] * l[5]; /* ab.cd */
-  q = l[1] * l[4]; /* ac.bd */
-  r = l[2] * l[3]; /* ad.bc */
-  P = (p + q + r) * (p + q - r) * (p - q + r) * (-p + q + r);
-  if (!(P > 0) || !(S > 0)) return 0.0;
-  return 216.0 * V * fabs(V) / (S * sqrt(P));
-}
-
-double LmMetricRadiusRatio(const double *a, const double *b, const double *c, const double *d, const double m[6]) { return radius_ratio(a, b, c, d, m); }
+double LmMetricRadiusRatio(const double *a, const double *b, const double *c, const double *d, const double m[6]) { return LmARadiusRatio(a, b, c, d, m); }
 
 /* the adapter's tet quality: radius ratio in the mean metric of the four vertices */
 double LmAMeshTetQuality(LmAMesh *M, const LmInt c[4])
 {
   double m[6];
   for (int j = 0; j < 6; j++) m[j] = 0.25 * (M->met[6 * c[0] + j] + M->met[6 * c[1] + j] + M->met[6 * c[2] + j] + M->met[6 * c[3] + j]);
-  return radius_ratio(&M->xyz[3 * c[0]], &M->xyz[3 * c[1]], &M->xyz[3 * c[2]], &M->xyz[3 * c[3]], m);
+  return LmARadiusRatio(&M->xyz[3 * c[0]], &M->xyz[3 * c[1]], &M->xyz[3 * c[2]], &M->xyz[3 * c[3]], m);
 }
 
 PetscErrorCode LmMeshComputeMetricStats(LmVolume v, const double *met, LmMeshMetricStats *st)

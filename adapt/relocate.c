@@ -6,17 +6,186 @@
  * (the direction that inflates a sliver), step s halved when no candidate improves.  A smooth surface
  * vertex searches in its tangent plane and each candidate is projected back onto its patch; the move
  * must keep every tet positive (LmOrient3d) and turn no boundary triangle by more than
- * -adapt_bdy_angle.  Ridge vertices, corners and vertices on internal interfaces do not move.  Applied
- * only to the few vertices of tets below the quality floor, so its cost does not matter. */
+ * -adapt_bdy_angle.  Ridge vertices, corners and vertices on internal interfaces do not move.  Up to
+ * 60 x 80 candidates per vertex: each is measured with a cut-off (star_eval), worst tet first. */
 #include "adaptimpl.h"
 
 #define LM_RELOC_MAXDIR 40
+
+/* The ball of v prepared for the search: per tet (LM_RELOC_STRIDE doubles in M->rs) the gradients of the
+ * barycentric coordinates of its three vertices other than v in the unmoved tet (9; w_k(x) = g_k . (x - x0),
+ * since x0 lies on the face opposite each of them), the sum of their metrics (6), v's local index (+4 when
+ * the unmoved tet is not positive, so it cannot locate a point) and the ball indices of its neighbours across
+ * the three faces containing v (-1 outside the ball).  A candidate is then located by a walk from the tet
+ * of the previous one and its metric interpolated as LmAMeshStarQuality does (linearly, in the ball tet
+ * containing it), without the robust predicates, and its ball measured worst tet first with a cut-off: the
+ * search only needs to know whether the worst quality beats the best so far, so most candidates cost one
+ * radius ratio. */
+#define LM_RELOC_STRIDE 20
+typedef struct {
+  const LmInt *ball;
+  LmInt        n;
+  int          last, worst;
+} LmAStar;
+
+static PetscErrorCode star_prepare(LmAMesh *M, LmInt v, const LmInt *ball, LmInt n, LmAStar *S)
+{
+  PetscFunctionBegin;
+  if (LM_RELOC_STRIDE * n > M->rscap) {
+    PetscCall(PetscFree(M->rs));
+    M->rscap = PetscMax(LM_RELOC_STRIDE * n, 2 * M->rscap);
+    PetscCall(PetscMalloc1((size_t)M->rscap, &M->rs));
+  }
+  S->ball = ball, S->n = n, S->last = 0, S->worst = 0;
+  for (LmInt i = 0; i < n; i++) M->mark[ball[i]] = -1 - (LmInt)i; /* ball index, restored below */
+  for (LmInt i = 0; i < n; i++) {
+    const LmInt *c = &M->tet[4 * ball[i]];
+    double      *r = &M->rs[LM_RELOC_STRIDE * i], vol = LmAMeshOrient(M, c);
+    int          lv = LmALocal(c, v), j = 0;
+    if (M->qual[ball[i]] < M->qual[ball[S->worst]]) S->worst = (int)i;
+    for (int k = 0; k < 6; k++) r[9 + k] = 0;
+    for (int k = 0; k < 4; k++) {
+      double fn[3];
+      LmInt  a = M->adj[4 * ball[i] + k];
+      if (k == lv) continue;
+      LmAMeshFaceNormal(M, ball[i], k, fn); /* outward: minus the gradient of w_k times 6 V */
+      for (int d = 0; d < 3; d++) r[3 * j + d] = vol > 0 ? -fn[d] / vol : 0;
+      for (int d = 0; d < 6; d++) r[9 + d] += M->met[6 * c[k] + d];
+      r[16 + j] = a >= 0 && M->mark[a >> 2] < 0 ? (double)(-1 - M->mark[a >> 2]) : -1;
+      j++;
+    }
+    r[15] = lv + (vol > 0 ? 0 : 4);
+  }
+  for (LmInt i = 0; i < n; i++) M->mark[ball[i]] = M->mgen;
+  PetscFunctionReturn(0);
+}
+
+/* barycentric coordinates w of x (d = x - x0) in the ball tet of r (v's own from the other three), the
+   smallest returned, its slot (0..2 in the order of the other vertices) in *slot, -1 when it is v's */
+static inline double star_bary(const double *r, const double d[3], double w[4], int *slot)
+{
+  int    lv = (int)r[15] % 4, j = 0;
+  double wmin;
+  w[lv] = 1;
+  for (int k = 0; k < 4; k++)
+    if (k != lv) w[k] = LmDot3(&r[3 * j++], d), w[lv] -= w[k];
+  wmin  = w[lv];
+  *slot = -1;
+  j     = 0;
+  for (int k = 0; k < 4; k++)
+    if (k != lv) {
+      if (w[k] < wmin) wmin = w[k], *slot = j;
+      j++;
+    }
+  return wmin;
+}
+
+/* worst metric radius ratio of the ball with v at x, or any value <= cutoff as soon as one tet is not
+   above cutoff (a tet that is not positive has a ratio <= 0); *iw the worst tet when above */
+static PetscErrorCode star_eval(LmAMesh *M, LmAStar *S, LmInt v, const double x0[3], const double m0[6], const double x[3], PetscBool bdy, double cutoff, double *qmin, int *iw)
+{
+  double mv[6], q = 1e300;
+  int    imin = -1;
+
+  PetscFunctionBegin;
+  if (M->mfn) PetscCall(M->mfn(M->mctx, x, mv));
+  else {
+    double d[3] = {x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]}, score = -1e300, wb[4] = {0, 0, 0, 0}, s = 0, w[4], wmin;
+    int    ib = -1, slot;
+    /* walk from the last tet towards the smallest coordinate; when v's own coordinate in a tet is
+       negative, moving v to x turns that tet over */
+    for (int i = S->last, steps = 0; i >= 0 && steps <= S->n; steps++) {
+      const double *r = &M->rs[LM_RELOC_STRIDE * i];
+      if ((int)r[15] >= 4) break;
+      wmin = star_bary(r, d, w, &slot);
+      if (wmin > score) {
+        score = wmin, ib = i;
+        for (int k = 0; k < 4; k++) wb[k] = w[k];
+      }
+      if (wmin >= 0) break;
+      if (slot < 0) {
+        if (wmin < -1e-12) {
+          *qmin = -1;
+          PetscFunctionReturn(0);
+        }
+        break;
+      }
+      i = (int)r[16 + slot];
+    }
+    if (score < 0) /* the walk failed: every tet, as LmAMeshStarQuality does */
+      for (LmInt i = 0; i < S->n; i++) {
+        const double *r = &M->rs[LM_RELOC_STRIDE * i];
+        if ((int)r[15] >= 4) continue;
+        wmin = star_bary(r, d, w, &slot);
+        if (wmin > score) {
+          score = wmin, ib = (int)i;
+          for (int k = 0; k < 4; k++) wb[k] = w[k];
+        }
+        if (wmin >= 0) break;
+      }
+    if (ib >= 0 && score < -1e-12 && !bdy) { /* outside the ball of an interior vertex: some tet is inverted */
+      *qmin = -1;
+      PetscFunctionReturn(0);
+    }
+    for (int k = 0; k < 6; k++) mv[k] = m0[k];
+    if (ib >= 0) {
+      const LmInt *c = &M->tet[4 * S->ball[ib]];
+      if (score >= 0) S->last = ib;
+      for (int k = 0; k < 4; k++) wb[k] = PetscMax(wb[k], 0.0), s += wb[k];
+      if (s > 0) {
+        for (int k = 0; k < 6; k++) mv[k] = 0;
+        for (int j = 0; j < 4; j++) {
+          const double *mj = c[j] == v ? m0 : &M->met[6 * c[j]];
+          for (int k = 0; k < 6; k++) mv[k] += wb[j] / s * mj[k];
+        }
+      }
+    }
+  }
+  for (LmInt s0 = -1; s0 < S->n; s0++) {
+    LmInt         i = s0 < 0 ? S->worst : s0;
+    const LmInt  *c = &M->tet[4 * S->ball[i]];
+    const double *r = &M->rs[LM_RELOC_STRIDE * i], *p[4];
+    double        m[6], qi;
+    int           lv = (int)r[15] % 4;
+    if (s0 >= 0 && i == S->worst) continue;
+    for (int k = 0; k < 4; k++) p[k] = k == lv ? x : &M->xyz[3 * c[k]];
+    for (int k = 0; k < 6; k++) m[k] = 0.25 * (mv[k] + r[9 + k]);
+    qi = LmARadiusRatio(p[0], p[1], p[2], p[3], m);
+    if (!(qi > cutoff)) {
+      *qmin = qi;
+      PetscFunctionReturn(0);
+    }
+    if (qi < q) q = qi, imin = (int)i;
+  }
+  if (bdy) /* its boundary triangles may not fold or leave the surface's tangent plane */
+    for (LmInt i = 0; i < S->n; i++) {
+      const LmInt *c = &M->tet[4 * S->ball[i]];
+      int          lv = (int)M->rs[LM_RELOC_STRIDE * i + 15] % 4;
+      for (int f = 0; f < 4; f++) {
+        const double *p[3];
+        double        n0[3];
+        PetscBool     tok;
+        if (f == lv || M->adj[4 * S->ball[i] + f] >= 0) continue;
+        LmAMeshFaceNormal(M, S->ball[i], f, n0); /* v is at x0 in M->xyz during the search */
+        for (int k = 0; k < 3; k++) p[k] = c[LmAFace[f][k]] == v ? x : &M->xyz[3 * c[LmAFace[f][k]]];
+        PetscCall(LmAMeshBdyTurnOK(M, M->ftag[4 * S->ball[i] + f], n0, p[0], p[1], p[2], &tok));
+        if (!tok) {
+          *qmin = -1;
+          PetscFunctionReturn(0);
+        }
+      }
+    }
+  *qmin = q;
+  *iw   = imin;
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
 {
   LmInt     n, *ball = M->ball, nd = 0;
   double    x0[3], xb[3], m0[6], nrm[3] = {0, 0, 0}, dir[LM_RELOC_MAXDIR][3], oldmin = 1e300, best, lam[3], vec[9], step;
   PetscBool bdy = (M->vflag[v] & LM_AV_BDY) ? PETSC_TRUE : PETSC_FALSE;
+  LmAStar   S = {NULL, 0, 0, 0};
 
   PetscFunctionBegin;
   *done = PETSC_FALSE;
@@ -90,30 +259,34 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
       double p = LmDot3(dir[d], nrm);
       for (int k = 0; k < 3; k++) dir[d][k] -= p * nrm[k];
     }
-  best       = oldmin;
-  step       = 0.4;
-  M->movemet = m0;
+  best = oldmin;
+  step = 0.4;
+  PetscCall(star_prepare(M, v, ball, n, &S));
   for (int k = 0; k < 3; k++) xb[k] = x0[k];
   for (int it = 0; it < 60 && step > 0.01; it++) {
-    double    xc[3], q, cand[3] = {0, 0, 0};
+    double    xc[3], q = 0, cand[3] = {0, 0, 0};
     PetscBool improved = PETSC_FALSE;
+    int       iw = 0, cw = S.worst;
     for (int d = 0; d < nd; d++)
       for (int s = -1; s <= 1; s += 2) {
         for (int k = 0; k < 3; k++) xc[k] = xb[k] + s * step * dir[d][k];
         if (bdy) PetscCall(LmAMeshProject(M, M->vtag[v], xc));
-        PetscCall(LmAMeshStarQuality(M, v, ball, n, x0, xc, bdy, &q, NULL));
+        PetscCall(star_eval(M, &S, v, x0, m0, xc, bdy, best * 1.001 + 1e-12, &q, &iw));
         if (q > best * 1.001 + 1e-12) {
           best     = q;
           improved = PETSC_TRUE;
+          cw       = iw;
           for (int k = 0; k < 3; k++) cand[k] = xc[k];
         }
       }
-    if (improved)
+    if (improved) {
       for (int k = 0; k < 3; k++) xb[k] = cand[k];
-    else step *= 0.5;
+      S.worst = cw;
+    } else step *= 0.5;
   }
-  if (best > oldmin * 1.001 + 1e-12) {
+  if (best > oldmin * 1.001 + 1e-12) { /* measured again with the robust predicates */
     double q;
+    M->movemet = m0;
     PetscCall(LmAMeshStarQuality(M, v, ball, n, x0, xb, bdy, &q, NULL));
     M->movemet = NULL;
     if (q > oldmin) {

@@ -77,6 +77,12 @@ PetscErrorCode LmAdaptSmoothVertex(LmAMesh *M, LmInt v, PetscBool *done)
     }
   }
   if (!cnt) PetscFunctionReturn(0);
+  if (M->smemo) { /* the outcome depends on the ball only: refused before and unchanged since, skip it */
+    LmInt newest = 0;
+    for (LmInt i = 0; i < n; i++) newest = PetscMax(newest, M->stamp[ball[i]]);
+    if (newest < M->vtry[v]) PetscFunctionReturn(0);
+    M->vtry[v] = M->curstamp;
+  }
   oldmean /= n;
   for (int k = 0; k < 3; k++) target[k] /= cnt, x0[k] = M->xyz[3 * v + k];
   for (int k = 0; k < 6; k++) m0[k] = M->met[6 * v + k];

@@ -5,8 +5,9 @@
  * metric radius ratio falls below min(floor, worst of the shell). */
 #include "adaptimpl.h"
 
-/* worst metric quality of the nn children (M->tv) of a split with the new vertex m at x; -1 when one
-   is not positive or (bdycheck) a child of a boundary triangle turns by more than -adapt_bdy_angle from it */
+/* worst metric quality of the nn children (M->tv) of a split with the new vertex m at x, each child's in
+   M->tq; -1 when one is not positive or (bdycheck) a child of a boundary triangle turns by more than
+   -adapt_bdy_angle from it (then M->tq is incomplete) */
 static PetscErrorCode children_quality(LmAMesh *M, const LmInt *sh, LmInt nn, LmInt m, const double x[3], PetscBool bdycheck, double *qmin)
 {
   double q = 1e300;
@@ -21,7 +22,8 @@ static PetscErrorCode children_quality(LmAMesh *M, const LmInt *sh, LmInt nn, Lm
       q = -1;
       break;
     }
-    q = PetscMin(q, LmAMeshTetQuality(M, nv));
+    M->tq[j] = LmAMeshTetQuality(M, nv);
+    q        = PetscMin(q, M->tq[j]);
     for (int f = 0; f < 4 && q > 0; f++) { /* children of a boundary face of the parent (same local face index) */
       double    n0[3];
       PetscBool tok;
@@ -40,7 +42,7 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
 {
   LmInt     n, sh[64], ring[66], m, flag = 0, tag = 0, nn = 0;
   PetscBool open, ok;
-  double    x[3], met[6], w[2] = {0.5, 0.5}, oldmin = 1e300, newmin = 1e300;
+  double    x[3], met[6], w[2] = {0.5, 0.5}, oldmin = 1e300, newmin = 1e300, lab = LmAMeshEdgeLength(M, a, b);
   LmInt     ab[2] = {a, b};
 
   PetscFunctionBegin;
@@ -91,7 +93,7 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
     }
   }
   PetscCall(children_quality(M, sh, nn, m, M->xyz + 3 * m, PETSC_FALSE, &newmin));
-  if (newmin < (M->strict ? M->qfloor : M->relax ? 0.5 * oldmin : PetscMin(M->qfloor, oldmin)) && !(flag & (LM_AV_CORNER | LM_AV_RIDGE)) && M->relax && (M->strict || LmAMeshEdgeLength(M, a, b) > 1.6)) {
+  if (newmin < (M->strict ? M->qfloor : M->relax ? 0.5 * oldmin : PetscMin(M->qfloor, oldmin)) && !(flag & (LM_AV_CORNER | LM_AV_RIDGE)) && M->relax && (M->strict || lab > 1.6)) {
     /* the midpoint is not always the best place: search along the edge and across it (in the
        tangent plane for a boundary edge, then projected) for the position maximising the worst child */
     double x0[3], xb[3], dir[3][3], nrm[3] = {0, 0, 0}, step = 0.25, best = newmin, lam[3], vec[9];
@@ -135,14 +137,14 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
     if (M->mfn) PetscCall(M->mfn(M->mctx, xb, &M->met[6 * m]));
   }
   if (newmin <= 0) {
-    PetscCall(PetscInfo(NULL, "split (%d,%d) length %g%s: a new tet is not positive\n", (int)a, (int)b, LmAMeshEdgeLength(M, a, b), open ? " (boundary)" : ""));
+    PetscCall(PetscInfo(NULL, "split (%d,%d) length %g%s: a new tet is not positive\n", (int)a, (int)b, lab, open ? " (boundary)" : ""));
     goto reject;
   }
-  for (LmInt j = 0; j < nn; j++) M->tq[j] = LmAMeshTetQuality(M, &M->tv[4 * j]);
-  /* a much too long edge is split whenever valid (its tets are poor anyway); otherwise the worst
-     quality may not fall below min(floor, worst of the shell) */
-  if (LmAMeshEdgeLength(M, a, b) < 2.0 * M->lmax && newmin < (M->relax ? 0.5 * oldmin : PetscMin(M->qfloor, oldmin))) {
-    PetscCall(PetscInfo(NULL, "split (%d,%d) length %g%s: quality %g, shell %g\n", (int)a, (int)b, LmAMeshEdgeLength(M, a, b), open ? " (boundary)" : "", newmin, oldmin));
+  /* the children's qualities are in M->tq (children_quality at the chosen point); a much too long edge
+     is split whenever valid (its tets are poor anyway); otherwise the worst quality may not fall below
+     min(floor, worst of the shell) */
+  if (lab < 2.0 * M->lmax && newmin < (M->relax ? 0.5 * oldmin : PetscMin(M->qfloor, oldmin))) {
+    PetscCall(PetscInfo(NULL, "split (%d,%d) length %g%s: quality %g, shell %g\n", (int)a, (int)b, lab, open ? " (boundary)" : "", newmin, oldmin));
     goto reject;
   }
   if (newmin < 1e-3 || (M->strict && !(newmin > oldmin * 1.001 + 1e-9))) goto reject;

@@ -388,7 +388,8 @@ PetscErrorCode LmAMeshAddVertex(LmAMesh *M, const double x[3], const double m[6]
     PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)c, &M->vtag));
     PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)c, &M->v2t));
     PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)c, &M->vmark));
-    for (LmInt i = M->pcap; i < c; i++) M->vmark[i] = 0;
+    PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)c, &M->vtry));
+    for (LmInt i = M->pcap; i < c; i++) M->vmark[i] = 0, M->vtry[i] = 0;
     M->pcap = c;
   }
   for (int k = 0; k < 3; k++) M->xyz[3 * M->np + k] = x[k];
@@ -520,6 +521,7 @@ PetscErrorCode LmAMeshCreate(LmVolume v, const double *met, double cos_ridge, Lm
   PetscCall(PetscCalloc1((size_t)v->np, &M->vtag));
   PetscCall(PetscMalloc1((size_t)v->np, &M->v2t));
   PetscCall(PetscCalloc1((size_t)v->np, &M->vmark));
+  PetscCall(PetscCalloc1((size_t)v->np, &M->vtry));
   PetscCall(PetscArraycpy(M->xyz, v->xyz, 3 * (size_t)v->np));
   for (LmInt i = 0; i < v->np; i++) {
     PetscCheck(LmMetricDet(&met[6 * i]) > 0 && met[6 * i] > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: metric at vertex %d is not positive definite", v->name, (int)i);
@@ -655,6 +657,7 @@ PetscErrorCode LmAMeshDestroy(LmAMesh *M)
   PetscCall(PetscFree(M->vtag));
   PetscCall(PetscFree(M->v2t));
   PetscCall(PetscFree(M->vmark));
+  PetscCall(PetscFree(M->vtry));
   PetscCall(PetscFree(M->tet));
   PetscCall(PetscFree(M->adj));
   PetscCall(PetscFree(M->ftag));
@@ -682,6 +685,7 @@ PetscErrorCode LmAMeshDestroy(LmAMesh *M)
   PetscCall(PetscFree(M->nltag));
   PetscCall(PetscFree(M->efkey));
   PetscCall(PetscFree(M->efgen));
+  PetscCall(PetscFree(M->rs));
   PetscFunctionReturn(0);
 }
 
