@@ -489,6 +489,7 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     prev = ns + nc;
     if (ns + nc == 0 || (it >= 3 && (ns + nc < 0.01 * M.nalive || stall >= 3))) break;
   }
+  clock_t c1 = clock();
   for (int k = 0; k < 12; k++) { /* final improvement */
     LmInt nw = 0, nm = 0, nb = 0;
     LmInt nr = 0;
@@ -498,6 +499,7 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (a->smooth) PetscCall(sweep_relocate(&M, 2 * a->qfloor, &nr));
     if (nw + nm + nb + nr == 0) break;
   }
+  clock_t c2 = clock();
   if (a->wallsplit) {
     LmInt nws = 0, nw = 0, nm = 0;
     PetscCall(sweep_wall_tets(&M, &nws));
@@ -505,6 +507,7 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (nws && a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
     if (a->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: %d interior edges of all-boundary tets split\n", (int)nws));
   }
+  clock_t c3 = clock();
   for (int k = 0, since = 0; k < 8; k++) { /* final sliver removal below the floor */
     LmInt nmoves = 0, nleft = 0, s0 = M.curstamp + 1;
     PetscCall(sweep_sliver(&M, 3 * a->qfloor, a->swap, since, &nmoves, &nleft));
@@ -512,6 +515,7 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     PetscCall(PetscInfo(NULL, "sliver round %d: %d tets below %g, %d moves\n", k, (int)nleft, 3 * a->qfloor, (int)nmoves));
     if (!nleft || !nmoves) break;
   }
+  PetscCall(PetscInfo(NULL, "cpu s: main loop %.2f, final improvement %.2f, wall tets %.2f, sliver stage %.2f\n", (double)(c1 - c0) / CLOCKS_PER_SEC, (double)(c2 - c1) / CLOCKS_PER_SEC, (double)(c3 - c2) / CLOCKS_PER_SEC, (double)(clock() - c3) / CLOCKS_PER_SEC));
   PetscCall(LmAMeshExport(&M, in, out, metout));
   PetscCall(PetscTime(&t1));
   a->rep.seconds     = t1 - t0;

@@ -10,7 +10,7 @@
  * 60 x 80 candidates per vertex: each is measured with a cut-off (star_eval), worst tet first. */
 #include "adaptimpl.h"
 
-#define LM_RELOC_MAXDIR 40
+#define LM_RELOC_MAXDIR 20
 
 /* The ball of v prepared for the search: per tet (LM_RELOC_STRIDE doubles in M->rs) the gradients of the
  * barycentric coordinates of its three vertices other than v in the unmoved tet (9; w_k(x) = g_k . (x - x0),
@@ -263,7 +263,7 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
   step = 0.4;
   PetscCall(star_prepare(M, v, ball, n, &S));
   for (int k = 0; k < 3; k++) xb[k] = x0[k];
-  for (int it = 0; it < 60 && step > 0.01; it++) {
+  for (int it = 0; it < 60 && step > 0.02; it++) {
     double    xc[3], q = 0, cand[3] = {0, 0, 0};
     PetscBool improved = PETSC_FALSE;
     int       iw = 0, cw = S.worst;
