@@ -7,7 +7,7 @@
  * vertex searches in its tangent plane and each candidate is projected back onto its patch; the move
  * must keep every tet positive (LmOrient3d) and turn no boundary triangle by more than
  * -adapt_bdy_angle.  Ridge vertices, corners and vertices on internal interfaces do not move.  Up to
- * 60 x 80 candidates per vertex: each is measured with a cut-off (star_eval), worst tet first. */
+ * 60 x 40 candidates per vertex: each is measured with a cut-off (star_eval), worst tet first. */
 #include "adaptimpl.h"
 
 #define LM_RELOC_MAXDIR 20
