@@ -70,8 +70,10 @@ PETSC_EXTERN PetscErrorCode LmNSGetNodes(LmNS ns, LmInt *nv, LmInt *ne, const Lm
    With a guess, LmNSSolve does no Stokes solve and no Re continuation: Newton at the full Re directly.
    u = NULL clears the guess.  Every rank passes the same arrays.  Not collective. */
 PETSC_EXTERN PetscErrorCode LmNSSetInitialGuess(LmNS ns, const double *u, const double *p);
-/* LmNSSolve - Stokes solve, then Newton (with Re continuation when -ns_re_steps > 1).  A diverged Newton or
-   Krylov solve is an error naming the step, the reason and the residual.  Collective. */
+/* LmNSSolve - Stokes solve, then Newton with adaptive continuation in Re (initial increment 1/-ns_re_steps; a
+   diverged Newton or Krylov solve is retried from the last converged Re with half the increment, at most
+   -ns_re_halvings times in a row).  A solve that still diverges is an error naming the step, the reason and the
+   residual.  Collective. */
 PETSC_EXTERN PetscErrorCode LmNSSolve(LmNS ns);
 
 /* Results, after LmNSSolve (valid on every rank).  Nodes: the mesh vertices 0..nv-1, then one node per edge
@@ -126,6 +128,8 @@ PETSC_EXTERN PetscErrorCode LmNSWriteResults(LmNS ns, const char *outdir);
 /* Statistics of the last solve. */
 typedef struct {
   PetscInt newton_its, krylov_its, nsteps;
+  PetscInt nse_newton_its, nse_krylov_its; /* the same over the Navier-Stokes steps only (Stokes guess excluded) */
+  PetscInt nfailed;         /* continuation attempts that failed and were retried with a smaller Re increment */
   double   jacobian_rate;   /* P2 tets per second per rank, Jacobian assembly */
   double   time_solve, time_jacobian; /* wall time of the solve; CPU time in Jacobian assembly */
   PetscInt ndofs;

@@ -16,6 +16,7 @@ PetscErrorCode LmNSCreate(MPI_Comm comm, LmNS *ns)
   s->unit         = 1.0;
   s->gamma_factor = 1.0;
   s->re_steps     = 1;
+  s->re_halvings  = 5;
   s->max_it       = 30;
   s->rtol         = 1e-9;
   s->atol         = 1e-30;
@@ -217,6 +218,7 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
   PetscCall(PetscOptionsReal("-ns_re", "inlet Reynolds number rho U D_h / mu (used without -ns_flow_rate)", "LmNSSetReynolds", ns->re, &ns->re, &set));
   if (set) PetscCall(LmNSSetReynolds(ns, ns->re));
   PetscCall(PetscOptionsInt("-ns_re_steps", "continuation steps in Re (inflow scaled by k/steps)", "LmNSSolve", ns->re_steps, &ns->re_steps, NULL));
+  PetscCall(PetscOptionsInt("-ns_re_halvings", "continuation: a failed Newton solve is retried from the last converged Re with half the increment, at most this many times in a row", "LmNSSolve", ns->re_halvings, &ns->re_halvings, NULL));
   PetscCall(PetscOptionsReal("-ns_gamma", "grad-div parameter as a multiple of max(mu, rho U D_h)", "LmNSSolve", ns->gamma_factor, &ns->gamma_factor, NULL));
   PetscCall(PetscOptionsString("-ns_inlet_profile", "inlet velocity (m/s, into the fluid) as an expression in x, y, z (mesh units), r (distance to the cap centroid), R (cap radius sqrt(A/pi)); scaled to -ns_flow_rate / -ns_re if given", "LmNSSetInletProfile", ns->inlet_expr_src, ns->inlet_expr_src, sizeof(ns->inlet_expr_src), &set));
   if (set) PetscCall(LmNSSetInletProfile(ns, ns->inlet_expr_src));
@@ -237,6 +239,7 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
   PetscOptionsEnd();
   PetscCheck(ns->rho >= 0 && ns->mu > 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_rho %g must be >= 0 and -ns_mu %g > 0", ns->rho, ns->mu);
   PetscCheck(ns->re_steps >= 1 && ns->re_steps <= 60, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_steps %d must be in [1, 60]", (int)ns->re_steps);
+  PetscCheck(ns->re_halvings >= 0 && ns->re_halvings <= 20, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_halvings %d must be in [0, 20]", (int)ns->re_halvings);
   PetscCheck(ns->gamma_factor >= 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_gamma %g must be >= 0", ns->gamma_factor);
   PetscCheck(ns->max_it >= 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_max_it %d must be >= 1", (int)ns->max_it);
   PetscFunctionReturn(0);
@@ -286,7 +289,9 @@ static PetscErrorCode apply_dirichlet(LmNS ns, Vec X)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode solve_step(LmNS ns, const char *what)
+/* one SNES solve at the current inflow_scale / conv_scale from ns->X; *ok = converged (and finite).  Every attempt
+   goes into the history (a failed one with its DIVERGED_* reason); the caller decides what a failure means. */
+static PetscErrorCode solve_step(LmNS ns, const char *what, PetscBool *ok)
 {
   SNESConvergedReason reason;
   PetscInt            its, lits;
@@ -316,14 +321,16 @@ static PetscErrorCode solve_step(LmNS ns, const char *what)
   PetscCall(SNESGetIterationNumber(ns->snes, &its));
   PetscCall(SNESGetLinearSolveIterations(ns->snes, &lits));
   PetscCall(SNESGetFunctionNorm(ns->snes, &fnorm));
-  PetscCheck(reason > 0, ns->comm, PETSC_ERR_NOT_CONVERGED, "%s (inflow x %g) did not converge: %s after %d Newton iterations, residual %g (%d Krylov iterations in all); try -ns_re_steps N for continuation in Re, or -ns_direct", what, ns->inflow_scale, SNESConvergedReasons[reason], (int)its, (double)fnorm, (int)lits);
-  {
+  *ok = reason > 0 && !PetscIsInfOrNanReal(fnorm) ? PETSC_TRUE : PETSC_FALSE;
+  if (*ok) {
     Vec       r;
     PetscReal rn;
     PetscCall(SNESGetFunction(ns->snes, &r, NULL, NULL));
     PetscCall(VecNorm(r, NORM_2, &rn));
-    PetscCheck(!PetscIsInfOrNanReal(rn), ns->comm, PETSC_ERR_FP, "%s: residual is not finite", what);
+    if (PetscIsInfOrNanReal(rn)) *ok = PETSC_FALSE;
   }
+  PetscCall(PetscInfo(ns->snes, "%s (inflow x %g): %s after %d Newton iterations, residual %g -> %g, %d Krylov iterations\n", what, ns->inflow_scale, SNESConvergedReasons[reason], (int)its, (double)fnorm0, (double)fnorm, (int)lits));
+  PetscCall(PetscSNPrintf(ns->last_failure, sizeof(ns->last_failure), "%s (inflow x %g): %s after %d Newton iterations, residual %g (%d Krylov iterations)", what, ns->inflow_scale, SNESConvergedReasons[reason], (int)its, (double)fnorm, (int)lits));
   if (ns->nhist < 64) {
     ns->hist_newton[ns->nhist] = its;
     ns->hist_krylov[ns->nhist] = lits;
@@ -336,6 +343,65 @@ static PetscErrorCode solve_step(LmNS ns, const char *what)
   ns->stats.newton_its += its;
   ns->stats.krylov_its += lits;
   ns->stats.nsteps++;
+  if (ns->conv_scale > 0) {
+    ns->stats.nse_newton_its += its;
+    ns->stats.nse_krylov_its += lits;
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Adaptive continuation in Re (the inflow scale s, Re proportional to s): from the Stokes solution at s = 1/K,
+   Newton at s + ds with ds = 1/K (-ns_re_steps K); a failed Newton or Krylov solve (any SNES DIVERGED_* reason)
+   restores the last converged state, halves ds and tries again (at most -ns_re_halvings times in a row); after a
+   success ds doubles again up to 1/K.  The start of each attempt is the last converged state scaled by
+   s_new / s_old (exact for Stokes flow, consistent with the new inflow data; without a body force).  A solve that
+   still fails with the smallest increment is an error naming the step, the reason and the residual. */
+static PetscErrorCode continuation(LmNS ns)
+{
+  const PetscInt K     = ns->re_steps;
+  PetscReal      s_acc = 1.0 / K, ds = 1.0 / K, s_try;
+  PetscBool      newton_acc = PETSC_FALSE; /* Xacc is a Navier-Stokes solution (else the Stokes one) */
+  PetscInt       halvings = 0, attempt = 0;
+  Vec            Xacc;
+
+  PetscFunctionBegin;
+  PetscCall(VecDuplicate(ns->X, &Xacc));
+  PetscCall(VecCopy(ns->X, Xacc));
+  ns->conv_scale = 1;
+  /* the first attempt is the Newton solve at the Stokes level itself */
+  s_try = s_acc;
+  for (;;) {
+    char      what[96];
+    PetscBool ok;
+    PetscCall(VecCopy(Xacc, ns->X));
+    if (!ns->force && s_try != s_acc) PetscCall(VecScale(ns->X, s_try / s_acc));
+    ns->inflow_scale = s_try;
+    attempt++;
+    PetscCall(PetscSNPrintf(what, sizeof(what), "Newton solve %d of the continuation", (int)attempt));
+    PetscCall(solve_step(ns, what, &ok));
+    if (ok) {
+      PetscCall(VecCopy(ns->X, Xacc));
+      s_acc      = s_try;
+      newton_acc = PETSC_TRUE;
+      halvings   = 0;
+      if (s_acc >= 1) break;
+      ds    = PetscMin(2 * ds, 1.0 / K);
+      s_try = PetscMin(1.0, s_acc + ds);
+      continue;
+    }
+    ns->stats.nfailed++;
+    PetscCheck(halvings < ns->re_halvings, ns->comm, PETSC_ERR_NOT_CONVERGED, "%s did not converge, also after %d halvings of the Re increment (last converged: %s at Re x %g); try -ns_re_steps N (N > %d), -ns_re_halvings, or -ns_direct", ns->last_failure, (int)halvings, newton_acc ? "Newton" : "the Stokes guess", (double)s_acc, (int)K);
+    halvings++;
+    if (newton_acc) {
+      ds    = 0.5 * (s_try - s_acc);
+      s_try = s_acc + ds;
+    } else {
+      /* nothing converged yet above the Stokes level: Newton at a lower Re, from the Stokes solution scaled down */
+      s_try = 0.5 * s_try;
+    }
+    PetscCall(PetscInfo(ns->snes, "%s: back to Re x %g, trying Re x %g\n", ns->last_failure, (double)s_acc, (double)s_try));
+  }
+  PetscCall(VecDestroy(&Xacc));
   PetscFunctionReturn(0);
 }
 
@@ -343,6 +409,7 @@ PetscErrorCode LmNSSolve(LmNS ns)
 {
   PetscLogDouble t0, t1;
   PetscInt       K;
+  PetscBool      ok;
 
   PetscFunctionBegin;
   PetscCall(PetscTime(&t0));
@@ -358,22 +425,16 @@ PetscErrorCode LmNSSolve(LmNS ns)
     PetscCall(load_guess(ns, ns->X));
     ns->conv_scale   = ns->rho > 0 ? 1 : 0;
     ns->inflow_scale = 1.0;
-    PetscCall(solve_step(ns, ns->rho > 0 ? "Newton from the initial guess" : "Stokes solve from the initial guess"));
+    PetscCall(solve_step(ns, ns->rho > 0 ? "Newton from the initial guess" : "Stokes solve from the initial guess", &ok));
+    PetscCheck(ok, ns->comm, PETSC_ERR_NOT_CONVERGED, "%s did not converge; try without the initial guess (Re continuation), or -ns_direct", ns->last_failure);
   } else {
     /* Stokes initial guess at the first continuation level */
     ns->conv_scale   = 0;
     ns->inflow_scale = 1.0 / K;
-    PetscCall(solve_step(ns, "Stokes solve"));
+    PetscCall(solve_step(ns, "Stokes solve", &ok));
+    PetscCheck(ok, ns->comm, PETSC_ERR_NOT_CONVERGED, "%s did not converge; try -ns_direct", ns->last_failure);
   }
-  if (ns->rho > 0 && !ns->guess_u) {
-    ns->conv_scale = 1;
-    for (PetscInt k = 1; k <= K; k++) {
-      char what[64];
-      ns->inflow_scale = (double)k / K;
-      PetscCall(PetscSNPrintf(what, sizeof(what), "Newton step %d of %d", (int)k, (int)K));
-      PetscCall(solve_step(ns, what));
-    }
-  }
+  if (ns->rho > 0 && !ns->guess_u) PetscCall(continuation(ns));
   /* gather */
   PetscCall(VecScatterBegin(ns->toall, ns->X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
   PetscCall(VecScatterEnd(ns->toall, ns->X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));

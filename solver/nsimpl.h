@@ -85,7 +85,8 @@ struct _p_LmNS {
   double      rho, mu, unit, gamma_factor, gamma;
   double      flow_rate, re;
   PetscBool   set_q, set_re, direct, curved_wall;
-  PetscInt    re_steps, max_it;
+  PetscInt    re_steps, re_halvings, max_it; /* continuation: initial increment 1/re_steps, halvings allowed */
+  char        last_failure[256];             /* ns.c: the last SNES solve, for the error message */
   double      rtol, atol;
   double      fscale;       /* residual norm at the start of the solve (Dirichlet data only): absolute floor */
   double      conv_scale;   /* multiplies rho in the convection term (0 for Stokes) */

@@ -120,8 +120,8 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
   PetscFunctionBegin;
   PetscOptionsBegin(ns->comm, NULL, "lumen Navier-Stokes linear solver", "LmNS");
   PetscCall(PetscOptionsEList("-ns_schur", "Schur complement approximation: graddiv (-(mu+gamma) M_p^-1) or pcd (pressure convection-diffusion + grad-div)", "LmNSSolve", schurs, 2, schurs[schur], &schur, NULL));
-  ns->guess_rtol = ns->direct ? 1e-3 : 0;
-  PetscCall(PetscOptionsReal("-ns_guess_rtol", "relative accuracy of the Stokes solve that is Newton's initial guess (0: like a Newton step; -ns_direct: default 1e-3, by the block preconditioner)", "LmNSSolve", ns->guess_rtol, &ns->guess_rtol, NULL));
+  ns->guess_rtol = 1e-3;
+  PetscCall(PetscOptionsReal("-ns_guess_rtol", "relative accuracy of the Stokes solve that is Newton's initial guess: one Krylov solve to a tenth of it (0: solved like a Newton step, with the Eisenstat-Walker sequence; -ns_direct: by the block preconditioner)", "LmNSSolve", ns->guess_rtol, &ns->guess_rtol, NULL));
   ns->refactor_its = 10;
   PetscCall(PetscOptionsInt("-ns_refactor_its", "-ns_direct: factorise again when GMRES with the kept LU needed more iterations than this", "LmNSSolve", ns->refactor_its, &ns->refactor_its, NULL));
   PetscOptionsEnd();

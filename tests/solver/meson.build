@@ -12,3 +12,5 @@ e = executable('test_poiseuille_volume', 'test_poiseuille_volume.c', dependencie
 test('solver_poiseuille_volume', e, env : test_env, suite : ['solver'], timeout : 300)
 e = executable('test_inlet_profile', 'test_inlet_profile.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
 test('solver_inlet_profile', e, env : test_env, suite : ['solver', 'asan'], timeout : 300)
+e = executable('test_pcd', 'test_pcd.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
+test('solver_pcd', e, env : test_env, suite : ['solver', 'asan'], timeout : 300)
