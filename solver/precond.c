@@ -13,7 +13,10 @@
  *   S^{-1} ~ -M_p^{-1} (F_p A_p^{-1} + gamma I)     (-ns_schur pcd: pressure convection-diffusion, pcd.c),
  * given to PETSc as the user Schur matrix (a MATSHELL applied through PCMAT; M_p^{-1} by Jacobi, prefix
  * -ns_pcd_mp_).  The velocity block is solved by 5 GMRES iterations (rtol 1e-2) preconditioned by smoothed-
- * aggregation AMG (PCGAMG, block size 3).  Newton is inexact (Eisenstat-Walker forcing, -snes_ksp_ew).
+ * aggregation AMG (PCGAMG, block size 3) with SOR level smoothers (Richardson/SOR: Chebyshev/Jacobi, the GAMG
+ * default, needs an SPD-like spectrum; on the convection-dominated, anisotropic boundary-layer block it took the
+ * arch phantom's Stokes guess 285 outer iterations against 31, and the coarse pipe 60 -> 39 per Newton step).
+ * FGMRES(200) stops at 400 iterations: a failed solve is retried by the Re continuation (ns.c).  Newton is inexact (Eisenstat-Walker forcing, -snes_ksp_ew).
  * Measured (docs/solver.md): with an exact velocity solve the outer count is 4-7 per Newton step and mesh-
  * independent (pipe, Re 450, coarse and medium), so the Schur approximation is sound; the growth of the default's
  * count with the mesh comes from the AMG velocity solve of the grad-div block.  Accurate inner solves
@@ -92,7 +95,7 @@ static PetscErrorCode setup_fieldsplit(LmNS ns)
   }
   PetscCall(KSPSetType(ksp, KSPFGMRES));
   PetscCall(KSPGMRESSetRestart(ksp, 200));
-  PetscCall(KSPSetTolerances(ksp, 1e-8, PETSC_DEFAULT, PETSC_DEFAULT, 1000));
+  PetscCall(KSPSetTolerances(ksp, 1e-8, PETSC_DEFAULT, PETSC_DEFAULT, 400));
   PetscCall(PCSetType(pc, PCFIELDSPLIT));
   PetscCall(PCFieldSplitSetIS(pc, "0", isu));
   PetscCall(PCFieldSplitSetIS(pc, "1", isp));
@@ -107,6 +110,8 @@ static PetscErrorCode setup_fieldsplit(LmNS ns)
   PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_max_it", "5"));
   PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_rtol", "1e-2"));
   PetscCall(LmNSDefaultOption("-fieldsplit_0_pc_type", "gamg"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_mg_levels_ksp_type", "richardson"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_mg_levels_pc_type", "sor"));
   PetscCall(LmNSDefaultOption("-fieldsplit_1_ksp_type", "preonly"));
   PetscCall(LmNSDefaultOption("-fieldsplit_1_pc_type", "mat"));
   PetscFunctionReturn(0);
