@@ -58,7 +58,7 @@ PETSC_EXTERN PetscErrorCode LmNSSetBodyForce(LmNS ns, LmNSPointFn f, void *ctx);
 PETSC_EXTERN PetscErrorCode LmNSSetBoundaryVelocity(LmNS ns, LmNSPointFn g, void *ctx);
 PETSC_EXTERN PetscErrorCode LmNSSetOutletTraction(LmNS ns, LmNSPointFn h, void *ctx);
 /* LmNSSetFromOptions - options with prefix -ns_ (see -help): -ns_rho -ns_mu -ns_flow_rate -ns_re -ns_re_steps
-   -ns_gamma -ns_direct -ns_rtol -ns_atol -ns_max_it, and -mesh_unit mm|cm|m.  Collective. */
+   -ns_re_halvings -ns_gamma -ns_direct -ns_rtol -ns_atol -ns_max_it, and -mesh_unit mm|cm|m.  Collective. */
 PETSC_EXTERN PetscErrorCode LmNSSetFromOptions(LmNS ns);
 /* LmNSGetNodes - the P2 node numbering, valid right after LmNSSetMesh (before the solve): nodes 0..nv-1 are the
    mesh vertices, nodes nv..nv+ne-1 the edge midpoints, edge e joining vertices edges[2e], edges[2e+1].  Use it to
