@@ -126,7 +126,7 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
   PetscOptionsBegin(ns->comm, NULL, "lumen Navier-Stokes linear solver", "LmNS");
   PetscCall(PetscOptionsEList("-ns_schur", "Schur complement approximation: graddiv (-(mu+gamma) M_p^-1) or pcd (pressure convection-diffusion + grad-div)", "LmNSSolve", schurs, 2, schurs[schur], &schur, NULL));
   ns->guess_rtol = 1e-3;
-  PetscCall(PetscOptionsReal("-ns_guess_rtol", "relative accuracy of the Stokes solve that is Newton's initial guess: one Krylov solve to a tenth of it (0: solved like a Newton step, with the Eisenstat-Walker sequence; -ns_direct: by the block preconditioner)", "LmNSSolve", ns->guess_rtol, &ns->guess_rtol, NULL));
+  PetscCall(PetscOptionsReal("-ns_guess_rtol", "relative accuracy of the Stokes solve that is Newton's initial guess: one Krylov solve to a tenth of it (0: solved like a Newton step, with the Eisenstat-Walker sequence). Default 1e-3; with -ns_direct the default is 0, the guess by the MUMPS LU, and R > 0 solves it by the block preconditioner", "LmNSSolve", ns->guess_rtol, &ns->guess_rtol, NULL));
   ns->refactor_its = 10;
   PetscCall(PetscOptionsInt("-ns_refactor_its", "-ns_direct: factorise again when GMRES with the kept LU needed more iterations than this", "LmNSSolve", ns->refactor_its, &ns->refactor_its, NULL));
   PetscOptionsEnd();
@@ -137,8 +137,8 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
     /* GMRES on the current Jacobian, preconditioned by a MUMPS LU that is kept (across the Newton iterations and
        the continuation steps: -snes_lag_preconditioner -2, i.e. built once, with persistence) until GMRES needs
        more than -ns_refactor_its iterations; then the next Newton iteration factorises again (direct_refactor).
-       The Stokes initial guess is solved by the block preconditioner to -ns_guess_rtol (LmNSSolverSetStep): a
-       guess needs no LU of its own. */
+       The Stokes initial guess is solved by the same LU (ns.c sets -ns_guess_rtol 0 unless the user did), or
+       by the block preconditioner when -ns_guess_rtol > 0 (LmNSSolverSetStep). */
     PetscCall(setup_direct(ns));
     PetscCall(LmNSDefaultOption("-snes_lag_preconditioner", "-2"));
     PetscCall(LmNSDefaultOption("-snes_lag_preconditioner_persists", "1"));
@@ -153,9 +153,9 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
 }
 
 /* The Stokes solve that only gives Newton its initial guess needs no inexact-Newton sequence (it is linear) nor
-   full accuracy: one Krylov solve to a tenth of -ns_guess_rtol (default 0: solve it like a Newton step; 1e-6 saves
-   the Stokes forcing sequence).  Later steps: the Eisenstat-Walker forcing the user chose (default on) and the
-   user's Krylov tolerance.  -ns_direct: the guess by the block preconditioner (if -ns_guess_rtol > 0), the Newton
+   full accuracy: one Krylov solve to a tenth of -ns_guess_rtol (default 1e-3; 0: solve it like a Newton step).
+   Later steps: the Eisenstat-Walker forcing the user chose (default on) and the user's Krylov tolerance.
+   -ns_direct: the guess by the LU (default -ns_guess_rtol 0) or by the block preconditioner (R > 0), the Newton
    steps by GMRES + the kept MUMPS LU, factorised at the first Newton iteration. */
 PetscErrorCode LmNSSolverSetStep(LmNS ns, PetscBool guess)
 {
