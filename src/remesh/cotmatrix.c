@@ -188,7 +188,7 @@ PetscErrorCode LmCotmatrixTriplets(const LmPatch *p, const LmInt *dof, LmInt ndo
         for (int j = 0; j < 3; j++) {
           if (j == k) continue;
           if (uniform) K[k][j] = -0.5;
-          else if (K[k][j] > 0) K[k][j] = 0;
+          else if (K[k][j] > -0.5 * LM_POSITIVE_COT_MIN) K[k][j] = -0.5 * LM_POSITIVE_COT_MIN;
           sum += K[k][j];
         }
         K[k][k] = -sum;

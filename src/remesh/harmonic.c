@@ -41,8 +41,9 @@ PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver solver, double *uv)
+PetscErrorCode LmHarmonicMap(const LmPatch *p, LmMapWeights w, LmMapSolver solver, double *uv)
 {
+  PetscBool uniform = w == LM_WEIGHTS_UNIFORM, positive = w == LM_WEIGHTS_POSITIVE;
   LmInt   *dof, ndof = 0, outer = -1;
   double   best = -1, *fix;
   Mat      A;
@@ -81,7 +82,7 @@ PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver so
     LmTriplets T;
     double    *rhs, *xs;
     PetscCall(PetscMalloc2(2 * (size_t)ndof, &rhs, 2 * (size_t)ndof, &xs));
-    PetscCall(LmCotmatrixTriplets(p, dof, ndof, PETSC_FALSE, PETSC_FALSE, uniform, 2, fix, &T, rhs));
+    PetscCall(LmCotmatrixTriplets(p, dof, ndof, PETSC_FALSE, positive, uniform, 2, fix, &T, rhs));
     PetscCall(LmSparseCholeskySolve(&T, 2, rhs, xs));
     PetscCall(LmTripletsFree(&T));
     for (LmInt v = 0; v < p->nv; v++)
@@ -95,9 +96,9 @@ PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver so
       fu[v] = fix[2 * v];
       fv[v] = fix[2 * v + 1];
     }
-    PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_FALSE, PETSC_FALSE, uniform, fu, &A, &b[0]));
+    PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_FALSE, positive, uniform, fu, &A, &b[0]));
     Mat A2;
-    PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_FALSE, PETSC_FALSE, uniform, fv, &A2, &b[1]));
+    PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_FALSE, positive, uniform, fv, &A2, &b[1]));
     PetscCall(MatDestroy(&A2));
     PetscCall(PetscFree2(fu, fv));
     PetscCall(VecDuplicate(b[0], &x));

@@ -31,6 +31,8 @@ typedef struct {
   LmInt  naspect_over;      /* patches above the bound -remesh_aspect ... */
   LmInt  naspect_small;     /* ... of which too small to split (under 8 h^2 or 16 input triangles) */
   LmInt  nfold_splits;      /* patches split again because their map folded */
+  LmInt  npositive;         /* harmonic map: patches whose cotangent map folded, mapped with the weights
+                               made positive (a convex-combination map, one-to-one) */
   LmInt  nfallback;         /* patches that fell back to the Tutte (uniform-weight) harmonic map */
   LmInt  nfolded_final;     /* folded parameter-plane triangles left (0 = all maps one-to-one) */
   double distortion_max;    /* worst area distortion ratio max/min (3D area / uv area) over patches */

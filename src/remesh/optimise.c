@@ -511,7 +511,7 @@ static PetscErrorCode iso_split_collapse(Iso *Z, PetscBool split, LmInt *nops)
       PetscBool feature = u < 0 || s->tag[u] != s->tag[t];
       if (feature && split) continue;
       /* along a tag line (cap rim), keep at least 6 triangles of each tag: a small cap must not vanish */
-      if (feature && u >= 0 && (!Z->tagcnt || Z->tagcnt[s->tag[t]] <= 2 || Z->tagcnt[s->tag[u]] <= 2)) continue;
+      if (feature && u >= 0 && (!Z->tagcnt || Z->tagcnt[s->tag[t]] <= 1 || Z->tagcnt[s->tag[u]] <= 1)) continue;
       LmInt a = s->tri[3 * t + e], b = s->tri[3 * t + (e + 1) % 3], c = s->tri[3 * t + (e + 2) % 3];
       if (u >= 0 && u < t && (split || feature)) continue;
       int f = -1;
@@ -924,6 +924,101 @@ static PetscErrorCode iso_improve(Iso *Z, LmInt rounds)
   PetscFunctionReturn(0);
 }
 
+/* Point relocation for the worst triangles (a final pass): every free vertex of a triangle below kappa
+   kbad is moved by a compass search in its tangent plane (8 directions, steps from 0.3 down to 0.02 of
+   its ring's mean edge length, each trial point projected onto the input surface) to the position that
+   maximises the smallest kappa of its ring; the move is kept when that minimum rises, no ring triangle
+   turns against the ring normal and the self-intersection guard admits it.  Only the few vertices of
+   bad triangles are visited, so the pass costs little next to the sweeps. */
+static PetscErrorCode relocate_worst(LmSurface s, const LmProjector *pr, LmGuard *G, LmInt *host, const unsigned char *fixed, double kbad, LmInt *vs, LmInt *vt, LmInt *fill, LmInt *nmoved)
+{
+  unsigned char *mark;
+
+  PetscFunctionBegin;
+  *nmoved = 0;
+  PetscCall(PetscArrayzero(vs, s->np + 1));
+  for (LmInt k = 0; k < 3 * s->ntri; k++) vs[s->tri[k] + 1]++;
+  for (LmInt v = 0; v < s->np; v++) vs[v + 1] += vs[v];
+  PetscCall(PetscArraycpy(fill, vs, s->np));
+  for (LmInt k = 0; k < 3 * s->ntri; k++) vt[fill[s->tri[k]]++] = k / 3;
+  PetscCall(PetscCalloc1((size_t)s->np + 1, &mark));
+  for (LmInt t = 0; t < s->ntri; t++) {
+    const LmInt *tv = s->tri + 3 * t;
+    if (LmTriKappa(s->xyz + 3 * tv[0], s->xyz + 3 * tv[1], s->xyz + 3 * tv[2]) < kbad)
+      for (int k = 0; k < 3; k++) mark[tv[k]] = 1;
+  }
+  for (LmInt v = 0; v < s->np; v++) {
+    LmInt nr = vs[v + 1] - vs[v];
+    if (!mark[v] || fixed[v] || nr == 0 || nr > 64) continue;
+    double nrm[3] = {0, 0, 0}, x0[3], xb[3], lsum = 0, kold, ksum, kbest, sbest;
+    LmInt  hb = host[v];
+    for (int i = 0; i < 3; i++) x0[i] = xb[i] = s->xyz[3 * v + i];
+    for (LmInt j = vs[v]; j < vs[v + 1]; j++) {
+      const LmInt *tv = s->tri + 3 * vt[j];
+      double       n[3];
+      tri_n(s->xyz + 3 * tv[0], s->xyz + 3 * tv[1], s->xyz + 3 * tv[2], n);
+      for (int i = 0; i < 3; i++) nrm[i] += n[i];
+      for (int k = 0; k < 3; k++)
+        if (tv[k] == v) lsum += LmDist3(x0, s->xyz + 3 * tv[(k + 1) % 3]);
+    }
+    double nl = LmNorm3(nrm);
+    if (!(nl > 0)) continue;
+    for (int i = 0; i < 3; i++) nrm[i] /= nl;
+    ring_quality(s, vt + vs[v], nr, NULL, &kold, &ksum);
+    kbest = kold, sbest = ksum;
+    /* tangent basis */
+    double e1[3], e2[3], ax[3] = {1, 0, 0};
+    if (PetscAbsReal(nrm[0]) > 0.6) ax[0] = 0, ax[1] = 1;
+    LmCross3(nrm, ax, e1);
+    double l1 = LmNorm3(e1);
+    for (int i = 0; i < 3; i++) e1[i] /= l1;
+    LmCross3(nrm, e1, e2);
+    double step = 0.3 * lsum / nr;
+    for (int it = 0; it < 40 && step > 0.02 * lsum / nr; it++) {
+      double cb[3] = {xb[0], xb[1], xb[2]}, kc = kbest, sc = sbest;
+      LmInt  hc = hb;
+      int    better = 0;
+      for (int d = 0; d < 8; d++) {
+        double c = cos(0.25 * PETSC_PI * d), sn = sin(0.25 * PETSC_PI * d), q[3], x1[3], kn, sn2;
+        for (int i = 0; i < 3; i++) q[i] = xb[i] + step * (c * e1[i] + sn * e2[i]);
+        LmInt h = hb;
+        LmProjectorProject(pr, q, &h, x1);
+        for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x1[i];
+        if (!ring_quality(s, vt + vs[v], nr, nrm, &kn, &sn2)) continue;
+        if (kn > kc + 1e-9) {
+          kc = kn, sc = sn2, hc = h, better = 1;
+          for (int i = 0; i < 3; i++) cb[i] = x1[i];
+        }
+      }
+      if (better) {
+        kbest = kc, sbest = sc, hb = hc;
+        for (int i = 0; i < 3; i++) xb[i] = cb[i];
+      } else step *= 0.5;
+    }
+    for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = x0[i];
+    if (!(kbest > kold + 1e-6)) continue;
+    {
+      LmInt         tv[3 * 64];
+      const double *P[3 * 64];
+      PetscBool     clear;
+      for (LmInt j = 0; j < nr; j++)
+        for (int k = 0; k < 3; k++) {
+          tv[3 * j + k] = s->tri[3 * vt[vs[v] + j] + k];
+          P[3 * j + k]  = tv[3 * j + k] == v ? xb : s->xyz + 3 * tv[3 * j + k];
+        }
+      PetscCall(LmGuardClear(G, s, nr, tv, P, nr, vt + vs[v], &clear));
+      if (!clear) continue;
+    }
+    for (int i = 0; i < 3; i++) s->xyz[3 * v + i] = xb[i];
+    host[v] = hb;
+    PetscCall(LmGuardPoint(G, s, v));
+    for (LmInt j = vs[v]; j < vs[v + 1]; j++) PetscCall(LmGuardTouch(G, s, vt[j]));
+    (*nmoved)++;
+  }
+  PetscCall(PetscFree(mark));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode optimise_run(LmSurface s, const LmProjector *pr, LmSizeField sf, double hscale, LmInt **host_io, unsigned char **fixed_io, LmInt niter, PetscBool guard, LmInt *nswaps)
 {
   LmInt *vs, *vt, *fill, *host;
@@ -1062,6 +1157,16 @@ static PetscErrorCode optimise_run(LmSurface s, const LmProjector *pr, LmSizeFie
       PetscCall(PetscInfo(NULL, "sweep %d: %d valence-3 vertices removed, %d vertices moved; kappa min %.3f mean %.4f\n", (int)it, (int)nrem, (int)nmoved, kmin, kmean));
     }
     if (!nmoved && it > 0) break;
+  }
+  for (int k = 0; k < 3 && niter > 0; k++) {
+    LmInt nmoved;
+    PetscCall(relocate_worst(s, pr, &G, host, fixed, 0.6, vs, vt, fill, &nmoved));
+    {
+      double kmin, kmean;
+      PetscCall(LmSurfaceKappa(s, &kmin, &kmean));
+      PetscCall(PetscInfo(NULL, "worst-triangle relocation %d: %d vertices moved; kappa min %.3f mean %.4f\n", k, (int)nmoved, kmin, kmean));
+    }
+    if (!nmoved) break;
   }
   PetscCall(PetscFree3(vs, vt, fill));
   if (guard) PetscCall(PetscInfo(NULL, "optimise: self-intersection guard: %d changes refused, %d snapshots, %lld queries, %lld candidate triangles\n", (int)G.nreject, (int)G.nrebuild, (long long)G.nquery, (long long)G.ntest));

@@ -24,8 +24,10 @@ struct _p_LmRemesh {
   LmInt          ntarget;
   double         h;          /* > 0: user size */
   double         maxaspect;
-  double         maxdistortion; /* split patches whose map distorts areas more (max/min ratio) */
+  double         maxdistortion; /* split patches whose map distorts areas more (max/min ratio); 0: the
+                                   map's default (conformal 30, harmonic 300) */
   LmInt          smooth;     /* Taubin iterations */
+  double         smooth_max; /* largest move of the Taubin denoising, relative to the bbox diagonal */
   LmInt          optimise;   /* optimisation rounds */
   LmInt          laplace_its; /* CG steps of the partition's Laplacian map (0: the geodesic field) */
   LmInt          maxtri;     /* patches with more input triangles are bisected */
@@ -46,8 +48,9 @@ PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
   (*r)->mesher    = LM_REMESH_MESHER_FRONTAL;
   (*r)->ntarget   = 5000;
   (*r)->maxaspect = 4;
-  (*r)->maxdistortion = 30;
+  (*r)->maxdistortion = 0;
   (*r)->optimise  = 8;
+  (*r)->smooth_max = 0;
   (*r)->laplace_its = 40;
   (*r)->maxtri      = 20000;
   (*r)->solver      = LM_MAP_SOLVER_KSP; /* the PETSc path; -remesh_map_solver cholmod maps on threads too */
@@ -107,10 +110,12 @@ PetscErrorCode LmRemeshSetFromOptions(LmRemesh r)
   PetscCheck(n >= 4, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_triangles %d: need at least 4", (int)n);
   PetscCall(PetscOptionsReal("-aspect", "largest geometric aspect ratio of a patch", "", a, &a, NULL));
   PetscCheck(a >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_aspect %g: must be >= 1", a);
-  PetscCall(PetscOptionsReal("-max_distortion", "split a patch whose map distorts areas by more than this ratio", "", r->maxdistortion, &r->maxdistortion, NULL));
-  PetscCheck(r->maxdistortion > 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_max_distortion %g: must be > 1", r->maxdistortion);
+  PetscCall(PetscOptionsReal("-max_distortion", "split a patch whose map distorts areas by more than this ratio (0: conformal 30, harmonic 300)", "", r->maxdistortion, &r->maxdistortion, NULL));
+  PetscCheck(r->maxdistortion == 0 || r->maxdistortion > 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_max_distortion %g: must be > 1 (or 0 for the map's default)", r->maxdistortion);
   PetscCall(PetscOptionsInt("-smooth", "Taubin denoising iterations before mapping (0 = off)", "", sm, &sm, NULL));
   PetscCheck(sm >= 0 && sm <= 10000, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_smooth %d: must be in [0, 10000]", (int)sm);
+  PetscCall(PetscOptionsReal("-smooth_max_move", "largest distance the denoising may move a vertex, relative to the bounding-box diagonal (0: unbounded)", "", r->smooth_max, &r->smooth_max, NULL));
+  PetscCheck(r->smooth_max >= 0 && r->smooth_max <= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_smooth_max_move %g: must be in [0, 1]", r->smooth_max);
   PetscCall(PetscOptionsInt("-optimise", "rounds of edge swaps + smoothing", "", op, &op, NULL));
   PetscCall(PetscOptionsInt("-partition_laplace_its", "CG steps of the Laplacian map on the geodesic field of each partition cut", "", r->laplace_its, &r->laplace_its, NULL));
   PetscCheck(r->laplace_its >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_partition_laplace_its %d: must be >= 0", (int)r->laplace_its);
@@ -159,7 +164,7 @@ PetscErrorCode LmRemeshView(LmRemesh r, PetscViewer v)
   PetscCall(PetscViewerASCIIPrintf(v, "  patches %d (genus 0 with one boundary loop: %d), largest aspect ratio %.2f", (int)p->npatches, (int)p->npatches_genus0, p->aspect_max));
   if (p->naspect_over) PetscCall(PetscViewerASCIIPrintf(v, " (%d above the bound %g, %d of them too small to split: under %g h^2 or 16 input triangles)", (int)p->naspect_over, r->maxaspect, (int)p->naspect_small, 8.0));
   PetscCall(PetscViewerASCIIPrintf(v, "\n"));
-  PetscCall(PetscViewerASCIIPrintf(v, "  maps: %s, split again after a fold %d, Tutte fall-backs %d, worst area distortion %.3g\n", p->nfolded_final ? "FOLDED" : "all one-to-one", (int)p->nfold_splits, (int)p->nfallback, p->distortion_max));
+  PetscCall(PetscViewerASCIIPrintf(v, "  maps: %s, split again after a fold %d, positive-weight fall-backs %d, Tutte fall-backs %d, worst area distortion %.3g\n", p->nfolded_final ? "FOLDED" : "all one-to-one", (int)p->nfold_splits, (int)p->npositive, (int)p->nfallback, p->distortion_max));
   if (r->smooth) PetscCall(PetscViewerASCIIPrintf(v, "  Taubin denoising moved the surface by at most %g\n", p->smooth_move));
   PetscCall(PetscViewerASCIIPrintf(v, "  triangles %d -> %d (%d points), swaps %d\n", (int)p->ntri_in, (int)p->ntri_out, (int)p->np_out, (int)p->nswaps));
   PetscCall(PetscViewerASCIIPrintf(v, "  kappa min %.3f mean %.3f; chord distance to the input <= %.3g\n", p->kappa_min, p->kappa_mean, p->dist_max));
@@ -229,6 +234,7 @@ typedef struct {
   int     valid;
   /* the map computed ahead (possibly in a worker thread) for the driver in map_patches */
   int     computed, disc;
+  LmMapWeights weights; /* harmonic map: the weights of uv (positive: the cotangent map folded) */
   LmInt   nf;
   double  dist;
 } PatchMap;
@@ -296,9 +302,29 @@ static PetscErrorCode map_task(void *ctx, LmInt k, LmInt thread)
   q->computed = 1;
   if (!q->disc && c->L->cnt[which] > 1) PetscFunctionReturn(0); /* to be split */
   PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &q->uv));
+  q->weights = LM_WEIGHTS_COTAN;
   if (c->r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, c->r->solver, q->uv));
-  else PetscCall(LmHarmonicMap(&q->p, PETSC_FALSE, c->r->solver, q->uv));
+  else PetscCall(LmHarmonicMap(&q->p, LM_WEIGHTS_COTAN, c->r->solver, q->uv));
   PetscCall(LmMapCheck(&q->p, q->uv, &q->nf, &q->dist));
+  if (q->nf > 0 && c->r->map == LM_REMESH_MAP_HARMONIC) {
+    /* the cotangent map folds (negative weights at obtuse angles: staircase input): the same map with
+       the weights made positive is a convex-combination map, one-to-one on the circle (Floater), used
+       when it folds fewer triangles (it is not tried for a large area distortion alone: that does not
+       come from the weights, and the split below handles it) */
+    double *uvp;
+    LmInt   nfp;
+    double  distp;
+    PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &uvp));
+    PetscCall(LmHarmonicMap(&q->p, LM_WEIGHTS_POSITIVE, c->r->solver, uvp));
+    PetscCall(LmMapCheck(&q->p, uvp, &nfp, &distp));
+    if (nfp < q->nf) {
+      PetscCall(PetscFree(q->uv));
+      q->uv      = uvp;
+      q->nf      = nfp;
+      q->dist    = distp;
+      q->weights = LM_WEIGHTS_POSITIVE;
+    } else PetscCall(PetscFree(uvp));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -359,7 +385,14 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
     }
     /* split down to 48 triangles before Tutte's fall-back: its uniform weights make poor triangles on
        raw staircase patches (aorta, harmonic map: kappa_min 0.23 with a 200-triangle floor, 0.88 with 48) */
-    if ((nf > 0 || dist > r->maxdistortion) && nl > 48) {
+    /* the area distortion bound: a harmonic map pins the boundary on a circle, so its distortion grows
+       with the patch's aspect ratio far more than the free-boundary conformal map's; splitting
+       harmonic patches at the conformal bound 30 cut the 112k-triangle raw arch phantom into ~900
+       patches (3.1-3.8 s CPU) and the thoracic aorta into 552 (kappa_min 0.000: hundreds of patches too
+       small to mesh well); at 300 the phantom arch harmonic row has kappa_min 0.708 (0.603 at 30, 0.438
+       at 1000: too few splits leave strongly distorted patches) */
+    double maxdist = r->maxdistortion > 0 ? r->maxdistortion : (r->map == LM_REMESH_MAP_HARMONIC ? 300 : 30);
+    if ((nf > 0 || dist > maxdist) && nl > 48) {
       if (r->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "remesh: patch %d (%d triangles) map folds %d triangles (distortion %.3g): split\n", (int)which, (int)nl, (int)nf, dist));
       LmInt np0 = *npart;
       PetscCall(LmPatchFree(&q->p));
@@ -371,7 +404,8 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       continue;
     }
     if (nf > 0) { /* small patch: Tutte's map is one-to-one on the circle */
-      PetscCall(LmHarmonicMap(&q->p, PETSC_TRUE, r->solver, q->uv));
+      PetscCall(LmHarmonicMap(&q->p, LM_WEIGHTS_UNIFORM, r->solver, q->uv));
+      q->weights = LM_WEIGHTS_UNIFORM;
       PetscCall(LmMapCheck(&q->p, q->uv, &nf, &dist));
       r->rep.nfallback++;
     }
@@ -1000,7 +1034,7 @@ static PetscErrorCode mesh_task(void *ctx, LmInt k, LmInt thread)
   if (!m->ok) { /* fall back to Tutte's map: a convex boundary polygon, one-to-one (Floater) */
     LmInt  nf;
     double dist;
-    PetscCall(LmHarmonicMap(&c->pm[p].p, PETSC_TRUE, c->r->solver, c->pm[p].uv));
+    PetscCall(LmHarmonicMap(&c->pm[p].p, LM_WEIGHTS_UNIFORM, c->r->solver, c->pm[p].uv));
     PetscCall(LmMapCheck(&c->pm[p].p, c->pm[p].uv, &nf, &dist));
     m->fallback = 1;
     PetscCall(mesh_patch(c->r, c->s, p, &c->pm[p], c->nc, c->cs, c->pp, c->g2l[thread], c->kog[thread], c->o, &m->pts, &m->tris, &m->ok));
@@ -1035,7 +1069,13 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   PetscCheck(topo.nnonmanifold_edges == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: %d non-manifold edges; run `lumen repair` first", in->name, (int)topo.nnonmanifold_edges);
   PetscCheck(topo.ninconsistent_edges == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: %d inconsistently oriented edges; run `lumen repair` first", in->name, (int)topo.ninconsistent_edges);
   r->rep.ntri_in = in->ntri;
-  if (r->smooth > 0) PetscCall(LmTaubinSmooth(s, r->smooth, 0.5, -0.53, &r->rep.smooth_move));
+  if (r->smooth > 0) {
+    double lo[3], hi[3];
+    for (int i = 0; i < 3; i++) lo[i] = PETSC_MAX_REAL, hi[i] = -PETSC_MAX_REAL;
+    for (LmInt v = 0; v < s->np; v++)
+      for (int i = 0; i < 3; i++) lo[i] = PetscMin(lo[i], s->xyz[3 * v + i]), hi[i] = PetscMax(hi[i], s->xyz[3 * v + i]);
+    PetscCall(LmTaubinSmooth(s, r->smooth, 0.5, -0.53, r->smooth_max * LmDist3(lo, hi), &r->rep.smooth_move));
+  }
   PetscCall(LmSurfaceBuildAdjacency(s));
   /* size */
   {
@@ -1103,6 +1143,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
       r->rep.npatches++;
       LmPatchGenus(&pm[p].p, &chi, &genus);
       if (genus == 0 && pm[p].p.nloops == 1) r->rep.npatches_genus0++;
+      if (pm[p].weights == LM_WEIGHTS_POSITIVE) r->rep.npositive++;
       r->rep.aspect_max = PetscMax(r->rep.aspect_max, asp);
       if (asp > r->maxaspect) { /* kept whole only when too small to split (see LmPartitionSurface) */
         double area = 0;

@@ -35,7 +35,8 @@ void LmPatchGenus(const LmPatch *p, LmInt *chi, LmInt *genus);
 
 /* Assemble the cotangent stiffness matrix of a patch on the unknowns dof[v] >= 0 (dof[v] < 0: fixed),
    optionally as 2x2 blocks for (u,v) with the LSCM coupling C (eq. 5).  rhs (may be NULL) gets
-   -K_{free,fixed} * fixedval (fixedval: 1 or 2 values per vertex).  Weights clamped when `positive`. */
+   -K_{free,fixed} * fixedval (fixedval: 1 or 2 values per vertex).  `positive`: every triangle's
+   off-diagonal entry -cot(angle)/2 is at most -LM_POSITIVE_COT_MIN/2 (all edge weights positive). */
 PetscErrorCode LmCotmatrixAssemble(const LmPatch *p, const LmInt *dof, LmInt ndof, PetscBool lscm, PetscBool positive, PetscBool uniform, const double *fixedval, Mat *A, Vec *rhs);
 /* The same matrix as coordinate triplets (duplicates to be summed, in the order LmCotmatrixAssemble adds
    them) and nrhs right-hand sides rhs[c*n + row] from fixedval[nrhs*v + c] (LSCM: nrhs 1, fixedval 2 per
@@ -58,9 +59,15 @@ PetscErrorCode LmSparseCholeskySolve(const LmTriplets *T, LmInt nrhs, const doub
 typedef enum { LM_MAP_SOLVER_CHOLMOD = 0, LM_MAP_SOLVER_KSP = 1 } LmMapSolver;
 /* Solve A x = b with the stage's KSP (prefix remesh_; default Cholesky). */
 PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd);
+/* Edge weights of the harmonic map: the cotangent weights (eq. 6), Tutte's uniform weights, or the
+   cotangent weights made positive (each triangle's half-cotangent floored at LM_POSITIVE_COT_MIN): a
+   convex-combination map, one-to-one for a convex boundary (Floater 1997), equal to the harmonic map
+   where the patch has no obtuse or right angles -- the fall-back when the cotangent map folds. */
+typedef enum { LM_WEIGHTS_COTAN = 0, LM_WEIGHTS_UNIFORM = 1, LM_WEIGHTS_POSITIVE = 2 } LmMapWeights;
+#define LM_POSITIVE_COT_MIN 0.1
 /* Harmonic map of a patch (eq. 2, 6): longest loop on the unit circle by arc length, other loops free
-   (Neumann).  uniform = Tutte (uniform) weights, the one-to-one fallback.  uv: 2*nv output. */
-PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver solver, double *uv);
+   (Neumann), with the weights w.  uv: 2*nv output. */
+PetscErrorCode LmHarmonicMap(const LmPatch *p, LmMapWeights w, LmMapSolver solver, double *uv);
 /* Least-squares conformal map (eq. 3, 5): the two farthest boundary vertices pinned, free boundary. */
 PetscErrorCode LmLSCMMap(const LmPatch *p, LmMapSolver solver, double *uv);
 /* Number of folded (non-positive, LmOrient2d) triangles of the patch in uv, after making the total
@@ -191,8 +198,9 @@ PetscErrorCode LmGuardClear(LmGuard *g, LmSurface s, LmInt n, const LmInt *tv, c
 PetscErrorCode LmOptimise(LmSurface out, const LmProjector *pr, LmSizeField sf, double hscale, LmInt **host, unsigned char **fixed, LmInt niter, LmInt *nswaps);
 
 /* Taubin lambda/mu smoothing (volume-preserving to first order); boundary and tag-boundary vertices
-   stay.  Output: the largest distance a vertex moved. */
-PetscErrorCode LmTaubinSmooth(LmSurface s, LmInt iterations, double lambda, double mu, double *maxmove);
+   stay; no vertex moves farther than maxdisp (> 0; 0: unbounded).  Output: the largest distance a
+   vertex moved. */
+PetscErrorCode LmTaubinSmooth(LmSurface s, LmInt iterations, double lambda, double mu, double maxdisp, double *maxmove);
 
 static inline double LmTriKappa(const double *a, const double *b, const double *c)
 {

@@ -1,7 +1,11 @@
 /* remesh maps: the harmonic map (eq. 2, 6) and the least-squares conformal map (eq. 3, 5) of one long
  * patch (a strip of a cylinder, 8 x 1.5), both one-to-one; the conformal map distorts angles measurably
  * less (per-triangle ratio of the Jacobian's singular values), and remeshing the strip as ONE patch gives
- * the kappa figures per map, as the paper reports for its aorta. */
+ * the kappa figures per map, as the paper reports for its aorta.
+ * The fold fall-back: a flat 5 x 5 square grid with its 16 interior vertices moved (every input triangle
+ * still positively oriented) has obtuse angles whose negative cotangent weights fold the harmonic map;
+ * the positive-weight map (Floater's convex combination) of the same patch is one-to-one, and remeshing
+ * the square with the harmonic map uses it (report: positive-weight fall-backs) and gives kappa_min >= 0.5. */
 #include "remeshimpl.h"
 #include "lmtest.h"
 #include "synth.h"
@@ -49,7 +53,7 @@ int main(int argc, char **argv)
     LM_EXPECT(genus == 0 && p.nloops == 1 && chi == 1, "strip: genus %d, loops %d, chi %d", (int)genus, (int)p.nloops, (int)chi);
   }
   LM_TRY(PetscMalloc2(2 * p.nv, &uvh, 2 * p.nv, &uvc));
-  LM_TRY(LmHarmonicMap(&p, PETSC_FALSE, LM_MAP_SOLVER_CHOLMOD, uvh));
+  LM_TRY(LmHarmonicMap(&p, LM_WEIGHTS_COTAN, LM_MAP_SOLVER_CHOLMOD, uvh));
   LM_TRY(LmMapCheck(&p, uvh, &nf, &dh));
   LM_EXPECT(nf == 0, "harmonic map of the strip folds %d triangles", (int)nf);
   LM_TRY(LmLSCMMap(&p, LM_MAP_SOLVER_CHOLMOD, uvc));
@@ -90,5 +94,75 @@ int main(int argc, char **argv)
   LM_TRY(PetscFree(all));
   LM_TRY(LmPatchFree(&p));
   LM_TRY(LmSurfaceDestroy(&s));
+  LM_TRY(PetscOptionsClearValue(NULL, "-remesh_aspect"));
+  LM_TRY(PetscOptionsClearValue(NULL, "-remesh_max_distortion"));
+  /* the folding square (interior vertices found by a random search and hill climb over perturbed grids: the cotangent map
+     folds 2 triangles by ~8 % of the mean parameter-triangle area, not a rounding-level fold) */
+  {
+    static const double inner[16][2] = {
+    {2.4, 1.912},
+    {3.378, 0.829},
+    {3.433, 0.843},
+    {3.475, 0.507},
+    {1.081, 2.562},
+    {3.388, 1.448},
+    {3.69, 1.329},
+    {4.401, 2.547},
+    {1.494, 2.799},
+    {1.506, 2.366},
+    {2.317, 1.983},
+    {3.12, 1.616},
+    {1.958, 4.961},
+    {1.735, 3.877},
+    {4.86, 4.837},
+    {4.916, 4.859}};
+    LmInt  k = 0, nf0, nf1;
+    double d0, d1, *uv;
+    LM_TRY(LmSurfaceCreate(&s));
+    for (LmInt j = 0; j < 6; j++)
+      for (LmInt i = 0; i < 6; i++) {
+        double x[3] = {(double)i, (double)j, 0};
+        if (i > 0 && i < 5 && j > 0 && j < 5) x[0] = inner[k][0], x[1] = inner[k][1], k++;
+        LM_TRY(LmSurfaceAddPoint(s, x, NULL));
+      }
+    for (LmInt j = 0; j < 5; j++)
+      for (LmInt i = 0; i < 5; i++) {
+        LmInt a = 6 * j + i;
+        LM_TRY(LmSurfaceAddTriangle(s, a, a + 1, a + 7, 1, NULL));
+        LM_TRY(LmSurfaceAddTriangle(s, a, a + 7, a + 6, 1, NULL));
+      }
+    LM_TRY(LmSurfaceBuildAdjacency(s));
+    LM_TRY(PetscMalloc1(s->ntri, &all));
+    for (LmInt t = 0; t < s->ntri; t++) all[t] = t;
+    LM_TRY(LmPatchBuild(s, s->ntri, all, &p));
+    LM_TRY(PetscMalloc1(2 * p.nv, &uv));
+    LM_TRY(LmHarmonicMap(&p, LM_WEIGHTS_COTAN, LM_MAP_SOLVER_CHOLMOD, uv));
+    LM_TRY(LmMapCheck(&p, uv, &nf0, &d0));
+    LM_TRY(LmHarmonicMap(&p, LM_WEIGHTS_POSITIVE, LM_MAP_SOLVER_CHOLMOD, uv));
+    LM_TRY(LmMapCheck(&p, uv, &nf1, &d1));
+    printf("folding square: cotangent harmonic map folds %d triangles, positive-weight map %d (area distortion %.3g)\n", (int)nf0, (int)nf1, d1);
+    LM_EXPECT(nf0 > 0, "the cotangent harmonic map of the square should fold (%d folded)", (int)nf0);
+    LM_EXPECT(nf1 == 0, "the positive-weight map folds %d triangles", (int)nf1);
+    LM_TRY(PetscFree(uv));
+    LM_TRY(LmPatchFree(&p));
+    LM_TRY(PetscFree(all));
+    {
+      LmRemesh       r;
+      LmRemeshReport rep;
+      LM_TRY(PetscOptionsSetValue(NULL, "-remesh_map", "harmonic"));
+      LM_TRY(PetscOptionsSetValue(NULL, "-remesh_triangles", "400"));
+      LM_TRY(LmRemeshCreate(PETSC_COMM_SELF, &r));
+      LM_TRY(LmRemeshSetFromOptions(r));
+      LM_TRY(LmRemeshApply(r, s, &out));
+      LM_TRY(LmRemeshGetReport(r, &rep));
+      printf("folding square, harmonic map: %d patches, %d positive-weight fall-backs, %d Tutte fall-backs, %d fold splits, %d folded left; %d triangles, kappa min %.3f mean %.3f\n", (int)rep.npatches, (int)rep.npositive, (int)rep.nfallback, (int)rep.nfold_splits, (int)rep.nfolded_final, (int)out->ntri, rep.kappa_min, rep.kappa_mean);
+      LM_EXPECT(rep.npositive >= 1, "the fold fall-back was not used (%d positive-weight fall-backs)", (int)rep.npositive);
+      LM_EXPECT(rep.nfolded_final == 0, "%d folded parameter triangles left", (int)rep.nfolded_final);
+      LM_EXPECT(rep.kappa_min >= 0.5, "folding square: kappa_min %.3f < 0.5", rep.kappa_min);
+      LM_TRY(LmRemeshDestroy(&r));
+      LM_TRY(LmSurfaceDestroy(&out));
+    }
+    LM_TRY(LmSurfaceDestroy(&s));
+  }
   LM_TEST_END();
 }

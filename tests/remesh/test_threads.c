@@ -96,7 +96,7 @@ int main(int argc, char **argv)
       for (int k = 0; k < 2; k++) {
         LmMapSolver sv = k ? LM_MAP_SOLVER_KSP : LM_MAP_SOLVER_CHOLMOD;
         LM_TRY(PetscMalloc1(2 * p.nv, &u[m][k]));
-        if (m) LM_TRY(LmHarmonicMap(&p, PETSC_FALSE, sv, u[m][k]));
+        if (m) LM_TRY(LmHarmonicMap(&p, LM_WEIGHTS_COTAN, sv, u[m][k]));
         else LM_TRY(LmLSCMMap(&p, sv, u[m][k]));
       }
     for (int m = 0; m < 2; m++) {
