@@ -69,9 +69,9 @@ run aortic_arch_smoothed "$cases/aortic_arch/aorta2_smoothed.stl" 20000 "$cases/
 run carotid "$cases/carotid_bifurcation/bifurcation.stl" 10000 "$cases/carotid_bifurcation/bifurcation.stl"
 run aneurysm "$cases/cerebral_aneurysm/aneurysm.stl" 10000 "$cases/cerebral_aneurysm/aneurysm.stl"
 # binary-mask staircase (z steps of 10 voxel units) with a 1-2 voxel wide, 8-10 deep pit in the top cap:
-# Taubin denoising for the maps, the curvature size field (graded, 1.2) refines the pit and the step
+# Taubin denoising for the maps, the curvature size field (graded, 1.15) refines the pit and the step
 # corners (uniform size: Hausdorff 0.68 %, the pit's bottom 3.2 from the output)
-run thoracic_aorta "$cases/thoracic_aorta_raw/aorta.stl" 10000 "$cases/thoracic_aorta_raw/aorta.stl" -remesh_smooth 10 -remesh_size_curvature 6 -remesh_gradation 1.2
+run thoracic_aorta "$cases/thoracic_aorta_raw/aorta.stl" 10000 "$cases/thoracic_aorta_raw/aorta.stl" -remesh_smooth 10 -remesh_size_curvature 6 -remesh_gradation 1.15
 # the airways carry spurious handles thinner than the uniform size (kappa_min 0.36-0.41 there): the
 # curvature size field (4 edges per full turn of the largest principal curvature) refines them
 run airways "$cases/airway_tree_raw/airways.stl" 20000 "$cases/airway_tree_raw/airways.stl" -remesh_size_curvature 4

@@ -1,8 +1,12 @@
 /* Discrete harmonic map of a disc-like patch onto the unit disc (paper eqs. 2, 4, 6): minimise the
  * Dirichlet energy int |grad u|^2 / 2 with the cotangent stiffness matrix, the longest boundary loop
  * mapped by arc length onto the unit circle (eq. 6), other loops free (natural Neumann conditions).
- * With uniform weights (Tutte's barycentric map) the map is one-to-one for a convex boundary (Floater),
- * the fall-back used when the cotangent map folds.  Solved with PETSc KSP, prefix remesh_. */
+ * With positive weights (each triangle's cotangent floored at LM_POSITIVE_COT_MIN) or uniform
+ * ones (Tutte's barycentric map) every interior vertex is a convex combination of its neighbours, so the
+ * map is one-to-one for the convex (circle) boundary (Floater, "Parametrization and smooth approximation
+ * of surface triangulations", CAGD 1997): the fall-backs used when the cotangent map folds (positive
+ * weights first: they equal the cotangent ones away from obtuse angles).  Solved with PETSc KSP,
+ * prefix remesh_ (or CHOLMOD directly). */
 #include "remeshimpl.h"
 #include "predicates.h"
 #include <math.h>

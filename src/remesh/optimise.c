@@ -7,7 +7,8 @@
  * remeshing approach to multiresolution modeling", SGP 2004): split edges > 4/3 h, collapse edges
  * < 4/5 h (link condition, no fold, no new edge > 4/3 h; along open boundaries and cap rims only the
  * vertex goes, each tag keeps >= 6 triangles), valence-driven flips, tangential smoothing, then a
- * targeted repair of the triangles left below kappa 0.5.  Measured (bench/remesh_cases.sh): the raw
+ * targeted repair of the triangles left below kappa 0.5; after the sweeps, a point relocation of the
+ * vertices of triangles below kappa 0.6 (compass search on the input surface, relocate_worst).  Measured (bench/remesh_cases.sh): the raw
  * aorta at 10k triangles, conformal kappa min/mean 0.575/0.969 -> 0.891/0.988, harmonic
  * 0.188/0.938 -> 0.82/0.985. */
 #include "remeshimpl.h"

@@ -60,7 +60,7 @@ typedef enum { LM_MAP_SOLVER_CHOLMOD = 0, LM_MAP_SOLVER_KSP = 1 } LmMapSolver;
 /* Solve A x = b with the stage's KSP (prefix remesh_; default Cholesky). */
 PetscErrorCode LmRemeshSolve(Mat A, Vec b, Vec x, PetscBool spd);
 /* Edge weights of the harmonic map: the cotangent weights (eq. 6), Tutte's uniform weights, or the
-   cotangent weights made positive (each triangle's half-cotangent floored at LM_POSITIVE_COT_MIN): a
+   cotangent weights made positive (each triangle's cotangent floored at LM_POSITIVE_COT_MIN): a
    convex-combination map, one-to-one for a convex boundary (Floater 1997), equal to the harmonic map
    where the patch has no obtuse or right angles -- the fall-back when the cotangent map folds. */
 typedef enum { LM_WEIGHTS_COTAN = 0, LM_WEIGHTS_UNIFORM = 1, LM_WEIGHTS_POSITIVE = 2 } LmMapWeights;
