@@ -54,7 +54,7 @@ PetscErrorCode LmRemeshCreate(MPI_Comm comm, LmRemesh *r)
   (*r)->laplace_its = 40;
   (*r)->maxtri      = 20000;
   (*r)->solver      = LM_MAP_SOLVER_KSP; /* the PETSc path; -remesh_map_solver cholmod maps on threads too */
-  (*r)->nthreads    = LmTasksDefaultThreads();
+  (*r)->nthreads    = 0; /* auto: see LmRemeshApply */
   PetscCall(LmSizeFieldCreate(&(*r)->sf));
   PetscFunctionReturn(0);
 }
@@ -128,8 +128,8 @@ PetscErrorCode LmRemeshSetFromOptions(LmRemesh r)
     PetscInt    so = r->solver, nth = r->nthreads;
     PetscCall(PetscOptionsEList("-map_solver", "map systems: PETSc KSP (default; -remesh_ksp_type, -remesh_pc_type; on the calling thread) or CHOLMOD called directly (thread-safe, maps on -remesh_threads too)", "", solvers, 2, solvers[so], &so, NULL));
     r->solver = (LmMapSolver)so;
-    PetscCall(PetscOptionsInt("-threads", "threads mapping and meshing patches (default: cores, at most 4; the result does not depend on it)", "", nth, &nth, NULL));
-    PetscCheck(nth >= 1 && nth <= 16, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_threads %d: must be in [1, 16]", (int)nth);
+    PetscCall(PetscOptionsInt("-threads", "threads mapping and meshing patches (0: the cores, at most 4, for inputs of 250k triangles or more, else 1; the result does not depend on it)", "", nth, &nth, NULL));
+    PetscCheck(nth >= 0 && nth <= 16, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-remesh_threads %d: must be in [0, 16]", (int)nth);
     r->nthreads = (LmInt)nth;
   }
   PetscOptionsEnd();
@@ -237,6 +237,7 @@ typedef struct {
   LmMapWeights weights; /* harmonic map: the weights of uv (positive: the cotangent map folded) */
   LmInt   nf;
   double  dist;
+  LmLSCMSystem sys; /* KSP path: the conformal system built in a worker thread, solved by the driver */
 } PatchMap;
 
 typedef struct {
@@ -287,6 +288,30 @@ typedef struct {
   const LmInt       *ids;
 } MapCtx;
 
+/* the cotangent harmonic map of q folds (negative weights at obtuse angles: staircase input): the same
+   map with the weights made positive is a convex-combination map, one-to-one on the circle (Floater),
+   used when it folds fewer triangles (it is not tried for a large area distortion alone: that does not
+   come from the weights, and the split in map_patches handles it) */
+static PetscErrorCode positive_fallback(LmRemesh r, PatchMap *q)
+{
+  double *uvp, distp;
+  LmInt   nfp;
+
+  PetscFunctionBegin;
+  if (!(q->nf > 0 && r->map == LM_REMESH_MAP_HARMONIC)) PetscFunctionReturn(0);
+  PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &uvp));
+  PetscCall(LmHarmonicMap(&q->p, LM_WEIGHTS_POSITIVE, r->solver, uvp));
+  PetscCall(LmMapCheck(&q->p, uvp, &nfp, &distp));
+  if (nfp < q->nf) {
+    PetscCall(PetscFree(q->uv));
+    q->uv      = uvp;
+    q->nf      = nfp;
+    q->dist    = distp;
+    q->weights = LM_WEIGHTS_POSITIVE;
+  } else PetscCall(PetscFree(uvp));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode map_task(void *ctx, LmInt k, LmInt thread)
 {
   MapCtx   *c = (MapCtx *)ctx;
@@ -303,27 +328,41 @@ static PetscErrorCode map_task(void *ctx, LmInt k, LmInt thread)
   if (!q->disc && c->L->cnt[which] > 1) PetscFunctionReturn(0); /* to be split */
   PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &q->uv));
   q->weights = LM_WEIGHTS_COTAN;
+  if (c->r->solver == LM_MAP_SOLVER_KSP) { /* the solve is left to the driver (map_solve), on the main thread */
+    if (c->r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMPrepare(&q->p, &q->sys));
+    PetscFunctionReturn(0);
+  }
   if (c->r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMMap(&q->p, c->r->solver, q->uv));
   else PetscCall(LmHarmonicMap(&q->p, LM_WEIGHTS_COTAN, c->r->solver, q->uv));
   PetscCall(LmMapCheck(&q->p, q->uv, &q->nf, &q->dist));
-  if (q->nf > 0 && c->r->map == LM_REMESH_MAP_HARMONIC) {
-    /* the cotangent map folds (negative weights at obtuse angles: staircase input): the same map with
-       the weights made positive is a convex-combination map, one-to-one on the circle (Floater), used
-       when it folds fewer triangles (it is not tried for a large area distortion alone: that does not
-       come from the weights, and the split below handles it) */
-    double *uvp;
-    LmInt   nfp;
-    double  distp;
-    PetscCall(PetscMalloc1(2 * (size_t)q->p.nv + 2, &uvp));
-    PetscCall(LmHarmonicMap(&q->p, LM_WEIGHTS_POSITIVE, c->r->solver, uvp));
-    PetscCall(LmMapCheck(&q->p, uvp, &nfp, &distp));
-    if (nfp < q->nf) {
-      PetscCall(PetscFree(q->uv));
-      q->uv      = uvp;
-      q->nf      = nfp;
-      q->dist    = distp;
-      q->weights = LM_WEIGHTS_POSITIVE;
-    } else PetscCall(PetscFree(uvp));
+  PetscCall(positive_fallback(c->r, q));
+  PetscFunctionReturn(0);
+}
+
+/* KSP path, after map_task: the solves on the calling thread (PETSc objects), then the checks as tasks */
+static PetscErrorCode map_check_task(void *ctx, LmInt k, LmInt thread)
+{
+  MapCtx   *c = (MapCtx *)ctx;
+  PatchMap *q = &c->pm[c->ids[k]];
+
+  PetscFunctionBegin;
+  if (q->disc || c->L->cnt[c->ids[k]] <= 1) PetscCall(LmMapCheck(&q->p, q->uv, &q->nf, &q->dist));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode map_solve(MapCtx *c, LmInt nid)
+{
+  PetscFunctionBegin;
+  for (LmInt k = 0; k < nid; k++) {
+    PatchMap *q = &c->pm[c->ids[k]];
+    if (!q->disc && c->L->cnt[c->ids[k]] > 1) continue;
+    if (c->r->map == LM_REMESH_MAP_CONFORMAL) PetscCall(LmLSCMSolve(&q->p, &q->sys, q->uv));
+    else PetscCall(LmHarmonicMap(&q->p, LM_WEIGHTS_COTAN, c->r->solver, q->uv));
+  }
+  PetscCall(LmTasksRun(c->r->nthreads_used, nid, map_check_task, c));
+  for (LmInt k = 0; k < nid; k++) { /* KSP solves: on this thread */
+    PatchMap *q = &c->pm[c->ids[k]];
+    if (q->disc || c->L->cnt[c->ids[k]] <= 1) PetscCall(positive_fallback(c->r, q));
   }
   PetscFunctionReturn(0);
 }
@@ -369,8 +408,10 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
         ids[nid++] = w;
       }
       MapCtx ctx = {r, s, L, pm, ids};
-      /* PETSc is not thread-safe here: KSP map solves stay on this thread, CHOLMOD ones use the pool */
-      PetscCall(LmTasksRun(r->solver == LM_MAP_SOLVER_CHOLMOD ? r->nthreads_used : 1, nid, map_task, &ctx));
+      /* PETSc is not thread-safe here: KSP map solves stay on this thread (patches and systems are
+         built, and the maps checked, on the pool), CHOLMOD ones use the pool */
+      PetscCall(LmTasksRun(r->nthreads_used, nid, map_task, &ctx));
+      if (r->solver == LM_MAP_SOLVER_KSP) PetscCall(map_solve(&ctx, nid));
     }
     q->computed = 0;
     LmInt  nf = q->nf;
@@ -379,7 +420,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       LmInt np0 = *npart;
       PetscCall(LmPatchFree(&q->p));
       PetscCall(LmPartitionSplit(s, part, which, npart, L, r->laplace_its));
-      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, part, npart, L, which, np0));
+      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, r->nthreads_used, part, npart, L, which, np0));
       which--;
       continue;
     }
@@ -398,7 +439,7 @@ static PetscErrorCode map_patches(LmRemesh r, LmSurface s, LmInt *part, LmInt *n
       PetscCall(LmPatchFree(&q->p));
       PetscCall(PetscFree(q->uv));
       PetscCall(LmPartitionSplit(s, part, which, npart, L, r->laplace_its));
-      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, part, npart, L, which, np0));
+      PetscCall(LmPartitionRefine(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, r->nthreads_used, part, npart, L, which, np0));
       r->rep.nfold_splits++;
       which--;
       continue;
@@ -1059,7 +1100,12 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   /* worker threads only where nothing global of PETSc is touched: the planar meshing, the aspect ratios
      and the direct CHOLMOD solves (KSP map solves stay on the calling thread, map_patches), and no
      -info, -log_view, -malloc_debug or -remesh_verbose output from the patches */
-  PetscCall(LmTasksThreads(!r->verbose ? r->nthreads : 1, &r->nthreads_used));
+  {
+    /* auto: threads only for big inputs -- below, the maps and planar meshes take a few tenths of a
+       second and a second thread mostly adds CPU time (arch phantom 112k: 1.55 vs 1.51 s CPU, loaded) */
+    LmInt nth = r->nthreads ? r->nthreads : (in->ntri >= 250000 ? LmTasksDefaultThreads() : 1);
+    PetscCall(LmTasksThreads(!r->verbose ? nth : 1, &r->nthreads_used));
+  }
   r->rep.nthreads = r->nthreads_used;
   PetscCheck(in->ntri > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: nothing to remesh (no triangles)", in->name);
   PetscCall(LmSurfaceCheck(in));
@@ -1100,7 +1146,7 @@ PetscErrorCode LmRemeshApply(LmRemesh r, LmSurface in, LmSurface *out)
   PetscCall(PetscMalloc1((size_t)s->ntri + 1, &part));
   LmPartLists L;
   r->minarea = 8 * r->rep.h * r->rep.h * hscale * hscale; /* about 18 output triangles */
-  PetscCall(LmPartitionSurface(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, part, &npart, &L));
+  PetscCall(LmPartitionSurface(s, r->maxaspect, r->minarea, r->maxtri, r->laplace_its, r->nthreads_used, part, &npart, &L));
   PetscCall(PetscTime(&t1));
   r->rep.t_partition = t1 - t0 - r->rep.t_sizefield;
   c1                 = cpu_now();
