@@ -1,8 +1,12 @@
 /* Discrete harmonic map of a disc-like patch onto the unit disc (paper eqs. 2, 4, 6): minimise the
  * Dirichlet energy int |grad u|^2 / 2 with the cotangent stiffness matrix, the longest boundary loop
  * mapped by arc length onto the unit circle (eq. 6), other loops free (natural Neumann conditions).
- * With uniform weights (Tutte's barycentric map) the map is one-to-one for a convex boundary (Floater),
- * the fall-back used when the cotangent map folds.  Solved with PETSc KSP, prefix remesh_. */
+ * With positive weights (each triangle's cotangent floored at LM_POSITIVE_COT_MIN) or uniform
+ * ones (Tutte's barycentric map) every interior vertex is a convex combination of its neighbours, so the
+ * map is one-to-one for the convex (circle) boundary (Floater, "Parametrization and smooth approximation
+ * of surface triangulations", CAGD 1997): the fall-backs used when the cotangent map folds (positive
+ * weights first: they equal the cotangent ones away from obtuse angles).  Solved with PETSc KSP,
+ * prefix remesh_ (or CHOLMOD directly). */
 #include "remeshimpl.h"
 #include "predicates.h"
 #include <math.h>
@@ -44,8 +48,9 @@ PetscErrorCode LmRemeshSolve(Mat A, LmInt nrhs, Vec *b, Vec *x, PetscBool spd)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver solver, double *uv)
+PetscErrorCode LmHarmonicMap(const LmPatch *p, LmMapWeights w, LmMapSolver solver, double *uv)
 {
+  PetscBool uniform = w == LM_WEIGHTS_UNIFORM, positive = w == LM_WEIGHTS_POSITIVE;
   LmInt   *dof, ndof = 0, outer = -1;
   double   best = -1, *fix;
   Mat      A;
@@ -84,7 +89,7 @@ PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver so
     LmTriplets T;
     double    *rhs, *xs;
     PetscCall(PetscMalloc2(2 * (size_t)ndof, &rhs, 2 * (size_t)ndof, &xs));
-    PetscCall(LmCotmatrixTriplets(p, dof, ndof, PETSC_FALSE, PETSC_FALSE, uniform, 2, fix, &T, rhs));
+    PetscCall(LmCotmatrixTriplets(p, dof, ndof, PETSC_FALSE, positive, uniform, 2, fix, &T, rhs));
     PetscCall(LmSparseCholeskySolve(&T, 2, rhs, xs));
     PetscCall(LmTripletsFree(&T));
     for (LmInt v = 0; v < p->nv; v++)
@@ -93,7 +98,7 @@ PetscErrorCode LmHarmonicMap(const LmPatch *p, PetscBool uniform, LmMapSolver so
     PetscCall(PetscFree2(rhs, xs));
   } else if (ndof > 0) { /* one matrix and one factorisation, both coordinates */
     Vec xx[2];
-    PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_FALSE, PETSC_FALSE, uniform, 2, fix, &A, b));
+    PetscCall(LmCotmatrixAssemble(p, dof, ndof, PETSC_FALSE, positive, uniform, 2, fix, &A, b));
     PetscCall(VecDuplicate(b[0], &xx[0]));
     PetscCall(VecDuplicate(b[0], &xx[1]));
     PetscCall(LmRemeshSolve(A, 2, b, xx, PETSC_TRUE));
