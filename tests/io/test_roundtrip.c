@@ -2,6 +2,7 @@
    surface STL -> MSH -> VTU -> .mesh -> OBJ -> PLY -> VTP -> STL (ASCII) -> MSH (binary);
    volume MSH -> VTU -> .mesh -> MSH (binary); a real case through every format; and `lumen convert`
    (LUMEN_EXE): STL -> binary MSH -> VTP, VTU volume -> STL boundary. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "iotest.h"
 #include <limits.h>
 
@@ -17,7 +18,7 @@ int main(int argc, char **argv)
 {
   LmSurface   s0 = NULL, s = NULL, r = NULL;
   LmVolume    v0 = NULL, v = NULL, w = NULL;
-  char        why[256], p[512], cmd[2048];
+  char        why[256], p[512], cmd[8192];
   const char *dir, *exe = getenv("LUMEN_EXE");
   const char *chain[] = {"stl", "msh", "vtu", "mesh", "obj", "ply", "vtp", "stl", "msh"};
   const char *vchain[] = {"msh", "vtu", "mesh", "msh"};
