@@ -51,10 +51,12 @@ table=(
 
 want=" $* "
 rc=0
+nrun=0
 printf '%-26s %8s %6s %6s %10s %7s %6s %8s %13s %4s %9s %4s %8s %8s  %s\n' case tets prisms mc_inv min_vol full% reduc core_dih lay_dih caps cap_plan conf cpu_s wall_s result
 for row in "${table[@]}"; do
   IFS='|' read -r name input opts <<< "$row"
   [ $# -gt 0 ] && [[ "$want" != *" $name "* ]] && continue
+  nrun=$((nrun + 1))
   src=$input
   if [[ "$input" == phantom:* ]]; then
     kind=${input#phantom:}
@@ -88,4 +90,8 @@ print(f"{name:<26} {d['tets']:>8} {d['prisms']:>6} {d['meshcheck_invalid']:>6} {
 sys.exit(0 if ok else 1)
 PY
 done
+if [ $nrun = 0 ]; then
+  echo "volume_cases.sh: no case named '$*' (the executable goes in LUMEN_EXE, not the arguments)" >&2
+  exit 2
+fi
 exit $rc
