@@ -14,19 +14,25 @@
 #include "remeshimpl.h"
 #include <math.h>
 
+void LmVertexTriangles(LmInt np, LmInt ntri, const LmInt *tri, LmInt *vs, LmInt *vt, LmInt *fill)
+{
+  for (LmInt v = 0; v <= np; v++) vs[v] = 0;
+  for (LmInt k = 0; k < 3 * ntri; k++) vs[tri[k] + 1]++;
+  for (LmInt v = 0; v < np; v++) vs[v + 1] += vs[v];
+  for (LmInt v = 0; v < np; v++) fill[v] = vs[v];
+  for (LmInt k = 0; k < 3 * ntri; k++) vt[fill[tri[k]]++] = k / 3;
+}
+
 PetscErrorCode LmProjectorCreate(LmSurface in, LmProjector *pr)
 {
   LmInt *fill;
 
   PetscFunctionBegin;
   pr->in = in;
-  PetscCall(PetscCalloc1((size_t)in->np + 1, &pr->vtstart));
-  for (LmInt k = 0; k < 3 * in->ntri; k++) pr->vtstart[in->tri[k] + 1]++;
-  for (LmInt v = 0; v < in->np; v++) pr->vtstart[v + 1] += pr->vtstart[v];
+  PetscCall(PetscMalloc1((size_t)in->np + 1, &pr->vtstart));
   PetscCall(PetscMalloc1(3 * (size_t)in->ntri + 1, &pr->vt));
   PetscCall(PetscMalloc1((size_t)in->np + 1, &fill));
-  PetscCall(PetscArraycpy(fill, pr->vtstart, in->np));
-  for (LmInt k = 0; k < 3 * in->ntri; k++) pr->vt[fill[in->tri[k]]++] = k / 3;
+  LmVertexTriangles(in->np, in->ntri, in->tri, pr->vtstart, pr->vt, fill);
   PetscCall(PetscFree(fill));
   /* single precision (half the memory traffic of the walk's culls, which are bound by cache misses on
      a fine input): the centre is rounded to float and the radius, measured from the rounded centre in
@@ -253,11 +259,7 @@ static PetscErrorCode remove_valence3(LmSurface s, LmGuard *g, const unsigned ch
 
   PetscFunctionBegin;
   *nrem = 0;
-  PetscCall(PetscArrayzero(vs, s->np + 1));
-  for (LmInt k = 0; k < 3 * s->ntri; k++) vs[s->tri[k] + 1]++;
-  for (LmInt v = 0; v < s->np; v++) vs[v + 1] += vs[v];
-  PetscCall(PetscArraycpy(fill, vs, s->np));
-  for (LmInt k = 0; k < 3 * s->ntri; k++) vt[fill[s->tri[k]]++] = k / 3;
+  LmVertexTriangles(s->np, s->ntri, s->tri, vs, vt, fill);
   for (LmInt v = 0; v < s->np; v++) {
     if (fixed[v] || vs[v + 1] - vs[v] != 3) continue;
     LmInt t[3], nx[3], pv[3], ok = 1;
@@ -371,14 +373,11 @@ static PetscErrorCode iso_incidence(Iso *Z)
   PetscCall(PetscFree(Z->vs));
   PetscCall(PetscFree(Z->vt));
   PetscCall(PetscFree(Z->val));
-  PetscCall(PetscCalloc1((size_t)s->np + 1, &Z->vs));
+  PetscCall(PetscMalloc1((size_t)s->np + 1, &Z->vs));
   PetscCall(PetscMalloc1(3 * (size_t)s->ntri + 1, &Z->vt));
   PetscCall(PetscCalloc1((size_t)s->np + 1, &Z->val));
-  for (LmInt k = 0; k < 3 * s->ntri; k++) Z->vs[s->tri[k] + 1]++;
-  for (LmInt v = 0; v < s->np; v++) Z->vs[v + 1] += Z->vs[v];
   PetscCall(PetscMalloc1((size_t)s->np + 1, &fill));
-  PetscCall(PetscArraycpy(fill, Z->vs, s->np));
-  for (LmInt k = 0; k < 3 * s->ntri; k++) Z->vt[fill[s->tri[k]]++] = k / 3;
+  LmVertexTriangles(s->np, s->ntri, s->tri, Z->vs, Z->vt, fill);
   PetscCall(PetscFree(fill));
   /* valence = incident triangles (+1 on an open boundary) */
   for (LmInt v = 0; v < s->np; v++) Z->open[v] = 0;
@@ -946,11 +945,7 @@ static PetscErrorCode relocate_worst(LmSurface s, const LmProjector *pr, LmGuard
 
   PetscFunctionBegin;
   *nmoved = 0;
-  PetscCall(PetscArrayzero(vs, s->np + 1));
-  for (LmInt k = 0; k < 3 * s->ntri; k++) vs[s->tri[k] + 1]++;
-  for (LmInt v = 0; v < s->np; v++) vs[v + 1] += vs[v];
-  PetscCall(PetscArraycpy(fill, vs, s->np));
-  for (LmInt k = 0; k < 3 * s->ntri; k++) vt[fill[s->tri[k]]++] = k / 3;
+  LmVertexTriangles(s->np, s->ntri, s->tri, vs, vt, fill);
   PetscCall(PetscCalloc1((size_t)s->np + 1, &mark));
   for (LmInt t = 0; t < s->ntri; t++) {
     const LmInt *tv = s->tri + 3 * t;
@@ -1075,11 +1070,7 @@ static PetscErrorCode optimise_run(LmSurface s, const LmProjector *pr, LmSizeFie
       if (!nsw) break;
     }
     /* vertex -> triangles */
-    PetscCall(PetscArrayzero(vs, s->np + 1));
-    for (LmInt k = 0; k < 3 * s->ntri; k++) vs[s->tri[k] + 1]++;
-    for (LmInt v = 0; v < s->np; v++) vs[v + 1] += vs[v];
-    PetscCall(PetscArraycpy(fill, vs, s->np));
-    for (LmInt k = 0; k < 3 * s->ntri; k++) vt[fill[s->tri[k]]++] = k / 3;
+    LmVertexTriangles(s->np, s->ntri, s->tri, vs, vt, fill);
     for (LmInt v = 0; v < s->np; v++) {
       if (fixed[v] || vs[v + 1] == vs[v]) continue;
       double avg[3] = {0, 0, 0}, apex[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, wsum = 0, kold, ksum_old, x0[3];

@@ -542,12 +542,9 @@ static PetscErrorCode bisect(const PCtx *c, LmInt me, Part *P, LmInt A, LmInt B,
      its fan takes the majority side */
   {
     LmInt *vs, *vt, *fill;
-    PetscCall(PetscCalloc1((size_t)P->nv + 1, &vs));
+    PetscCall(PetscMalloc1((size_t)P->nv + 1, &vs));
     PetscCall(PetscMalloc2(3 * (size_t)ntri, &vt, (size_t)P->nv + 1, &fill));
-    for (LmInt t = 0; t < 3 * ntri; t++) vs[P->lt[t] + 1]++;
-    for (LmInt v = 0; v < P->nv; v++) vs[v + 1] += vs[v];
-    PetscCall(PetscArraycpy(fill, vs, P->nv));
-    for (LmInt t = 0; t < 3 * ntri; t++) vt[fill[P->lt[t]]++] = t / 3;
+    LmVertexTriangles(P->nv, ntri, P->lt, vs, vt, fill);
     for (int pass = 0; pass < 8; pass++) {
       LmInt changed = 0;
       for (LmInt t = 0; t < ntri; t++) c->side[gtri[t]] = lt[t];

@@ -927,13 +927,10 @@ static PetscErrorCode absorb_short_contacts(LmRemesh r, LmSurface s, LmInt *part
   PetscFunctionBegin;
   *nmoved = 0;
   PetscCall(trace_curves(s, part, &nc, &cs, &cvs, &cvv));
-  PetscCall(PetscCalloc1((size_t)s->np + 1, &vs));
-  for (LmInt k = 0; k < 3 * s->ntri; k++) vs[s->tri[k] + 1]++;
-  for (LmInt v = 0; v < s->np; v++) vs[v + 1] += vs[v];
+  PetscCall(PetscMalloc1((size_t)s->np + 1, &vs));
   PetscCall(PetscMalloc1(3 * (size_t)s->ntri + 1, &vt));
   PetscCall(PetscMalloc1((size_t)s->np + 1, &fill));
-  PetscCall(PetscArraycpy(fill, vs, s->np));
-  for (LmInt k = 0; k < 3 * s->ntri; k++) vt[fill[s->tri[k]]++] = k / 3;
+  LmVertexTriangles(s->np, s->ntri, s->tri, vs, vt, fill);
   PetscCall(PetscFree(fill));
   PetscCall(PetscCalloc1((size_t)npart + 1, &touched));
   for (LmInt c = 0; c < nc; c++) {

@@ -177,6 +177,10 @@ PetscErrorCode LmPlanarRefine(LmDel2 *d, const LmMapBack *m, LmSizeField sf, dou
 PetscErrorCode LmPlanarFrontalPoint(const LmDel2 *d, LmInt t, LmInt edge, double h, double uv[2]);
 
 /* ---- optimise.c / smooth.c ------------------------------------------------------------------ */
+/* Vertex -> incident triangles in compressed rows: the triangles of vertex v are vt[vs[v] .. vs[v+1]), in
+   increasing order.  tri holds 3 * ntri vertex indices in [0, np); vs has np + 1 entries, vt 3 * ntri, fill (scratch)
+   np.  Not collective. */
+void LmVertexTriangles(LmInt np, LmInt ntri, const LmInt *tri, LmInt *vs, LmInt *vt, LmInt *fill);
 typedef struct {
   LmSurface      in;     /* surface points live on (with adjacency) */
   LmInt         *vtstart, *vt; /* vertex -> incident triangles of `in` */
