@@ -86,6 +86,22 @@ PetscErrorCode LmNSSetUpLayout(LmNS ns)
   PetscFunctionReturn(0);
 }
 
+/* the distinct nodes of the tets around node n into list[0..*nl) (mark: a node -> the last n that listed it, -1
+   initially) */
+static void node_neighbours(const LmP2Mesh *m, PetscInt n, PetscInt *mark, PetscInt *list, PetscInt *nl)
+{
+  *nl = 0;
+  for (PetscInt k = m->n2t_off[n]; k < m->n2t_off[n + 1]; k++) {
+    LmInt nodes[10];
+    LmP2TetNodes(m, m->n2t[k], nodes);
+    for (int a = 0; a < 10; a++)
+      if (mark[nodes[a]] != n) {
+        mark[nodes[a]] = n;
+        list[(*nl)++]  = nodes[a];
+      }
+  }
+}
+
 /* serial: the exact CSR pattern of the Jacobian (what the element insertion with Dirichlet elimination produces:
    a Dirichlet velocity row holds its diagonal only; every other row the velocity dofs of the non-Dirichlet nodes and
    the pressures of the vertices of its node's tets), set with MatSeqAIJSetPreallocationCSR, so that the first
@@ -103,16 +119,8 @@ static PetscErrorCode create_seq_pattern(LmNS ns, Mat J)
   for (int pass = 0; pass < 2; pass++) {
     for (PetscInt i = 0; i < ns->nnode; i++) mark[i] = -1;
     for (PetscInt n = 0; n < ns->nnode; n++) {
-      PetscInt nl = 0, nc = 0;
-      for (PetscInt k = m->n2t_off[n]; k < m->n2t_off[n + 1]; k++) {
-        LmInt nodes[10];
-        LmP2TetNodes(m, m->n2t[k], nodes);
-        for (int a = 0; a < 10; a++)
-          if (mark[nodes[a]] != n) {
-            mark[nodes[a]] = n;
-            list[nl++]     = nodes[a];
-          }
-      }
+      PetscInt nl, nc = 0;
+      node_neighbours(m, n, mark, list, &nl);
       for (PetscInt a = 0; a < nl; a++) {
         const PetscInt j = list[a];
         if (!ns->isdir[j])
@@ -161,17 +169,9 @@ PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
   for (PetscInt n = 0; n < ns->nnode; n++) {
     const PetscBool isv  = n < m->nv;
     const PetscBool mine = isv ? (n >= ns->vrange[ns->rank] && n < ns->vrange[ns->rank + 1]) : (n - m->nv >= ns->erange[ns->rank] && n - m->nv < ns->erange[ns->rank + 1]);
-    PetscInt        nl = 0, d = 0, o = 0;
+    PetscInt        nl, d = 0, o = 0;
     if (!mine) continue;
-    for (PetscInt k = m->n2t_off[n]; k < m->n2t_off[n + 1]; k++) {
-      LmInt nodes[10];
-      LmP2TetNodes(m, m->n2t[k], nodes);
-      for (int a = 0; a < 10; a++)
-        if (mark[nodes[a]] != n) {
-          mark[nodes[a]] = n;
-          list[nl++]     = nodes[a];
-        }
-    }
+    node_neighbours(m, n, mark, list, &nl);
     for (PetscInt a = 0; a < nl; a++) {
       const PetscInt j = list[a];
       const PetscInt ud = ns->udof[j];
