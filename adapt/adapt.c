@@ -10,10 +10,10 @@
 #include <time.h>
 
 struct _p_LmAdapt {
-  PetscInt         maxit;
+  PetscInt         maxit, nfinal, nsliver;
   PetscReal        qfloor, lmax, lmin, lcollmax, ridge_angle, bdy_angle, qswap;
   LmMetricInterp   interp;
-  PetscBool        smooth, swap, verbose, wallsplit;
+  PetscBool        smooth, swap, verbose, wallsplit, reorder;
   LmAdaptProjectFn proj;
   void            *projctx;
   LmAdaptMetricFn  mfn;
@@ -31,6 +31,8 @@ PetscErrorCode LmAdaptCreate(LmAdapt *ad)
   PetscFunctionBegin;
   PetscCall(PetscNew(&a));
   a->maxit       = 30;
+  a->nfinal      = 12;
+  a->nsliver     = 8;
   a->qfloor      = 0.1;
   a->lmax        = PetscSqrtReal(2.0);
   a->lmin        = 1.0 / PetscSqrtReal(2.0);
@@ -42,6 +44,7 @@ PetscErrorCode LmAdaptCreate(LmAdapt *ad)
   a->smooth      = PETSC_TRUE;
   a->swap        = PETSC_TRUE;
   a->wallsplit   = PETSC_TRUE;
+  a->reorder     = PETSC_FALSE;
   *ad            = a;
   PetscFunctionReturn(0);
 }
@@ -64,6 +67,8 @@ PetscErrorCode LmAdaptSetFromOptions(LmAdapt a)
   PetscFunctionBegin;
   PetscOptionsBegin(PETSC_COMM_SELF, NULL, "Mesh adaptation (lumen adapt)", NULL);
   PetscCall(PetscOptionsInt("-adapt_maxit", "maximum split/collapse/swap/smooth iterations", NULL, a->maxit, &a->maxit, NULL));
+  PetscCall(PetscOptionsInt("-adapt_final_rounds", "improvement rounds (sliver collapses and splits, swaps, smoothing, relocation) after the main loop", NULL, a->nfinal, &a->nfinal, NULL));
+  PetscCall(PetscOptionsInt("-adapt_sliver_rounds", "rounds of the final sliver stage (tets below 3 x qfloor)", NULL, a->nsliver, &a->nsliver, NULL));
   PetscCall(PetscOptionsReal("-adapt_qfloor", "metric radius ratio below which no operation may go", NULL, a->qfloor, &a->qfloor, NULL));
   PetscCall(PetscOptionsReal("-adapt_lmax", "split edges longer than this (metric length)", NULL, a->lmax, &a->lmax, NULL));
   PetscCall(PetscOptionsReal("-adapt_lmin", "collapse edges shorter than this (metric length)", NULL, a->lmin, &a->lmin, NULL));
@@ -75,11 +80,13 @@ PetscErrorCode LmAdaptSetFromOptions(LmAdapt a)
   PetscCall(PetscOptionsBool("-adapt_nosmooth", "no vertex smoothing", NULL, nosmooth, &nosmooth, NULL));
   PetscCall(PetscOptionsBool("-adapt_noswap", "no swaps", NULL, noswap, &noswap, NULL));
   PetscCall(PetscOptionsBool("-adapt_wall_split", "split the interior edges of boundary tets whose four vertices are all on the boundary", NULL, a->wallsplit, &a->wallsplit, NULL));
+  PetscCall(PetscOptionsBool("-adapt_reorder", "renumber tets and vertices along a space-filling curve after the main loop (memory locality)", NULL, a->reorder, &a->reorder, NULL));
   PetscCall(PetscOptionsBool("-adapt_verbose", "print each iteration", NULL, a->verbose, &a->verbose, NULL));
   PetscOptionsEnd();
   a->interp = (LmMetricInterp)e;
   if (nosmooth) a->smooth = PETSC_FALSE;
   if (noswap) a->swap = PETSC_FALSE;
+  PetscCheck(a->nfinal >= 0 && a->nsliver >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_final_rounds %d / -adapt_sliver_rounds %d must be >= 0", (int)a->nfinal, (int)a->nsliver);
   PetscCheck(a->maxit >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_maxit %d must be >= 0", (int)a->maxit);
   PetscCheck(a->lmax > 1.0 && a->lmin < 1.0 && a->lmin > 0 && a->lmax > 2 * a->lmin - 1e-12, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_lmin %g / -adapt_lmax %g: need 0 < lmin < 1 < lmax and lmax >= 2 lmin", a->lmin, a->lmax);
   PetscCheck(a->qfloor >= 0 && a->qfloor < 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_qfloor %g must be in [0,1)", a->qfloor);
@@ -160,13 +167,17 @@ static PetscErrorCode sweep_split(LmAMesh *M, LmInt *count)
     int       ebest = -1;
     PetscBool done;
     if (c[0] < 0 || M->stamp[t] == M->curstamp || M->fail[0][t] > M->stamp[t]) continue;
+    PetscBool shrt = PETSC_FALSE;
     for (int e = 0; e < 6; e++) {
       double lx, ly, l;
       LmAMeshEdgeEnds(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]], &lx, &ly);
+      if (!shrt && lx * ly < M->lmin * M->lmin && (0.5 * (lx + ly) < M->lmin || LmALogMean(lx, ly) < M->lmin)) shrt = PETSC_TRUE;
       if (0.5 * (lx + ly) <= lbest) continue; /* the log mean is below the arithmetic one */
       l = LmALogMean(lx, ly);
       if (l > lbest) lbest = l, ebest = e;
     }
+    /* no short edge either: the collapse sweep that follows skips it unless it changes (the same test) */
+    if (!shrt) M->fail[1][t] = M->curstamp;
     if (ebest < 0) { /* no long edge: skipped until the tet changes */
       M->fail[0][t] = M->curstamp;
       continue;
@@ -198,13 +209,17 @@ static PetscErrorCode sweep_collapse(LmAMesh *M, LmInt *count)
     int       ebest = -1;
     PetscBool done = PETSC_FALSE;
     if (c[0] < 0 || M->stamp[t] == M->curstamp || M->fail[1][t] > M->stamp[t]) continue;
+    PetscBool lng = PETSC_FALSE;
     for (int e = 0; e < 6; e++) {
       double lx, ly, l;
       LmAMeshEdgeEnds(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]], &lx, &ly);
+      if (!lng && 0.5 * (lx + ly) > M->lmax && (lx * ly > M->lmax * M->lmax || LmALogMean(lx, ly) > M->lmax)) lng = PETSC_TRUE;
       if (lx * ly >= lbest * lbest) continue; /* the log mean is above the geometric one */
       l = LmALogMean(lx, ly);
       if (l < lbest) lbest = l, ebest = e;
     }
+    /* no long edge either: the next split sweep skips it unless it changes (the same test) */
+    if (!lng) M->fail[0][t] = M->curstamp;
     if (ebest < 0) { /* no short edge: skipped until the tet changes */
       M->fail[1][t] = M->curstamp;
       continue;
@@ -472,13 +487,20 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
   M.lmin     = a->lmin;
   M.lcollmax = a->lcollmax;
   M.cos_bdy  = cos(a->bdy_angle * PETSC_PI / 180.0);
-  LmInt prev = LM_INT_MAX, stall = 0;
+  LmInt  prev = LM_INT_MAX, stall = 0;
+  double tsw[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}; /* cpu s per sweep kind (-info) */
+#define LM_ATIME(i, call) \
+  do { \
+    clock_t q_ = clock(); \
+    call; \
+    tsw[i] += (double)(clock() - q_) / CLOCKS_PER_SEC; \
+  } while (0)
   for (LmInt it = 0; it < a->maxit; it++) {
     LmInt ns = 0, nc = 0, nw = 0, nm = 0;
-    PetscCall(sweep_split(&M, &ns));
-    PetscCall(sweep_collapse(&M, &nc));
-    if (a->swap) PetscCall(sweep_swap(&M, a->qswap, &nw));
-    if (a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
+    LM_ATIME(0, PetscCall(sweep_split(&M, &ns)));
+    LM_ATIME(1, PetscCall(sweep_collapse(&M, &nc)));
+    if (a->swap) LM_ATIME(2, PetscCall(sweep_swap(&M, a->qswap, &nw)));
+    if (a->smooth) LM_ATIME(3, PetscCall(sweep_smooth(&M, a->qswap, &nm)));
     a->rep.iterations = it + 1;
     if (a->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: iteration %d: %d tets, %d splits, %d collapses, %d swaps, %d smoothings\n", (int)it, (int)M.nalive, (int)ns, (int)nc, (int)nw, (int)nm));
     /* stop when nothing changes, when the remaining work is a small fraction, or when it stalls
@@ -489,14 +511,16 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     prev = ns + nc;
     if (ns + nc == 0 || (it >= 3 && (ns + nc < 0.01 * M.nalive || stall >= 3))) break;
   }
+  if (a->reorder) LM_ATIME(8, PetscCall(LmAMeshReorder(&M, in->np)));
   clock_t c1 = clock();
-  for (int k = 0; k < 12; k++) { /* final improvement */
+  for (int k = 0; k < a->nfinal; k++) { /* final improvement */
     LmInt nw = 0, nm = 0, nb = 0;
     LmInt nr = 0;
-    PetscCall(sweep_bad(&M, 2 * a->qfloor, &nb));
-    if (a->swap) PetscCall(sweep_swap(&M, a->qswap, &nw));
-    if (a->smooth) PetscCall(sweep_smooth(&M, a->qswap, &nm));
-    if (a->smooth) PetscCall(sweep_relocate(&M, 2 * a->qfloor, &nr));
+    LM_ATIME(4, PetscCall(sweep_bad(&M, 2 * a->qfloor, &nb)));
+    if (a->swap) LM_ATIME(5, PetscCall(sweep_swap(&M, a->qswap, &nw)));
+    if (a->smooth) LM_ATIME(6, PetscCall(sweep_smooth(&M, a->qswap, &nm)));
+    if (a->smooth) LM_ATIME(7, PetscCall(sweep_relocate(&M, 2 * a->qfloor, &nr)));
+    PetscCall(PetscInfo(NULL, "final round %d: %d bad-tet moves, %d swaps, %d smoothings, %d relocations\n", k, (int)nb, (int)nw, (int)nm, (int)nr));
     if (nw + nm + nb + nr == 0) break;
   }
   clock_t c2 = clock();
@@ -508,7 +532,7 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (a->verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt: %d interior edges of all-boundary tets split\n", (int)nws));
   }
   clock_t c3 = clock();
-  for (int k = 0, since = 0; k < 8; k++) { /* final sliver removal below the floor */
+  for (int k = 0, since = 0; k < a->nsliver; k++) { /* final sliver removal below the floor */
     LmInt nmoves = 0, nleft = 0, s0 = M.curstamp + 1;
     PetscCall(sweep_sliver(&M, 3 * a->qfloor, a->swap, since, &nmoves, &nleft));
     since = s0;
@@ -516,6 +540,8 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
     if (!nleft || !nmoves) break;
   }
   PetscCall(PetscInfo(NULL, "cpu s: main loop %.2f, final improvement %.2f, wall tets %.2f, sliver stage %.2f\n", (double)(c1 - c0) / CLOCKS_PER_SEC, (double)(c2 - c1) / CLOCKS_PER_SEC, (double)(c3 - c2) / CLOCKS_PER_SEC, (double)(clock() - c3) / CLOCKS_PER_SEC));
+  PetscCall(PetscInfo(NULL, "cpu s: main loop split %.2f, collapse %.2f, swap %.2f, smooth %.2f; final bad %.2f, swap %.2f, smooth %.2f, relocate %.2f; reorder %.2f\n", tsw[0], tsw[1], tsw[2], tsw[3], tsw[4], tsw[5], tsw[6], tsw[7], tsw[8]));
+#undef LM_ATIME
   PetscCall(LmAMeshExport(&M, in, out, metout));
   PetscCall(PetscTime(&t1));
   a->rep.seconds     = t1 - t0;

@@ -211,6 +211,9 @@ static inline double LmARadiusRatio(const double *a, const double *b, const doub
 }
 static inline int LmALocal(const LmInt *c, LmInt v) { return c[0] == v ? 0 : c[1] == v ? 1 : c[2] == v ? 2 : c[3] == v ? 3 : -1; }
 
+/* reorder.c: renumber the live tets (compacted) and the vertices from nfixed on along a space-filling curve */
+PetscErrorCode LmAMeshReorder(LmAMesh *M, LmInt nfixed);
+
 /* closest-point projection onto a reference surface and its normals (surface.c): the hooks of
    LmAdaptSetSurface; s is borrowed */
 typedef struct _n_LmASurface *LmASurface;

@@ -69,12 +69,15 @@ PetscErrorCode LmAdaptSwapEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, double qta
         double v = PetscMin(best[i][k], best[k][j]), q;
         LmInt  t1[4] = {ring[i], ring[k], ring[j], b}, t2[4] = {ring[i], ring[j], ring[k], a};
         if (!(v > best[i][j] && v > thr)) continue;
-        if (LmAMeshOrient(M, t1) <= 0 || LmAMeshOrient(M, t2) <= 0) continue;
+        /* the qualities first (a tet that is not positive has a ratio <= 0 < thr), the robust
+           orientations only for the two tets of a triangle that would be taken */
         q = LmAMeshTetQuality(M, t1);
         if (!(q > best[i][j] && q > thr)) continue;
         q = PetscMin(q, LmAMeshTetQuality(M, t2));
         v = PetscMin(v, q);
-        if (v > best[i][j] && v > thr) best[i][j] = v, arg[i][j] = k;
+        if (!(v > best[i][j] && v > thr)) continue;
+        if (LmAMeshOrient(M, t1) <= 0 || LmAMeshOrient(M, t2) <= 0) continue;
+        best[i][j] = v, arg[i][j] = k;
       }
     }
   if (!(best[0][m - 1] > thr) || arg[0][m - 1] < 0) PetscFunctionReturn(0);
