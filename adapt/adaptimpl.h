@@ -95,6 +95,8 @@ PetscErrorCode LmAMeshDestroy(LmAMesh *M);
 PetscErrorCode LmAMeshExport(LmAMesh *M, LmVolume in, LmVolume *out, double **metout);
 PetscErrorCode LmAMeshAddVertex(LmAMesh *M, const double x[3], const double m[6], LmInt flag, LmInt tag, LmInt *id);
 PetscErrorCode LmAMeshReserveScratch(LmAMesh *M, LmInt n);
+/* room for at least need tet slots */
+PetscErrorCode LmAMeshGrowTets(LmAMesh *M, LmInt need);
 /* ball of vertex v (tets containing it) into M->ball (count *n); uses M->mark. */
 PetscErrorCode LmAMeshBall(LmAMesh *M, LmInt v, LmInt *n, LmInt *ball);
 /* shell of edge (a,b) from tet t: tets in rotation order with (a,b,ring[i],ring[i+1]) positive;

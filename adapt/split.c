@@ -38,6 +38,83 @@ static PetscErrorCode children_quality(LmAMesh *M, const LmInt *sh, LmInt nn, Lm
   PetscFunctionReturn(0);
 }
 
+/* the commit of a split without the generic cavity matching (LmAMeshReplace gives the same result, slot for
+   slot, and is the fallback): child 2i (a replaced by m) and 2i+1 (b replaced by m) of shell tet sh[i] keep
+   the parent's outer faces opposite a and b, share the new face (m, r, r'), and meet the children of the
+   neighbouring shell tets across the halves of the parent's faces that contain (a, b).  *ok false (nothing
+   changed) when a shell neighbour is not found, i.e. the shell is not the one LmAMeshShell gives. */
+static PetscErrorCode split_commit(LmAMesh *M, LmInt n, const LmInt *sh, LmInt a, LmInt b, PetscBool *ok)
+{
+  LmInt  pc[64][4], padj[64][4], ptag[64][4], nbr[64][4], slot[128];
+  LmInt  nnew = 2 * n;
+
+  PetscFunctionBegin;
+  *ok = PETSC_FALSE;
+  if (n > 64) PetscFunctionReturn(0);
+  for (LmInt i = 0; i < n; i++) {
+    LmInt t = sh[i];
+    for (int k = 0; k < 4; k++) pc[i][k] = M->tet[4 * t + k], padj[i][k] = M->adj[4 * t + k], ptag[i][k] = M->ftag[4 * t + k];
+    for (int k = 0; k < 4; k++) {
+      LmInt o = padj[i][k], u;
+      nbr[i][k] = -1;
+      if (pc[i][k] == a || pc[i][k] == b || o < 0) continue;
+      u = o >> 2; /* a shell neighbour: the previous or the next tet of the rotation */
+      if (i > 0 && sh[i - 1] == u) nbr[i][k] = i - 1;
+      else if (i + 1 < n && sh[i + 1] == u) nbr[i][k] = i + 1;
+      else
+        for (LmInt j = 0; j < n; j++)
+          if (sh[j] == u) nbr[i][k] = j;
+      if (nbr[i][k] < 0) PetscFunctionReturn(0);
+    }
+  }
+  /* slots as LmAMeshReplace assigns them */
+  for (LmInt j = 0; j < nnew; j++) {
+    if (j < n) slot[j] = sh[j];
+    else if (M->nfree) slot[j] = M->freelist[--M->nfree];
+    else {
+      if (M->nt == M->tcap) PetscCall(LmAMeshGrowTets(M, M->nt + 1));
+      slot[j] = M->nt++;
+    }
+  }
+  M->mgen++, M->hgen++; /* as LmAMeshReplace */
+  M->nalive += nnew - n;
+  for (LmInt j = 0; j < nnew; j++) {
+    LmInt t = slot[j];
+    for (int k = 0; k < 4; k++) {
+      M->tet[4 * t + k]       = M->tv[4 * j + k];
+      M->v2t[M->tv[4 * j + k]] = t;
+    }
+    M->region[t]  = M->tr[j];
+    M->qual[t]    = M->tq[j];
+    M->stamp[t]   = M->curstamp;
+    M->mark[t]    = 0;
+    M->fail[0][t] = M->fail[1][t] = M->fail[2][t] = 0;
+  }
+  for (LmInt i = 0; i < n; i++) {
+    int ia = LmALocal(pc[i], a), ib = LmALocal(pc[i], b);
+    for (int h = 0; h < 2; h++) {
+      LmInt t = slot[2 * i + h];
+      int   im = h == 0 ? ia : ib, io = h == 0 ? ib : ia; /* m's place, and the kept end's */
+      for (int f = 0; f < 4; f++) {
+        if (f == im) { /* the parent's outer face opposite the replaced end */
+          LmInt outer = padj[i][f];
+          M->adj[4 * t + f]  = outer;
+          M->ftag[4 * t + f] = ptag[i][f];
+          if (outer >= 0) M->adj[outer] = 4 * t + f;
+        } else if (f == io) { /* the new face (m, r, r') shared with the sibling */
+          M->adj[4 * t + f]  = 4 * slot[2 * i + 1 - h] + (h == 0 ? ia : ib);
+          M->ftag[4 * t + f] = 0;
+        } else { /* half of a parent face containing (a, b) */
+          M->ftag[4 * t + f] = ptag[i][f];
+          M->adj[4 * t + f]  = nbr[i][f] < 0 ? -1 : 4 * slot[2 * nbr[i][f] + h] + (padj[i][f] & 3);
+        }
+      }
+    }
+  }
+  *ok = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool *done)
 {
   LmInt     n, sh[64], ring[66], m, flag = 0, tag = 0, nn = 0;
@@ -148,7 +225,8 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
     goto reject;
   }
   if (newmin < 1e-3 || (M->strict && !(newmin > oldmin * 1.001 + 1e-9))) goto reject;
-  PetscCall(LmAMeshReplace(M, n, sh, nn, M->tv, M->th, M->tr, M->tq, &ok));
+  PetscCall(split_commit(M, n, sh, a, b, &ok));
+  if (!ok) PetscCall(LmAMeshReplace(M, n, sh, nn, M->tv, M->th, M->tr, M->tq, &ok));
   if (!ok) goto reject;
   M->rep->nsplit++;
   *done = PETSC_TRUE;

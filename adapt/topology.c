@@ -357,7 +357,7 @@ PetscErrorCode LmAMeshShell(LmAMesh *M, LmInt t, LmInt a, LmInt b, LmInt *n, LmI
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode grow_tets(LmAMesh *M, LmInt need)
+PetscErrorCode LmAMeshGrowTets(LmAMesh *M, LmInt need)
 {
   LmInt c;
 
@@ -530,7 +530,7 @@ PetscErrorCode LmAMeshCreate(LmVolume v, const double *met, double cos_ridge, Lm
   PetscCall(PetscArraycpy(M->met, met, 6 * (size_t)v->np));
   M->nt = M->nalive = v->ntet;
   M->tcap           = 0;
-  PetscCall(grow_tets(M, v->ntet));
+  PetscCall(LmAMeshGrowTets(M, v->ntet));
   for (LmInt t = 0; t < v->ntet; t++) {
     LmInt *c = &M->tet[4 * t];
     for (int k = 0; k < 4; k++) {
@@ -813,7 +813,7 @@ PetscErrorCode LmAMeshReplace(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nn
     if (i < nold) M->nslot[i] = old[i];
     else if (M->nfree) M->nslot[i] = M->freelist[--M->nfree];
     else {
-      if (M->nt == M->tcap) PetscCall(grow_tets(M, M->nt + 1));
+      if (M->nt == M->tcap) PetscCall(LmAMeshGrowTets(M, M->nt + 1));
       M->nslot[i] = M->nt++;
     }
   }
