@@ -31,8 +31,8 @@ PetscErrorCode LmAdaptCreate(LmAdapt *ad)
   PetscFunctionBegin;
   PetscCall(PetscNew(&a));
   a->maxit       = 30;
-  a->nfinal      = 12;
-  a->nsliver     = 8;
+  a->nfinal      = 6;
+  a->nsliver     = 16;
   a->qfloor      = 0.1;
   a->lmax        = PetscSqrtReal(2.0);
   a->lmin        = 1.0 / PetscSqrtReal(2.0);
@@ -44,7 +44,7 @@ PetscErrorCode LmAdaptCreate(LmAdapt *ad)
   a->smooth      = PETSC_TRUE;
   a->swap        = PETSC_TRUE;
   a->wallsplit   = PETSC_TRUE;
-  a->reorder     = PETSC_FALSE;
+  a->reorder     = PETSC_TRUE;
   *ad            = a;
   PetscFunctionReturn(0);
 }
@@ -533,14 +533,16 @@ PetscErrorCode LmAdaptApply(LmAdapt a, LmVolume in, const double *met, LmVolume 
   }
   clock_t c3 = clock();
   for (int k = 0, since = 0; k < a->nsliver; k++) { /* final sliver removal below the floor */
-    LmInt nmoves = 0, nleft = 0, s0 = M.curstamp + 1;
+    LmInt   nmoves = 0, nleft = 0, s0 = M.curstamp + 1;
+    clock_t q0     = clock();
     PetscCall(sweep_sliver(&M, 3 * a->qfloor, a->swap, since, &nmoves, &nleft));
     since = s0;
-    PetscCall(PetscInfo(NULL, "sliver round %d: %d tets below %g, %d moves\n", k, (int)nleft, 3 * a->qfloor, (int)nmoves));
+    PetscCall(PetscInfo(NULL, "sliver round %d: %d tets below %g, %d moves, %.2f cpu s\n", k, (int)nleft, 3 * a->qfloor, (int)nmoves, (double)(clock() - q0) / CLOCKS_PER_SEC));
     if (!nleft || !nmoves) break;
   }
   PetscCall(PetscInfo(NULL, "cpu s: main loop %.2f, final improvement %.2f, wall tets %.2f, sliver stage %.2f\n", (double)(c1 - c0) / CLOCKS_PER_SEC, (double)(c2 - c1) / CLOCKS_PER_SEC, (double)(c3 - c2) / CLOCKS_PER_SEC, (double)(clock() - c3) / CLOCKS_PER_SEC));
   PetscCall(PetscInfo(NULL, "cpu s: main loop split %.2f, collapse %.2f, swap %.2f, smooth %.2f; final bad %.2f, swap %.2f, smooth %.2f, relocate %.2f; reorder %.2f\n", tsw[0], tsw[1], tsw[2], tsw[3], tsw[4], tsw[5], tsw[6], tsw[7], tsw[8]));
+  PetscCall(PetscInfo(NULL, "relocation: %.0f searches, %.0f candidates measured\n", M.nrelcall, M.nreleval));
 #undef LM_ATIME
   PetscCall(LmAMeshExport(&M, in, out, metout));
   PetscCall(PetscTime(&t1));

@@ -81,6 +81,7 @@ typedef struct {
                            candidate's metric is interpolated in the ball tet containing it (LmAMeshStarQuality) */
   double *rs;   /* relocation scratch (relocate.c): 16 doubles per ball tet */
   LmInt   rscap;
+  double  nrelcall, nreleval; /* relocation searches and candidates measured (-info) */
   LmAdaptReport *rep;
 } LmAMesh;
 

@@ -7,10 +7,12 @@
  * vertex searches in its tangent plane and each candidate is projected back onto its patch; the move
  * must keep every tet positive (LmOrient3d) and turn no boundary triangle by more than
  * -adapt_bdy_angle.  Ridge vertices, corners and vertices on internal interfaces do not move.  Up to
- * 60 x 40 candidates per vertex: each is measured with a cut-off (star_eval), worst tet first. */
+ * 12 directions (24 candidates per step), steps 0.4 halved down to 0.04: each candidate is measured
+ * with a cut-off (star_eval), worst tet first. */
 #include "adaptimpl.h"
 
-#define LM_RELOC_MAXDIR 20
+#define LM_RELOC_MAXDIR 12    /* search directions (metric axes, poor faces' normals, edges) */
+#define LM_RELOC_MINSTEP 0.04 /* the search stops below this step (in metric sizes) */
 
 /* The ball of v prepared for the search: per tet (LM_RELOC_STRIDE doubles in M->rs) the gradients of the
  * barycentric coordinates of its three vertices other than v in the unmoved tet (9; w_k(x) = g_k . (x - x0),
@@ -262,8 +264,9 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
   best = oldmin;
   step = 0.4;
   PetscCall(star_prepare(M, v, ball, n, &S));
+  M->nrelcall++;
   for (int k = 0; k < 3; k++) xb[k] = x0[k];
-  for (int it = 0; it < 60 && step > 0.02; it++) {
+  for (int it = 0; it < 60 && step > LM_RELOC_MINSTEP; it++) {
     double    xc[3], q = 0, cand[3] = {0, 0, 0};
     PetscBool improved = PETSC_FALSE;
     int       iw = 0, cw = S.worst;
@@ -272,6 +275,7 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
         for (int k = 0; k < 3; k++) xc[k] = xb[k] + s * step * dir[d][k];
         if (bdy) PetscCall(LmAMeshProject(M, M->vtag[v], xc));
         PetscCall(star_eval(M, &S, v, x0, m0, xc, bdy, best * 1.001 + 1e-12, &q, &iw));
+        M->nreleval++;
         if (q > best * 1.001 + 1e-12) {
           best     = q;
           improved = PETSC_TRUE;

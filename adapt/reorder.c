@@ -56,12 +56,18 @@ static PetscErrorCode radix_order(LmInt n, uint32_t *key, LmInt *order)
   PetscFunctionReturn(0);
 }
 
-/* permute an array of n items of `size` bytes: dst item i = src item from[i]; buf has n*size bytes */
-static void permute(void *a, size_t size, LmInt n, const LmInt *from, void *buf)
+/* permute an array of n items of k LmInt (or k doubles): item i becomes old item from[i]; buf has room for n items */
+static void permute_int(LmInt *a, int k, LmInt n, const LmInt *from, LmInt *buf)
 {
-  char *s = (char *)a, *d = (char *)buf;
-  for (LmInt i = 0; i < n; i++) memcpy(d + size * (size_t)i, s + size * (size_t)from[i], size);
-  memcpy(s, d, size * (size_t)n);
+  for (LmInt i = 0; i < n; i++)
+    for (int j = 0; j < k; j++) buf[(size_t)k * i + j] = a[(size_t)k * from[i] + j];
+  memcpy(a, buf, sizeof(LmInt) * (size_t)k * (size_t)n);
+}
+static void permute_real(double *a, int k, LmInt n, const LmInt *from, double *buf)
+{
+  for (LmInt i = 0; i < n; i++)
+    for (int j = 0; j < k; j++) buf[(size_t)k * i + j] = a[(size_t)k * from[i] + j];
+  memcpy(a, buf, sizeof(double) * (size_t)k * (size_t)n);
 }
 
 PetscErrorCode LmAMeshReorder(LmAMesh *M, LmInt nfixed)
@@ -89,13 +95,13 @@ PetscErrorCode LmAMeshReorder(LmAMesh *M, LmInt nfixed)
     for (LmInt i = nfixed; i < np; i++) from[i] += nfixed;
   }
   for (LmInt i = 0; i < np; i++) newid[from[i]] = i;
-  permute(M->xyz, 3 * sizeof(double), np, from, buf);
-  permute(M->met, 6 * sizeof(double), np, from, buf);
-  permute(M->vflag, sizeof(LmInt), np, from, buf);
-  permute(M->vtag, sizeof(LmInt), np, from, buf);
-  permute(M->v2t, sizeof(LmInt), np, from, buf);
-  permute(M->vmark, sizeof(LmInt), np, from, buf);
-  permute(M->vtry, sizeof(LmInt), np, from, buf);
+  permute_real(M->xyz, 3, np, from, (double *)buf);
+  permute_real(M->met, 6, np, from, (double *)buf);
+  permute_int(M->vflag, 1, np, from, (LmInt *)buf);
+  permute_int(M->vtag, 1, np, from, (LmInt *)buf);
+  permute_int(M->v2t, 1, np, from, (LmInt *)buf);
+  permute_int(M->vmark, 1, np, from, (LmInt *)buf);
+  permute_int(M->vtry, 1, np, from, (LmInt *)buf);
   for (LmInt t = 0; t < M->nt; t++)
     if (M->tet[4 * t] >= 0)
       for (int k = 0; k < 4; k++) M->tet[4 * t + k] = newid[M->tet[4 * t + k]];
@@ -114,14 +120,14 @@ PetscErrorCode LmAMeshReorder(LmAMesh *M, LmInt nfixed)
   for (LmInt i = 0; i < nt; i++) from[i] = newid[from[i]];
   for (LmInt t = 0; t < M->nt; t++) newid[t] = -1;
   for (LmInt i = 0; i < nt; i++) newid[from[i]] = i;
-  permute(M->tet, 4 * sizeof(LmInt), nt, from, buf);
-  permute(M->adj, 4 * sizeof(LmInt), nt, from, buf);
-  permute(M->ftag, 4 * sizeof(LmInt), nt, from, buf);
-  permute(M->region, sizeof(LmInt), nt, from, buf);
-  permute(M->stamp, sizeof(LmInt), nt, from, buf);
-  permute(M->mark, sizeof(LmInt), nt, from, buf);
-  permute(M->qual, sizeof(double), nt, from, buf);
-  for (int k = 0; k < 3; k++) permute(M->fail[k], sizeof(LmInt), nt, from, buf);
+  permute_int(M->tet, 4, nt, from, (LmInt *)buf);
+  permute_int(M->adj, 4, nt, from, (LmInt *)buf);
+  permute_int(M->ftag, 4, nt, from, (LmInt *)buf);
+  permute_int(M->region, 1, nt, from, (LmInt *)buf);
+  permute_int(M->stamp, 1, nt, from, (LmInt *)buf);
+  permute_int(M->mark, 1, nt, from, (LmInt *)buf);
+  permute_real(M->qual, 1, nt, from, (double *)buf);
+  for (int k = 0; k < 3; k++) permute_int(M->fail[k], 1, nt, from, (LmInt *)buf);
   for (LmInt i = 0; i < 4 * nt; i++) {
     LmInt a = M->adj[i];
     if (a >= 0) M->adj[i] = 4 * newid[a >> 2] + (a & 3);
