@@ -162,7 +162,7 @@ static PetscErrorCode sweep_split(LmAMesh *M, LmInt *count)
   PetscFunctionBegin;
   M->curstamp++;
   for (LmInt t = 0; t < nt; t++) {
-    LmInt    *c = &M->tet[4 * t], a, b;
+    LmInt    *c = &M->tet[8 * t], a, b;
     double    lbest = M->lmax;
     int       ebest = -1;
     PetscBool done;
@@ -188,7 +188,7 @@ static PetscErrorCode sweep_split(LmAMesh *M, LmInt *count)
       continue;
     }
     PetscCall(LmAdaptSplitEdge(M, t, a, b, &done));
-    if (!done && M->tet[4 * t] >= 0) {
+    if (!done && M->tet[8 * t] >= 0) {
       M->fail[0][t] = M->curstamp;
       PetscCall(LmAMeshEdgeSetFailed(M, a, b));
     }
@@ -204,7 +204,7 @@ static PetscErrorCode sweep_collapse(LmAMesh *M, LmInt *count)
   PetscFunctionBegin;
   M->curstamp++;
   for (LmInt t = 0; t < nt; t++) {
-    LmInt    *c = &M->tet[4 * t], a, b;
+    LmInt    *c = &M->tet[8 * t], a, b;
     double    lbest = M->lmin;
     int       ebest = -1;
     PetscBool done = PETSC_FALSE;
@@ -230,8 +230,8 @@ static PetscErrorCode sweep_collapse(LmAMesh *M, LmInt *count)
       continue;
     }
     PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
-    if (!done && M->tet[4 * t] >= 0) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
-    if (!done && M->tet[4 * t] >= 0) {
+    if (!done && M->tet[8 * t] >= 0) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
+    if (!done && M->tet[8 * t] >= 0) {
       M->fail[1][t] = M->curstamp;
       PetscCall(LmAMeshEdgeSetFailed(M, a, b));
     }
@@ -248,10 +248,10 @@ static PetscErrorCode sweep_swap(LmAMesh *M, double qswap, LmInt *count)
   M->curstamp++;
   for (LmInt t = 0; t < nt; t++) {
     PetscBool done = PETSC_FALSE;
-    if (M->tet[4 * t] < 0 || M->stamp[t] == M->curstamp || M->qual[t] >= qswap || M->fail[2][t] > M->stamp[t]) continue;
-    for (int e = 0; e < 6 && !done; e++) PetscCall(LmAdaptSwapEdge(M, t, M->tet[4 * t + LmAEdge[e][0]], M->tet[4 * t + LmAEdge[e][1]], qswap, &done));
+    if (M->tet[8 * t] < 0 || M->stamp[t] == M->curstamp || M->qual[t] >= qswap || M->fail[2][t] > M->stamp[t]) continue;
+    for (int e = 0; e < 6 && !done; e++) PetscCall(LmAdaptSwapEdge(M, t, M->tet[8 * t + LmAEdge[e][0]], M->tet[8 * t + LmAEdge[e][1]], qswap, &done));
     for (int f = 0; f < 4 && !done; f++) PetscCall(LmAdaptSwapFace(M, t, f, &done));
-    if (!done && M->tet[4 * t] >= 0) M->fail[2][t] = M->curstamp;
+    if (!done && M->tet[8 * t] >= 0) M->fail[2][t] = M->curstamp;
   }
   *count = M->rep->nswap23 + M->rep->nswap32 + M->rep->nswapedge - c0;
   PetscFunctionReturn(0);
@@ -267,8 +267,8 @@ static PetscErrorCode sweep_smooth(LmAMesh *M, double qsmooth, LmInt *count)
   M->vgen++;
   G = M->vgen;
   for (LmInt t = 0; t < M->nt; t++)
-    if (M->tet[4 * t] >= 0 && M->qual[t] < qsmooth)
-      for (int k = 0; k < 4; k++) M->vmark[M->tet[4 * t + k]] = -G;
+    if (M->tet[8 * t] >= 0 && M->qual[t] < qsmooth)
+      for (int k = 0; k < 4; k++) M->vmark[M->tet[8 * t + k]] = -G;
   M->smemo = PETSC_TRUE;
   for (LmInt v = 0; v < np; v++) {
     PetscBool done;
@@ -291,23 +291,23 @@ static PetscErrorCode sweep_bad(LmAMesh *M, double qbad, LmInt *count)
   M->relax = PETSC_TRUE;
   for (LmInt t = 0; t < nt; t++) {
     PetscBool done = PETSC_FALSE;
-    if (M->tet[4 * t] < 0 || M->stamp[t] == M->curstamp || M->qual[t] >= qbad) continue;
+    if (M->tet[8 * t] < 0 || M->stamp[t] == M->curstamp || M->qual[t] >= qbad) continue;
     for (int e = 0; e < 6 && !done; e++) {
-      LmInt a = M->tet[4 * t + LmAEdge[e][0]], b = M->tet[4 * t + LmAEdge[e][1]];
+      LmInt a = M->tet[8 * t + LmAEdge[e][0]], b = M->tet[8 * t + LmAEdge[e][1]];
       PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
       if (!done) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
     }
     if (!done) { /* a tet with two boundary faces: split the edge joining their opposite vertices */
-      LmInt *c = &M->tet[4 * t];
+      LmInt *c = &M->tet[8 * t];
       int    fb[4], nbf = 0;
       for (int f = 0; f < 4; f++)
-        if (M->adj[4 * t + f] < 0) fb[nbf++] = f;
+        if (M->tet[8 * t + 4 + f] < 0) fb[nbf++] = f;
       if (nbf == 2) {
         PetscCall(LmAdaptSplitEdge(M, t, c[fb[0]], c[fb[1]], &done));
       }
     }
-    if (!done && M->tet[4 * t] >= 0) { /* split its edges longer than 1, longest first, then relocate the new vertex */
-      LmInt *c = &M->tet[4 * t];
+    if (!done && M->tet[8 * t] >= 0) { /* split its edges longer than 1, longest first, then relocate the new vertex */
+      LmInt *c = &M->tet[8 * t];
       double len[6];
       int    order[6];
       for (int e = 0; e < 6; e++) len[e] = LmAMeshEdgeLength(M, c[LmAEdge[e][0]], c[LmAEdge[e][1]]), order[e] = e;
@@ -342,11 +342,11 @@ static PetscErrorCode sweep_wall_tets(LmAMesh *M, LmInt *count)
   M->curstamp++;
   M->relax = PETSC_TRUE;
   for (LmInt t = 0; t < nt; t++) {
-    LmInt    *c = &M->tet[4 * t];
+    LmInt    *c = &M->tet[8 * t];
     PetscBool bface = PETSC_FALSE, done = PETSC_FALSE;
     if (c[0] < 0 || M->stamp[t] == M->curstamp) continue;
     for (int f = 0; f < 4; f++)
-      if (M->adj[4 * t + f] < 0) bface = PETSC_TRUE;
+      if (M->tet[8 * t + 4 + f] < 0) bface = PETSC_TRUE;
     if (!bface || !(M->vflag[c[0]] & M->vflag[c[1]] & M->vflag[c[2]] & M->vflag[c[3]] & LM_AV_BDY)) continue;
     for (int e = 0; e < 6 && !done; e++) {
       LmInt     a = c[LmAEdge[e][0]], b = c[LmAEdge[e][1]], n, sh[64], ring[66];
@@ -378,9 +378,9 @@ static PetscErrorCode sweep_relocate(LmAMesh *M, double qbad, LmInt *count)
   {
     LmInt n = 0, *list;
     for (LmInt t = 0; t < M->nt; t++)
-      if (M->tet[4 * t] >= 0 && M->qual[t] < qbad)
+      if (M->tet[8 * t] >= 0 && M->qual[t] < qbad)
         for (int k = 0; k < 4; k++)
-          if (M->vmark[M->tet[4 * t + k]] != -G) M->vmark[M->tet[4 * t + k]] = -G, n++;
+          if (M->vmark[M->tet[8 * t + k]] != -G) M->vmark[M->tet[8 * t + k]] = -G, n++;
     PetscCall(PetscMalloc1((size_t)n + 1, &list));
     n = 0;
     for (LmInt v = 0; v < M->np; v++)
@@ -411,7 +411,7 @@ static PetscErrorCode sweep_sliver(LmAMesh *M, double qbad, PetscBool swap, LmIn
   M->strict = PETSC_TRUE;
   for (LmInt t = 0; t < nt; t++) {
     PetscBool done = PETSC_FALSE;
-    LmInt    *c    = &M->tet[4 * t];
+    LmInt    *c    = &M->tet[8 * t];
     double    len[6];
     int       order[6];
     if (c[0] < 0 || M->qual[t] >= qbad) continue;
@@ -431,7 +431,7 @@ static PetscErrorCode sweep_sliver(LmAMesh *M, double qbad, PetscBool swap, LmIn
         PetscBool moved;
         PetscCall(LmAdaptRelocateVertex(M, v[k], &moved));
         if (moved) (*count)++;
-        if (M->tet[4 * t] != v[0] || M->qual[t] >= qbad) break;
+        if (M->tet[8 * t] != v[0] || M->qual[t] >= qbad) break;
       }
       if (M->qual[t] >= qbad) continue;
     }
@@ -444,9 +444,9 @@ static PetscErrorCode sweep_sliver(LmAMesh *M, double qbad, PetscBool swap, LmIn
     for (int i = 0; i < 6 && !done; i++) { /* collapses, shortest edge first */
       LmInt a = c[LmAEdge[order[i]][0]], b = c[LmAEdge[order[i]][1]];
       PetscCall(LmAdaptCollapseEdge(M, t, a, b, &done));
-      if (!done && M->tet[4 * t] >= 0) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
+      if (!done && M->tet[8 * t] >= 0) PetscCall(LmAdaptCollapseEdge(M, t, b, a, &done));
     }
-    for (int i = 5; i >= 0 && !done && M->tet[4 * t] >= 0; i--) { /* strict splits, longest edge first */
+    for (int i = 5; i >= 0 && !done && M->tet[8 * t] >= 0; i--) { /* strict splits, longest edge first */
       PetscCall(LmAdaptSplitEdge(M, t, c[LmAEdge[order[i]][0]], c[LmAEdge[order[i]][1]], &done));
       if (done) {
         PetscBool moved;

@@ -1,7 +1,9 @@
 /* Private to adapt/: the working mesh of the adapter and the local operations on it.
  *
- * Tets live in slots (dead slots have tet[4t] = -1 and sit on a free list).  Face f of a tet is the
- * face opposite its vertex f; adj[4t+f] = 4u+g when face f of t is face g of u, -1 on the boundary.
+ * Tets live in slots (dead slots have tet[8t] = -1 and sit on a free list).  Face f of a tet is the
+ * face opposite its vertex f.  A slot holds 8 LmInt (one half cache line, so that walking a shell or a
+ * ball loads one line per tet): the four vertices tet[8t..8t+3] and the four neighbours tet[8t+4+f] =
+ * 4u+g when face f of t is face g of u, -1 on the boundary (LM_AA(4t+f) is the index of that entry).
  * ftag[4t+f] is the face tag: for a boundary face its LM_TAG_*, for an interior face 0 (or the tag of
  * an internal interface).  Faces shared with prisms carry LM_AFACE_FROZEN and are never touched. */
 #ifndef LUMEN_ADAPTIMPL_H
@@ -37,7 +39,7 @@ typedef struct {
   LmInt   vgen;
   /* tets */
   LmInt   nt, tcap, nalive;
-  LmInt  *tet, *adj, *ftag, *region, *stamp, *mark;
+  LmInt  *tet, *ftag, *region, *stamp, *mark; /* tet: 8 per slot (vertices, neighbours), see above */
   LmInt  *fail[3]; /* sweep stamp of the last failed split / collapse / swap attempt on the tet */
   double *qual;
   LmInt   mgen, curstamp;
@@ -84,6 +86,9 @@ typedef struct {
   double  nrelcall, nreleval; /* relocation searches and candidates measured (-info) */
   LmAdaptReport *rep;
 } LmAMesh;
+
+/* index in M->tet of the neighbour entry of the encoded face e = 4t+f */
+#define LM_AA(e) (8 * ((e) >> 2) + 4 + ((e) & 3))
 
 static const int LmAFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}}; /* outward faces */
 static const int LmAEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};

@@ -24,14 +24,14 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
   {
     LmInt  head = 0, t0 = M->v2t[a], r0;
     double lc = M->relax ? 2.0 : M->lcollmax;
-    PetscCheck(t0 >= 0 && M->tet[4 * t0] >= 0 && LmALocal(&M->tet[4 * t0], a) >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "adapt: vertex %d has no valid tet", (int)a);
+    PetscCheck(t0 >= 0 && M->tet[8 * t0] >= 0 && LmALocal(&M->tet[8 * t0], a) >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "adapt: vertex %d has no valid tet", (int)a);
     M->mgen++;
     nb          = 0;
     ball[nb++]  = t0;
     M->mark[t0] = M->mgen;
     r0          = M->region[t0];
     while (head < nb) {
-      LmInt  u = ball[head++], *c = &M->tet[4 * u];
+      LmInt  u = ball[head++], *c = &M->tet[8 * u];
       int    la = LmALocal(c, a);
       if (M->region[u] != r0) PetscFunctionReturn(0);
       oldmin = PetscMin(oldmin, M->qual[u]);
@@ -43,7 +43,7 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
       }
       for (int f = 0; f < 4; f++) {
         LmInt o;
-        if (f == la || (o = M->adj[4 * u + f]) < 0) continue;
+        if (f == la || (o = M->tet[8 * u + 4 + f]) < 0) continue;
         o >>= 2;
         if (M->mark[o] == M->mgen) continue;
         M->mark[o] = M->mgen;
@@ -57,8 +57,8 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
   if (M->vflag[a] & LM_AV_BDY) {
     LmInt f0, f1;
     if (!open) PetscFunctionReturn(0);
-    f0 = 4 * sh[0] + LmALocal(&M->tet[4 * sh[0]], ring[1]);
-    f1 = 4 * sh[n - 1] + LmALocal(&M->tet[4 * sh[n - 1]], ring[n - 1]);
+    f0 = 4 * sh[0] + LmALocal(&M->tet[8 * sh[0]], ring[1]);
+    f1 = 4 * sh[n - 1] + LmALocal(&M->tet[8 * sh[n - 1]], ring[n - 1]);
     if (M->ftag[f0] == LM_AFACE_FROZEN || M->ftag[f1] == LM_AFACE_FROZEN) PetscFunctionReturn(0);
     if (M->vflag[a] & LM_AV_RIDGE) {
       if (!(M->vflag[b] & (LM_AV_RIDGE | LM_AV_CORNER)) || !LmAMeshIsRidge(M, f0, f1)) PetscFunctionReturn(0);
@@ -76,15 +76,15 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
       }
   } else if (open) PetscFunctionReturn(0);
   for (LmInt i = 0; i < n; i++) {
-    LmInt *c = &M->tet[4 * sh[i]];
+    LmInt *c = &M->tet[8 * sh[i]];
     int    fa = LmALocal(c, a), fb = LmALocal(c, b);
     /* the face opposite b must be interior: its neighbour takes the place of the vanishing tet; the
        face opposite a may be a boundary face, which the neighbour across the face opposite b then owns */
-    if (M->adj[4 * sh[i] + fb] < 0 || M->ftag[4 * sh[i] + fb]) PetscFunctionReturn(0);
-    if (M->adj[4 * sh[i] + fa] >= 0 ? M->ftag[4 * sh[i] + fa] != 0 : M->ftag[4 * sh[i] + fa] == LM_AFACE_FROZEN) PetscFunctionReturn(0);
+    if (M->tet[8 * sh[i] + 4 + fb] < 0 || M->ftag[4 * sh[i] + fb]) PetscFunctionReturn(0);
+    if (M->tet[8 * sh[i] + 4 + fa] >= 0 ? M->ftag[4 * sh[i] + fa] != 0 : M->ftag[4 * sh[i] + fa] == LM_AFACE_FROZEN) PetscFunctionReturn(0);
   }
   for (LmInt i = 0; i < nb; i++) {
-    LmInt *c = &M->tet[4 * ball[i]], *nv = &M->tv[4 * nn], *hi = &M->th[4 * nn];
+    LmInt *c = &M->tet[8 * ball[i]], *nv = &M->tv[4 * nn], *hi = &M->th[4 * nn];
     int    ia = LmALocal(c, a);
     if (LmALocal(c, b) >= 0) continue;
     for (int k = 0; k < 4; k++) nv[k] = c[k], hi[k] = M->ftag[4 * ball[i] + k];
@@ -98,7 +98,7 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
     for (int f = 0; f < 4; f++) {
       double    n0[3], x0[3];
       PetscBool tok;
-      if (f == ia || M->adj[4 * ball[i] + f] >= 0) continue;
+      if (f == ia || M->tet[8 * ball[i] + 4 + f] >= 0) continue;
       LmAMeshFaceNormal(M, ball[i], f, n0);
       for (int k = 0; k < 3; k++) x0[k] = M->xyz[3 * a + k], M->xyz[3 * a + k] = M->xyz[3 * b + k];
       PetscCall(LmAMeshBdyTurnOK(M, M->ftag[4 * ball[i] + f], n0, &M->xyz[3 * c[LmAFace[f][0]]], &M->xyz[3 * c[LmAFace[f][1]]], &M->xyz[3 * c[LmAFace[f][2]]], &tok));
@@ -111,10 +111,10 @@ PetscErrorCode LmAdaptCollapseEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscB
   PetscCall(LmAMeshBall(M, b, &nbb, ball2));
   if (nbb < 0) goto reject;
   for (LmInt i = 0; i < nbb; i++)
-    for (int k = 0; k < 4; k++) M->vmark[M->tet[4 * ball2[i] + k]] = G;
+    for (int k = 0; k < 4; k++) M->vmark[M->tet[8 * ball2[i] + k]] = G;
   for (LmInt i = 0; i < (open ? n + 1 : n); i++) M->vmark[ring[i]] = G + 1;
   for (LmInt i = 0; i < nb; i++) {
-    LmInt *c = &M->tet[4 * ball[i]];
+    LmInt *c = &M->tet[8 * ball[i]];
     for (int k = 0; k < 4; k++)
       if (c[k] != a && c[k] != b && M->vmark[c[k]] == G) goto reject;
   }

@@ -41,14 +41,14 @@ static PetscErrorCode star_prepare(LmAMesh *M, LmInt v, const LmInt *ball, LmInt
   S->ball = ball, S->n = n, S->last = 0, S->worst = 0;
   for (LmInt i = 0; i < n; i++) M->mark[ball[i]] = -1 - (LmInt)i; /* ball index, restored below */
   for (LmInt i = 0; i < n; i++) {
-    const LmInt *c = &M->tet[4 * ball[i]];
+    const LmInt *c = &M->tet[8 * ball[i]];
     double      *r = &M->rs[LM_RELOC_STRIDE * i], vol = LmAMeshOrient(M, c);
     int          lv = LmALocal(c, v), j = 0;
     if (M->qual[ball[i]] < M->qual[ball[S->worst]]) S->worst = (int)i;
     for (int k = 0; k < 6; k++) r[9 + k] = 0;
     for (int k = 0; k < 4; k++) {
       double fn[3];
-      LmInt  a = M->adj[4 * ball[i] + k];
+      LmInt  a = M->tet[8 * ball[i] + 4 + k];
       if (k == lv) continue;
       LmAMeshFaceNormal(M, ball[i], k, fn); /* outward: minus the gradient of w_k times 6 V */
       for (int d = 0; d < 3; d++) r[3 * j + d] = vol > 0 ? -fn[d] / vol : 0;
@@ -131,7 +131,7 @@ static PetscErrorCode star_eval(LmAMesh *M, LmAStar *S, LmInt v, const double x0
     }
     for (int k = 0; k < 6; k++) mv[k] = m0[k];
     if (ib >= 0) {
-      const LmInt *c = &M->tet[4 * S->ball[ib]];
+      const LmInt *c = &M->tet[8 * S->ball[ib]];
       if (score >= 0) S->last = ib;
       for (int k = 0; k < 4; k++) wb[k] = PetscMax(wb[k], 0.0), s += wb[k];
       if (s > 0) {
@@ -145,7 +145,7 @@ static PetscErrorCode star_eval(LmAMesh *M, LmAStar *S, LmInt v, const double x0
   }
   for (LmInt s0 = -1; s0 < S->n; s0++) {
     LmInt         i = s0 < 0 ? S->worst : s0;
-    const LmInt  *c = &M->tet[4 * S->ball[i]];
+    const LmInt  *c = &M->tet[8 * S->ball[i]];
     const double *r = &M->rs[LM_RELOC_STRIDE * i], *p[4];
     double        m[6], qi;
     int           lv = (int)r[15] % 4;
@@ -161,13 +161,13 @@ static PetscErrorCode star_eval(LmAMesh *M, LmAStar *S, LmInt v, const double x0
   }
   if (bdy) /* its boundary triangles may not fold or leave the surface's tangent plane */
     for (LmInt i = 0; i < S->n; i++) {
-      const LmInt *c = &M->tet[4 * S->ball[i]];
+      const LmInt *c = &M->tet[8 * S->ball[i]];
       int          lv = (int)M->rs[LM_RELOC_STRIDE * i + 15] % 4;
       for (int f = 0; f < 4; f++) {
         const double *p[3];
         double        n0[3];
         PetscBool     tok;
-        if (f == lv || M->adj[4 * S->ball[i] + f] >= 0) continue;
+        if (f == lv || M->tet[8 * S->ball[i] + 4 + f] >= 0) continue;
         LmAMeshFaceNormal(M, S->ball[i], f, n0); /* v is at x0 in M->xyz during the search */
         for (int k = 0; k < 3; k++) p[k] = c[LmAFace[f][k]] == v ? x : &M->xyz[3 * c[LmAFace[f][k]]];
         PetscCall(LmAMeshBdyTurnOK(M, M->ftag[4 * S->ball[i] + f], n0, p[0], p[1], p[2], &tok));
@@ -196,12 +196,12 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
   PetscCall(LmAMeshBall(M, v, &n, ball));
   if (n <= 0 || 4 * n > M->bcap) PetscFunctionReturn(0);
   for (LmInt i = 0; i < n; i++) {
-    LmInt *c = &M->tet[4 * ball[i]];
+    LmInt *c = &M->tet[8 * ball[i]];
     int    lv = LmALocal(c, v);
     if (M->region[ball[i]] != M->region[ball[0]]) PetscFunctionReturn(0);
     oldmin = PetscMin(oldmin, M->qual[ball[i]]);
     for (int f = 0; f < 4; f++) {
-      LmInt  a = M->adj[4 * ball[i] + f], tg = M->ftag[4 * ball[i] + f];
+      LmInt  a = M->tet[8 * ball[i] + 4 + f], tg = M->ftag[4 * ball[i] + f];
       double fn[3];
       if (f == lv) continue;
       if (tg == LM_AFACE_FROZEN || (a >= 0 && tg != 0)) PetscFunctionReturn(0); /* interface or frozen */
@@ -228,7 +228,7 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
     nd++;
   }
   for (LmInt i = 0; i < n && nd < LM_RELOC_MAXDIR / 2; i++) {
-    LmInt *c = &M->tet[4 * ball[i]];
+    LmInt *c = &M->tet[8 * ball[i]];
     int    lv = LmALocal(c, v);
     double fn[3], l, h;
     if (M->qual[ball[i]] >= 2 * M->qfloor) continue;
@@ -243,7 +243,7 @@ PetscErrorCode LmAdaptRelocateVertex(LmAMesh *M, LmInt v, PetscBool *done)
   /* and the edges from v (towards or away from each neighbour) */
   M->vgen++;
   for (LmInt i = 0; i < n && nd < LM_RELOC_MAXDIR; i++) {
-    LmInt *c = &M->tet[4 * ball[i]];
+    LmInt *c = &M->tet[8 * ball[i]];
     for (int k = 0; k < 4 && nd < LM_RELOC_MAXDIR; k++) {
       LmInt  w = c[k];
       double e[3], l;

@@ -82,7 +82,7 @@ PetscErrorCode LmAMeshReorder(LmAMesh *M, LmInt nfixed)
   for (LmInt v = 0; v < np; v++)
     for (int k = 0; k < 3; k++) lo[k] = PetscMin(lo[k], M->xyz[3 * v + k]), hi[k] = PetscMax(hi[k], M->xyz[3 * v + k]);
   for (int k = 0; k < 3; k++) inv[k] = hi[k] > lo[k] ? 1024.0 / (hi[k] - lo[k]) : 0;
-  PetscCall(PetscMalloc(PetscMax(sizeof(LmInt) * 4 * (size_t)M->nt, sizeof(double) * 6 * (size_t)np) + 16, &buf));
+  PetscCall(PetscMalloc(PetscMax(sizeof(LmInt) * 8 * (size_t)M->nt, sizeof(double) * 6 * (size_t)np) + 16, &buf));
   PetscCall(PetscMalloc1((size_t)n + 1, &key));
   PetscCall(PetscMalloc1((size_t)n + 1, &from));
   PetscCall(PetscMalloc1((size_t)n + 1, &newid));
@@ -103,12 +103,12 @@ PetscErrorCode LmAMeshReorder(LmAMesh *M, LmInt nfixed)
   permute_int(M->vmark, 1, np, from, (LmInt *)buf);
   permute_int(M->vtry, 1, np, from, (LmInt *)buf);
   for (LmInt t = 0; t < M->nt; t++)
-    if (M->tet[4 * t] >= 0)
-      for (int k = 0; k < 4; k++) M->tet[4 * t + k] = newid[M->tet[4 * t + k]];
+    if (M->tet[8 * t] >= 0)
+      for (int k = 0; k < 4; k++) M->tet[8 * t + k] = newid[M->tet[8 * t + k]];
 
   /* live tets, compacted: from[i] the old slot of new tet i */
   for (LmInt t = 0; t < M->nt; t++) {
-    const LmInt *c = &M->tet[4 * t];
+    const LmInt *c = &M->tet[8 * t];
     double       g[3];
     if (c[0] < 0) continue;
     for (int k = 0; k < 3; k++) g[k] = 0.25 * (M->xyz[3 * c[0] + k] + M->xyz[3 * c[1] + k] + M->xyz[3 * c[2] + k] + M->xyz[3 * c[3] + k]);
@@ -120,8 +120,7 @@ PetscErrorCode LmAMeshReorder(LmAMesh *M, LmInt nfixed)
   for (LmInt i = 0; i < nt; i++) from[i] = newid[from[i]];
   for (LmInt t = 0; t < M->nt; t++) newid[t] = -1;
   for (LmInt i = 0; i < nt; i++) newid[from[i]] = i;
-  permute_int(M->tet, 4, nt, from, (LmInt *)buf);
-  permute_int(M->adj, 4, nt, from, (LmInt *)buf);
+  permute_int(M->tet, 8, nt, from, (LmInt *)buf);
   permute_int(M->ftag, 4, nt, from, (LmInt *)buf);
   permute_int(M->region, 1, nt, from, (LmInt *)buf);
   permute_int(M->stamp, 1, nt, from, (LmInt *)buf);
@@ -129,12 +128,12 @@ PetscErrorCode LmAMeshReorder(LmAMesh *M, LmInt nfixed)
   permute_real(M->qual, 1, nt, from, (double *)buf);
   for (int k = 0; k < 3; k++) permute_int(M->fail[k], 1, nt, from, (LmInt *)buf);
   for (LmInt i = 0; i < 4 * nt; i++) {
-    LmInt a = M->adj[i];
-    if (a >= 0) M->adj[i] = 4 * newid[a >> 2] + (a & 3);
+    LmInt a = M->tet[LM_AA(i)];
+    if (a >= 0) M->tet[LM_AA(i)] = 4 * newid[a >> 2] + (a & 3);
   }
   for (LmInt v = 0; v < np; v++)
     if (M->v2t[v] >= 0) M->v2t[v] = newid[M->v2t[v]];
-  for (LmInt t = nt; t < M->nt; t++) M->tet[4 * t] = -1, M->mark[t] = 0, M->stamp[t] = 0, M->fail[0][t] = M->fail[1][t] = M->fail[2][t] = 0;
+  for (LmInt t = nt; t < M->nt; t++) M->tet[8 * t] = -1, M->mark[t] = 0, M->stamp[t] = 0, M->fail[0][t] = M->fail[1][t] = M->fail[2][t] = 0;
   M->nt    = nt;
   M->nfree = 0;
   PetscCall(PetscFree(buf));

@@ -26,11 +26,11 @@ PetscErrorCode LmAdaptSmoothVertex(LmAMesh *M, LmInt v, PetscBool *done)
     /* a ridge between two tags slides along it: its ridge neighbours are joined to it by faces of both tags */
     LmInt tg[2] = {-1, -1}, nbv[64][2], nn = 0;
     for (LmInt i = 0; i < n; i++) {
-      LmInt *c = &M->tet[4 * ball[i]];
+      LmInt *c = &M->tet[8 * ball[i]];
       int    lv = LmALocal(c, v);
       for (int f = 0; f < 4; f++) {
         LmInt tag = M->ftag[4 * ball[i] + f], side;
-        if (f == lv || M->adj[4 * ball[i] + f] >= 0) continue;
+        if (f == lv || M->tet[8 * ball[i] + 4 + f] >= 0) continue;
         if (tg[0] < 0 || tg[0] == tag) tg[0] = tag, side = 0;
         else if (tg[1] < 0 || tg[1] == tag) tg[1] = tag, side = 1;
         else PetscFunctionReturn(0); /* three tags: a corner in disguise */
@@ -57,13 +57,13 @@ PetscErrorCode LmAdaptSmoothVertex(LmAMesh *M, LmInt v, PetscBool *done)
     ridge_tags[0] = tg[0], ridge_tags[1] = tg[1];
     for (LmInt i = 0; i < n; i++) oldmin = PetscMin(oldmin, M->qual[ball[i]]), oldmean += M->qual[ball[i]];
   } else for (LmInt i = 0; i < n; i++) {
-    LmInt *c = &M->tet[4 * ball[i]];
+    LmInt *c = &M->tet[8 * ball[i]];
     int    lv = LmALocal(c, v);
     oldmin = PetscMin(oldmin, M->qual[ball[i]]);
     oldmean += M->qual[ball[i]];
     for (int f = 0; f < 4; f++) {
       if (f == lv) continue;
-      if (bdy && (M->adj[4 * ball[i] + f] >= 0)) continue; /* surface neighbours only */
+      if (bdy && (M->tet[8 * ball[i] + 4 + f] >= 0)) continue; /* surface neighbours only */
       for (int j = 0; j < 3; j++) {
         LmInt w = c[LmAFace[f][j]];
         double l;

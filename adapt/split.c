@@ -27,7 +27,7 @@ static PetscErrorCode children_quality(LmAMesh *M, const LmInt *sh, LmInt nn, Lm
     for (int f = 0; f < 4 && q > 0; f++) { /* children of a boundary face of the parent (same local face index) */
       double    n0[3];
       PetscBool tok;
-      if (!bdycheck || f == im || M->adj[4 * t + f] >= 0) continue;
+      if (!bdycheck || f == im || M->tet[8 * t + 4 + f] >= 0) continue;
       LmAMeshFaceNormal(M, t, f, n0);
       PetscCall(LmAMeshBdyTurnOK(M, M->ftag[4 * t + f], n0, &M->xyz[3 * nv[LmAFace[f][0]]], &M->xyz[3 * nv[LmAFace[f][1]]], &M->xyz[3 * nv[LmAFace[f][2]]], &tok));
       if (!tok) q = -1;
@@ -53,7 +53,7 @@ static PetscErrorCode split_commit(LmAMesh *M, LmInt n, const LmInt *sh, LmInt a
   if (n > 64) PetscFunctionReturn(0);
   for (LmInt i = 0; i < n; i++) {
     LmInt t = sh[i];
-    for (int k = 0; k < 4; k++) pc[i][k] = M->tet[4 * t + k], padj[i][k] = M->adj[4 * t + k], ptag[i][k] = M->ftag[4 * t + k];
+    for (int k = 0; k < 4; k++) pc[i][k] = M->tet[8 * t + k], padj[i][k] = M->tet[8 * t + 4 + k], ptag[i][k] = M->ftag[4 * t + k];
     for (int k = 0; k < 4; k++) {
       LmInt o = padj[i][k], u;
       nbr[i][k] = -1;
@@ -81,7 +81,7 @@ static PetscErrorCode split_commit(LmAMesh *M, LmInt n, const LmInt *sh, LmInt a
   for (LmInt j = 0; j < nnew; j++) {
     LmInt t = slot[j];
     for (int k = 0; k < 4; k++) {
-      M->tet[4 * t + k]       = M->tv[4 * j + k];
+      M->tet[8 * t + k]       = M->tv[4 * j + k];
       M->v2t[M->tv[4 * j + k]] = t;
     }
     M->region[t]  = M->tr[j];
@@ -98,15 +98,15 @@ static PetscErrorCode split_commit(LmAMesh *M, LmInt n, const LmInt *sh, LmInt a
       for (int f = 0; f < 4; f++) {
         if (f == im) { /* the parent's outer face opposite the replaced end */
           LmInt outer = padj[i][f];
-          M->adj[4 * t + f]  = outer;
+          M->tet[8 * t + 4 + f]  = outer;
           M->ftag[4 * t + f] = ptag[i][f];
-          if (outer >= 0) M->adj[outer] = 4 * t + f;
+          if (outer >= 0) M->tet[LM_AA(outer)] = 4 * t + f;
         } else if (f == io) { /* the new face (m, r, r') shared with the sibling */
-          M->adj[4 * t + f]  = 4 * slot[2 * i + 1 - h] + (h == 0 ? ia : ib);
+          M->tet[8 * t + 4 + f]  = 4 * slot[2 * i + 1 - h] + (h == 0 ? ia : ib);
           M->ftag[4 * t + f] = 0;
         } else { /* half of a parent face containing (a, b) */
           M->ftag[4 * t + f] = ptag[i][f];
-          M->adj[4 * t + f]  = nbr[i][f] < 0 ? -1 : 4 * slot[2 * nbr[i][f] + h] + (padj[i][f] & 3);
+          M->tet[8 * t + 4 + f]  = nbr[i][f] < 0 ? -1 : 4 * slot[2 * nbr[i][f] + h] + (padj[i][f] & 3);
         }
       }
     }
@@ -127,19 +127,19 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
   PetscCall(LmAMeshShell(M, t, a, b, &n, sh, ring, &open));
   if (n <= 0) PetscFunctionReturn(0);
   for (LmInt i = 0; i < n; i++) {
-    LmInt *c = &M->tet[4 * sh[i]];
+    LmInt *c = &M->tet[8 * sh[i]];
     for (int f = 0; f < 4; f++) {
       if (c[f] == a || c[f] == b) continue;
       if (M->ftag[4 * sh[i] + f] == LM_AFACE_FROZEN) PetscFunctionReturn(0);
-      if (M->adj[4 * sh[i] + f] >= 0 && M->ftag[4 * sh[i] + f] != 0) flag = LM_AV_BDY | LM_AV_CORNER; /* internal interface */
+      if (M->tet[8 * sh[i] + 4 + f] >= 0 && M->ftag[4 * sh[i] + f] != 0) flag = LM_AV_BDY | LM_AV_CORNER; /* internal interface */
     }
     if (M->region[sh[i]] != M->region[sh[0]]) flag = LM_AV_BDY | LM_AV_CORNER;
     oldmin = PetscMin(oldmin, M->qual[sh[i]]);
   }
   for (int k = 0; k < 3; k++) x[k] = 0.5 * (M->xyz[3 * a + k] + M->xyz[3 * b + k]);
   if (open) {
-    LmInt f0 = 4 * sh[0] + LmALocal(&M->tet[4 * sh[0]], ring[1]);
-    LmInt f1 = 4 * sh[n - 1] + LmALocal(&M->tet[4 * sh[n - 1]], ring[n - 1]);
+    LmInt f0 = 4 * sh[0] + LmALocal(&M->tet[8 * sh[0]], ring[1]);
+    LmInt f1 = 4 * sh[n - 1] + LmALocal(&M->tet[8 * sh[n - 1]], ring[n - 1]);
     PetscBool ridge = (M->vflag[a] & (LM_AV_RIDGE | LM_AV_CORNER)) && (M->vflag[b] & (LM_AV_RIDGE | LM_AV_CORNER)) && LmAMeshIsRidge(M, f0, f1);
     tag = M->ftag[f0];
     if (ridge) {
@@ -158,7 +158,7 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
   PetscCall(LmAMeshMetricAt(M, x, 2, ab, w, met));
   PetscCall(LmAMeshAddVertex(M, x, met, flag, tag, &m));
   for (LmInt i = 0; i < n; i++) {
-    LmInt *c = &M->tet[4 * sh[i]], ia = LmALocal(c, a), ib = LmALocal(c, b);
+    LmInt *c = &M->tet[8 * sh[i]], ia = LmALocal(c, a), ib = LmALocal(c, b);
     for (int h = 0; h < 2; h++) {
       LmInt *nv = &M->tv[4 * nn], *hi = &M->th[4 * nn];
       int    keep = h == 0 ? ib : ia, repl = h == 0 ? ia : ib;
@@ -181,7 +181,7 @@ PetscErrorCode LmAdaptSplitEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, PetscBool
       for (int k = 0; k < 3; k++) dir[j][k] = hh * vec[3 * k + j];
     }
     if (open) {
-      LmInt  f0 = 4 * sh[0] + LmALocal(&M->tet[4 * sh[0]], ring[1]), f1 = 4 * sh[n - 1] + LmALocal(&M->tet[4 * sh[n - 1]], ring[n - 1]);
+      LmInt  f0 = 4 * sh[0] + LmALocal(&M->tet[8 * sh[0]], ring[1]), f1 = 4 * sh[n - 1] + LmALocal(&M->tet[8 * sh[n - 1]], ring[n - 1]);
       double n0[3], n1[3], l;
       LmAMeshFaceNormal(M, f0 / 4, f0 % 4, n0);
       LmAMeshFaceNormal(M, f1 / 4, f1 % 4, n1);

@@ -27,16 +27,16 @@ PetscErrorCode LmAdaptSwapEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, double qta
   m = open ? n + 1 : n;
   if (m < 3 || m > 7) PetscFunctionReturn(0);
   for (LmInt i = 0; i < n; i++) {
-    LmInt *c = &M->tet[4 * sh[i]];
+    LmInt *c = &M->tet[8 * sh[i]];
     if (M->region[sh[i]] != M->region[sh[0]]) PetscFunctionReturn(0);
     for (int f = 0; f < 4; f++)
-      if (c[f] != a && c[f] != b && M->adj[4 * sh[i] + f] >= 0 && M->ftag[4 * sh[i] + f]) PetscFunctionReturn(0);
+      if (c[f] != a && c[f] != b && M->tet[8 * sh[i] + 4 + f] >= 0 && M->ftag[4 * sh[i] + f]) PetscFunctionReturn(0);
     oldmin = PetscMin(oldmin, M->qual[sh[i]]);
   }
   if (oldmin >= qtarget) PetscFunctionReturn(0);
   if (open) {
-    LmInt  f0 = 4 * sh[0] + LmALocal(&M->tet[4 * sh[0]], ring[1]);
-    LmInt  f1 = 4 * sh[n - 1] + LmALocal(&M->tet[4 * sh[n - 1]], ring[n - 1]);
+    LmInt  f0 = 4 * sh[0] + LmALocal(&M->tet[8 * sh[0]], ring[1]);
+    LmInt  f1 = 4 * sh[n - 1] + LmALocal(&M->tet[8 * sh[n - 1]], ring[n - 1]);
     double n0[3], n1[3];
     if (M->ftag[f0] != M->ftag[f1] || M->ftag[f0] == LM_AFACE_FROZEN) PetscFunctionReturn(0);
     if ((M->vflag[a] & M->vflag[b] & (LM_AV_RIDGE | LM_AV_CORNER)) && LmAMeshIsRidge(M, f0, f1)) PetscFunctionReturn(0);
@@ -113,7 +113,7 @@ PetscErrorCode LmAdaptSwapEdge(LmAMesh *M, LmInt t, LmInt a, LmInt b, double qta
 
 PetscErrorCode LmAdaptSwapFace(LmAMesh *M, LmInt t, int f, PetscBool *done)
 {
-  LmInt     nb = M->adj[4 * t + f], u, e, old[2], nn = 0;
+  LmInt     nb = M->tet[8 * t + 4 + f], u, e, old[2], nn = 0;
   PetscBool ok;
   double    oldmin, newmin = 1e300;
 
@@ -122,12 +122,12 @@ PetscErrorCode LmAdaptSwapFace(LmAMesh *M, LmInt t, int f, PetscBool *done)
   if (nb < 0 || M->ftag[4 * t + f]) PetscFunctionReturn(0);
   u = nb >> 2;
   if (M->region[u] != M->region[t]) PetscFunctionReturn(0);
-  e      = M->tet[4 * u + (nb & 3)];
+  e      = M->tet[8 * u + (nb & 3)];
   oldmin = PetscMin(M->qual[t], M->qual[u]);
   for (int p = 0; p < 4; p++) {
     LmInt *nv = &M->tv[4 * nn], *hi = &M->th[4 * nn];
     if (p == f) continue;
-    for (int k = 0; k < 4; k++) nv[k] = M->tet[4 * t + k], hi[k] = -1;
+    for (int k = 0; k < 4; k++) nv[k] = M->tet[8 * t + k], hi[k] = -1;
     nv[p] = e;
     if (LmAMeshOrient(M, nv) <= 0) PetscFunctionReturn(0);
     M->tq[nn] = LmAMeshTetQuality(M, nv);

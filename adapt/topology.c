@@ -105,7 +105,7 @@ PetscErrorCode LmAMeshEdgeSetFailed(LmAMesh *M, LmInt a, LmInt b)
 
 void LmAMeshFaceNormal(LmAMesh *M, LmInt t, int f, double n[3])
 {
-  const LmInt *c = &M->tet[4 * t];
+  const LmInt *c = &M->tet[8 * t];
   double       u[3], w[3];
   LmSub3(&M->xyz[3 * c[LmAFace[f][1]]], &M->xyz[3 * c[LmAFace[f][0]]], u);
   LmSub3(&M->xyz[3 * c[LmAFace[f][2]]], &M->xyz[3 * c[LmAFace[f][0]]], w);
@@ -153,7 +153,7 @@ PetscErrorCode LmAMeshStarQuality(LmAMesh *M, LmInt v, const LmInt *ball, LmInt 
     for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x0[k];
     for (int k = 0; k < 6; k++) M->met[6 * v + k] = M->movemet[k];
     for (LmInt i = 0; i < n; i++) {
-      const LmInt *c = &M->tet[4 * ball[i]];
+      const LmInt *c = &M->tet[8 * ball[i]];
       double       p[4][3], vol, w[4], wmin = 1e300;
       for (int j = 0; j < 4; j++)
         for (int k = 0; k < 3; k++) p[j][k] = M->xyz[3 * c[j] + k];
@@ -187,7 +187,7 @@ PetscErrorCode LmAMeshStarQuality(LmAMesh *M, LmInt v, const LmInt *ball, LmInt 
   for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
   if (M->mfn) PetscCall(M->mfn(M->mctx, x, &M->met[6 * v]));
   for (LmInt i = 0; i < n && q > 0; i++) {
-    LmInt *c = &M->tet[4 * ball[i]];
+    LmInt *c = &M->tet[8 * ball[i]];
     if (LmAMeshOrient(M, c) <= 0) {
       q = -1;
       break;
@@ -200,7 +200,7 @@ PetscErrorCode LmAMeshStarQuality(LmAMesh *M, LmInt v, const LmInt *ball, LmInt 
       for (int f = 0; f < 4 && q > 0; f++) {
         double    n0[3];
         PetscBool tok;
-        if (f == lv || M->adj[4 * ball[i] + f] >= 0) continue;
+        if (f == lv || M->tet[8 * ball[i] + 4 + f] >= 0) continue;
         for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x0[k];
         LmAMeshFaceNormal(M, ball[i], f, n0);
         for (int k = 0; k < 3; k++) M->xyz[3 * v + k] = x[k];
@@ -252,17 +252,17 @@ PetscErrorCode LmAMeshBall(LmAMesh *M, LmInt v, LmInt *n, LmInt *ball)
   LmInt cnt = 0, head = 0, t0 = M->v2t[v];
 
   PetscFunctionBegin;
-  PetscCheck(t0 >= 0 && M->tet[4 * t0] >= 0 && LmALocal(&M->tet[4 * t0], v) >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "adapt: vertex %d has no valid tet", (int)v);
+  PetscCheck(t0 >= 0 && M->tet[8 * t0] >= 0 && LmALocal(&M->tet[8 * t0], v) >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "adapt: vertex %d has no valid tet", (int)v);
   M->mgen++;
   ball[cnt++]  = t0;
   M->mark[t0] = M->mgen;
   while (head < cnt) {
     LmInt t = ball[head++];
-    int   lv = LmALocal(&M->tet[4 * t], v);
+    int   lv = LmALocal(&M->tet[8 * t], v);
     for (int f = 0; f < 4; f++) {
       LmInt nb;
       if (f == lv) continue;
-      nb = M->adj[4 * t + f];
+      nb = M->tet[8 * t + 4 + f];
       if (nb < 0) continue;
       nb >>= 2;
       if (M->mark[nb] == M->mgen) continue;
@@ -300,7 +300,7 @@ static inline LmInt third(const LmInt *c, LmInt a, LmInt b, LmInt d)
 
 PetscErrorCode LmAMeshShell(LmAMesh *M, LmInt t, LmInt a, LmInt b, LmInt *n, LmInt *shell, LmInt *ring, PetscBool *open)
 {
-  LmInt       *c = &M->tet[4 * t], x, y, cur, cc, dd, cnt = 0, nb;
+  LmInt       *c = &M->tet[8 * t], x, y, cur, cc, dd, cnt = 0, nb;
   LmInt        back[64], bring[64], nback = 0;
   const LmInt  cap = 60;
 
@@ -310,7 +310,7 @@ PetscErrorCode LmAMeshShell(LmAMesh *M, LmInt t, LmInt a, LmInt b, LmInt *n, LmI
   shell[0] = t, ring[0] = x, ring[1] = y, cnt = 1;
   cur = t, cc = x, dd = y;
   for (;;) {
-    nb = M->adj[4 * cur + LmALocal(&M->tet[4 * cur], cc)];
+    nb = M->tet[8 * cur + 4 + LmALocal(&M->tet[8 * cur], cc)];
     if (nb < 0) {
       *open = PETSC_TRUE;
       break;
@@ -322,7 +322,7 @@ PetscErrorCode LmAMeshShell(LmAMesh *M, LmInt t, LmInt a, LmInt b, LmInt *n, LmI
       PetscFunctionReturn(0);
     }
     shell[cnt]    = nb;
-    ring[cnt + 1] = third(&M->tet[4 * nb], a, b, dd);
+    ring[cnt + 1] = third(&M->tet[8 * nb], a, b, dd);
     cc = dd, dd = ring[cnt + 1], cur = nb;
     cnt++;
   }
@@ -333,7 +333,7 @@ PetscErrorCode LmAMeshShell(LmAMesh *M, LmInt t, LmInt a, LmInt b, LmInt *n, LmI
   /* walk backwards from t across the face opposite y */
   cur = t, cc = x, dd = y;
   for (;;) {
-    nb = M->adj[4 * cur + LmALocal(&M->tet[4 * cur], dd)];
+    nb = M->tet[8 * cur + 4 + LmALocal(&M->tet[8 * cur], dd)];
     if (nb < 0) break;
     nb >>= 2;
     if (nback + cnt >= cap) {
@@ -341,7 +341,7 @@ PetscErrorCode LmAMeshShell(LmAMesh *M, LmInt t, LmInt a, LmInt b, LmInt *n, LmI
       PetscFunctionReturn(0);
     }
     back[nback]  = nb;
-    bring[nback] = third(&M->tet[4 * nb], a, b, cc);
+    bring[nback] = third(&M->tet[8 * nb], a, b, cc);
     dd = cc, cc = bring[nback], cur = nb;
     nback++;
   }
@@ -364,8 +364,7 @@ PetscErrorCode LmAMeshGrowTets(LmAMesh *M, LmInt need)
   PetscFunctionBegin;
   if (need <= M->tcap) PetscFunctionReturn(0);
   c = PetscMax(need, M->tcap + M->tcap / 2 + 64);
-  PetscCall(PetscRealloc(sizeof(LmInt) * 4 * (size_t)c, &M->tet));
-  PetscCall(PetscRealloc(sizeof(LmInt) * 4 * (size_t)c, &M->adj));
+  PetscCall(PetscRealloc(sizeof(LmInt) * 8 * (size_t)c, &M->tet));
   PetscCall(PetscRealloc(sizeof(LmInt) * 4 * (size_t)c, &M->ftag));
   PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)c, &M->region));
   PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)c, &M->stamp));
@@ -457,7 +456,7 @@ static PetscErrorCode find_planes(LmAMesh *M)
   for (LmInt t = 0; t < M->nt; t++)
     for (int f = 0; f < 4; f++) {
       LmInt tag = M->ftag[4 * t + f], i;
-      if (M->adj[4 * t + f] >= 0 || tag == LM_AFACE_FROZEN) continue;
+      if (M->tet[8 * t + 4 + f] >= 0 || tag == LM_AFACE_FROZEN) continue;
       i = plane_index(M, tag);
       if (i < 0) {
         i = M->nplane++;
@@ -470,7 +469,7 @@ static PetscErrorCode find_planes(LmAMesh *M)
       }
       {
         double n[3];
-        const LmInt *c = &M->tet[4 * t];
+        const LmInt *c = &M->tet[8 * t];
         LmAMeshFaceNormal(M, t, f, n);
         for (int k = 0; k < 3; k++) {
           M->plane[8 * i + k] += n[k];
@@ -492,10 +491,10 @@ static PetscErrorCode find_planes(LmAMesh *M)
   for (LmInt t = 0; t < M->nt; t++)
     for (int f = 0; f < 4; f++) {
       LmInt tag = M->ftag[4 * t + f], i;
-      if (M->adj[4 * t + f] >= 0 || tag == LM_AFACE_FROZEN) continue;
+      if (M->tet[8 * t + 4 + f] >= 0 || tag == LM_AFACE_FROZEN) continue;
       i = plane_index(M, tag);
       for (int k = 0; k < 3; k++) {
-        const double *x = &M->xyz[3 * M->tet[4 * t + LmAFace[f][k]]];
+        const double *x = &M->xyz[3 * M->tet[8 * t + LmAFace[f][k]]];
         if (fabs(LmDot3(&M->plane[8 * i], x) - M->plane[8 * i + 3]) > 1e-10 * diag) M->plane_ok[i] = PETSC_FALSE;
       }
     }
@@ -532,7 +531,7 @@ PetscErrorCode LmAMeshCreate(LmVolume v, const double *met, double cos_ridge, Lm
   M->tcap           = 0;
   PetscCall(LmAMeshGrowTets(M, v->ntet));
   for (LmInt t = 0; t < v->ntet; t++) {
-    LmInt *c = &M->tet[4 * t];
+    LmInt *c = &M->tet[8 * t];
     for (int k = 0; k < 4; k++) {
       c[k] = v->tet[4 * t + k];
       PetscCheck(c[k] >= 0 && c[k] < v->np, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "%s: tet %d refers to point %d, out of range [0,%d)", v->name, (int)t, (int)c[k], (int)v->np);
@@ -550,7 +549,7 @@ PetscErrorCode LmAMeshCreate(LmVolume v, const double *met, double cos_ridge, Lm
   for (LmInt t = 0; t < v->ntet; t++)
     for (int f = 0; f < 4; f++) {
       LmInt *k = &key[3 * (4 * t + f)];
-      for (int j = 0; j < 3; j++) k[j] = M->tet[4 * t + LmAFace[f][j]];
+      for (int j = 0; j < 3; j++) k[j] = M->tet[8 * t + LmAFace[f][j]];
       sort3(k);
     }
   PetscCall(sort_keys(nf, key, v->np, &order));
@@ -559,9 +558,9 @@ PetscErrorCode LmAMeshCreate(LmVolume v, const double *met, double cos_ridge, Lm
     while (j < nf && key_eq(&key[3 * order[i]], &key[3 * order[j]])) j++;
     PetscCheck(j - i <= 2, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: a face (%d %d %d) is shared by %d tets", v->name, (int)key[3 * order[i]], (int)key[3 * order[i] + 1], (int)key[3 * order[i] + 2], (int)(j - i));
     if (j - i == 2) {
-      M->adj[order[i]]     = order[i + 1];
-      M->adj[order[i + 1]] = order[i];
-    } else M->adj[order[i]] = -1;
+      M->tet[LM_AA(order[i])]     = order[i + 1];
+      M->tet[LM_AA(order[i + 1])] = order[i];
+    } else M->tet[LM_AA(order[i])] = -1;
     i = j;
   }
   for (LmInt i = 0; i < nf; i++) M->ftag[i] = 0;
@@ -592,8 +591,8 @@ PetscErrorCode LmAMeshCreate(LmVolume v, const double *met, double cos_ridge, Lm
   for (LmInt p = 0; p < 6 * v->nprism; p++) pv[v->prism[p]] = 1;
   for (LmInt t = 0; t < M->nt; t++)
     for (int f = 0; f < 4; f++) {
-      LmInt *c = &M->tet[4 * t];
-      if (M->adj[4 * t + f] >= 0 || tagged[4 * t + f]) continue;
+      LmInt *c = &M->tet[8 * t];
+      if (M->tet[8 * t + 4 + f] >= 0 || tagged[4 * t + f]) continue;
       if (pv[c[LmAFace[f][0]]] && pv[c[LmAFace[f][1]]] && pv[c[LmAFace[f][2]]]) M->ftag[4 * t + f] = LM_AFACE_FROZEN;
     }
   PetscCall(PetscFree(tagged));
@@ -604,13 +603,13 @@ PetscErrorCode LmAMeshCreate(LmVolume v, const double *met, double cos_ridge, Lm
   PetscCall(LmAMeshReserveScratch(M, 4096));
   for (LmInt t = 0; t < M->nt; t++)
     for (int f = 0; f < 4; f++) {
-      LmInt *c = &M->tet[4 * t], tag = M->ftag[4 * t + f];
-      PetscBool interface = M->adj[4 * t + f] >= 0 && (tag != 0 || M->region[M->adj[4 * t + f] >> 2] != M->region[t]);
+      LmInt *c = &M->tet[8 * t], tag = M->ftag[4 * t + f];
+      PetscBool interface = M->tet[8 * t + 4 + f] >= 0 && (tag != 0 || M->region[M->tet[8 * t + 4 + f] >> 2] != M->region[t]);
       if (interface) { /* internal interfaces are kept as they are */
         for (int j = 0; j < 3; j++) M->vflag[c[LmAFace[f][j]]] |= LM_AV_CORNER | LM_AV_BDY;
         continue;
       }
-      if (M->adj[4 * t + f] >= 0) continue;
+      if (M->tet[8 * t + 4 + f] >= 0) continue;
       if (tag == LM_AFACE_FROZEN) {
         for (int j = 0; j < 3; j++) M->vflag[c[LmAFace[f][j]]] |= LM_AV_CORNER | LM_AV_BDY;
         continue;
@@ -624,8 +623,8 @@ PetscErrorCode LmAMeshCreate(LmVolume v, const double *met, double cos_ridge, Lm
         PetscCheck(n > 0 && open, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: boundary edge (%d,%d) has an invalid shell", v->name, (int)x, (int)y);
         /* the two end faces: opposite ring[1] in sh[0], opposite ring[n-1] in sh[n-1] */
         {
-          LmInt f0 = 4 * sh[0] + LmALocal(&M->tet[4 * sh[0]], ring[1]);
-          LmInt f1 = 4 * sh[n - 1] + LmALocal(&M->tet[4 * sh[n - 1]], ring[n - 1]);
+          LmInt f0 = 4 * sh[0] + LmALocal(&M->tet[8 * sh[0]], ring[1]);
+          LmInt f1 = 4 * sh[n - 1] + LmALocal(&M->tet[8 * sh[n - 1]], ring[n - 1]);
           LmInt me = 4 * t + f;
           fo = f0 == me ? f1 : f0;
           if (me < fo && LmAMeshIsRidge(M, me, fo)) rc[x]++, rc[y]++;
@@ -641,7 +640,7 @@ PetscErrorCode LmAMeshCreate(LmVolume v, const double *met, double cos_ridge, Lm
   PetscCall(PetscFree(rc));
   PetscCall(PetscFree(pv));
   PetscCall(find_planes(M));
-  for (LmInt t = 0; t < M->nt; t++) M->qual[t] = LmAMeshTetQuality(M, &M->tet[4 * t]);
+  for (LmInt t = 0; t < M->nt; t++) M->qual[t] = LmAMeshTetQuality(M, &M->tet[8 * t]);
   M->hcap = 0;
   M->ecap = 0;
   M->ncap = 0;
@@ -659,7 +658,6 @@ PetscErrorCode LmAMeshDestroy(LmAMesh *M)
   PetscCall(PetscFree(M->vmark));
   PetscCall(PetscFree(M->vtry));
   PetscCall(PetscFree(M->tet));
-  PetscCall(PetscFree(M->adj));
   PetscCall(PetscFree(M->ftag));
   PetscCall(PetscFree(M->region));
   PetscCall(PetscFree(M->stamp));
@@ -751,11 +749,11 @@ PetscErrorCode LmAMeshReplace(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nn
   for (LmInt i = 0; i < nold; i++) {
     LmInt t = old[i];
     for (int f = 0; f < 4; f++) {
-      LmInt        nb = M->adj[4 * t + f], *k = &M->extv[3 * next];
+      LmInt        nb = M->tet[8 * t + 4 + f], *k = &M->extv[3 * next];
       LmAFaceSlot *s;
       PetscBool    found;
       if (nb >= 0 && M->mark[nb >> 2] == M->mgen) continue;
-      for (int j = 0; j < 3; j++) k[j] = M->tet[4 * t + LmAFace[f][j]];
+      for (int j = 0; j < 3; j++) k[j] = M->tet[8 * t + LmAFace[f][j]];
       sort3(k);
       M->ext[3 * next]     = nb;
       M->ext[3 * next + 1] = M->ftag[4 * t + f];
@@ -822,14 +820,14 @@ PetscErrorCode LmAMeshReplace(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nn
       M->freecap = 2 * M->freecap + 64;
       PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)M->freecap, &M->freelist));
     }
-    M->tet[4 * old[i]]        = -1;
+    M->tet[8 * old[i]]        = -1;
     M->freelist[M->nfree++] = old[i];
   }
   M->nalive += nnew - nold;
   for (LmInt i = 0; i < nnew; i++) {
     LmInt t = M->nslot[i];
     for (int k = 0; k < 4; k++) {
-      M->tet[4 * t + k] = nv[4 * i + k];
+      M->tet[8 * t + k] = nv[4 * i + k];
       M->v2t[nv[4 * i + k]] = t;
     }
     M->region[t] = reg[i];
@@ -843,12 +841,12 @@ PetscErrorCode LmAMeshReplace(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nn
     for (int f = 0; f < 4; f++) {
       LmInt l = M->nlink[4 * i + f];
       M->ftag[4 * t + f] = M->nltag[4 * i + f] < 0 ? 0 : M->nltag[4 * i + f];
-      if (l == -1) M->adj[4 * t + f] = -1;
+      if (l == -1) M->tet[8 * t + 4 + f] = -1;
       else if (l <= -3) {
         LmInt e = -3 - l, outer = M->ext[3 * e];
-        M->adj[4 * t + f] = outer;
-        if (outer >= 0) M->adj[outer] = 4 * t + f;
-      } else M->adj[4 * t + f] = 4 * M->nslot[l / 4] + l % 4;
+        M->tet[8 * t + 4 + f] = outer;
+        if (outer >= 0) M->tet[LM_AA(outer)] = 4 * t + f;
+      } else M->tet[8 * t + 4 + f] = 4 * M->nslot[l / 4] + l % 4;
     }
   }
   *ok = PETSC_TRUE;
@@ -868,8 +866,8 @@ PetscErrorCode LmAMeshExport(LmAMesh *M, LmVolume in, LmVolume *out, double **me
   PetscCall(PetscMalloc1((size_t)M->np, &newid));
   for (LmInt i = 0; i < M->np; i++) newid[i] = -1;
   for (LmInt t = 0; t < M->nt; t++)
-    if (M->tet[4 * t] >= 0)
-      for (int k = 0; k < 4; k++) newid[M->tet[4 * t + k]] = 1;
+    if (M->tet[8 * t] >= 0)
+      for (int k = 0; k < 4; k++) newid[M->tet[8 * t + k]] = 1;
   for (LmInt p = 0; p < 6 * in->nprism; p++) newid[in->prism[p]] = 1;
   for (LmInt p = 0; p < 4 * in->nbquad; p++) newid[in->bquad[p]] = 1;
   for (LmInt i = 0; i < M->np; i++)
@@ -884,17 +882,17 @@ PetscErrorCode LmAMeshExport(LmAMesh *M, LmVolume in, LmVolume *out, double **me
   }
   for (LmInt t = 0; t < M->nt; t++) {
     LmInt c[4];
-    if (M->tet[4 * t] < 0) continue;
-    for (int k = 0; k < 4; k++) c[k] = newid[M->tet[4 * t + k]];
+    if (M->tet[8 * t] < 0) continue;
+    for (int k = 0; k < 4; k++) c[k] = newid[M->tet[8 * t + k]];
     PetscCall(LmVolumeAddTet(v, c, M->region[t], NULL));
   }
   for (LmInt t = 0; t < M->nt; t++) {
-    if (M->tet[4 * t] < 0) continue;
+    if (M->tet[8 * t] < 0) continue;
     for (int f = 0; f < 4; f++) {
-      LmInt nb = M->adj[4 * t + f], tag = M->ftag[4 * t + f], c[3];
+      LmInt nb = M->tet[8 * t + 4 + f], tag = M->ftag[4 * t + f], c[3];
       if (tag == LM_AFACE_FROZEN) continue;
       if (nb >= 0 && (tag == 0 || nb < 4 * t + f)) continue;
-      for (int j = 0; j < 3; j++) c[j] = newid[M->tet[4 * t + LmAFace[f][j]]];
+      for (int j = 0; j < 3; j++) c[j] = newid[M->tet[8 * t + LmAFace[f][j]]];
       PetscCall(LmVolumeAddBoundaryTri(v, c, tag, NULL));
     }
   }

@@ -29,28 +29,28 @@ static LmInt am_problems(LmAMesh *M)
 {
   LmInt bad = 0;
   for (LmInt t = 0; t < M->nt; t++) {
-    LmInt *c = &M->tet[4 * t];
+    LmInt *c = &M->tet[8 * t];
     if (c[0] < 0) continue;
     if (!(LmAMeshOrient(M, c) > 0)) bad++;
     for (int f = 0; f < 4; f++) {
-      LmInt nb = M->adj[4 * t + f];
+      LmInt nb = M->tet[8 * t + 4 + f];
       if (nb < 0) {
         if (M->ftag[4 * t + f] <= 0) bad++; /* boundary faces carry a tag */
         continue;
       }
-      if (M->adj[nb] != 4 * t + f || M->tet[4 * (nb >> 2)] < 0) {
+      if (M->tet[LM_AA(nb)] != 4 * t + f || M->tet[8 * (nb >> 2)] < 0) {
         bad++;
         continue;
       }
       for (int j = 0; j < 3; j++) /* the neighbour holds the face's vertices, not the opposite one */
-        if (LmALocal(&M->tet[4 * (nb >> 2)], c[LmAFace[f][j]]) < 0) bad++;
-      if (LmALocal(&M->tet[4 * (nb >> 2)], c[f]) >= 0) bad++;
+        if (LmALocal(&M->tet[8 * (nb >> 2)], c[LmAFace[f][j]]) < 0) bad++;
+      if (LmALocal(&M->tet[8 * (nb >> 2)], c[f]) >= 0) bad++;
     }
   }
   for (LmInt v = 0; v < M->np; v++) {
     LmInt t = M->v2t[v];
     if (M->vflag[v] & LM_AV_DEAD) continue;
-    if (t < 0 || M->tet[4 * t] < 0 || LmALocal(&M->tet[4 * t], v) < 0) bad++;
+    if (t < 0 || M->tet[8 * t] < 0 || LmALocal(&M->tet[8 * t], v) < 0) bad++;
   }
   return bad;
 }
@@ -76,7 +76,7 @@ static PetscErrorCode am_export_check(LmAMesh *M, LmVolume in, const char *what,
 static LmInt tet_with(LmAMesh *M, LmInt a, LmInt b)
 {
   for (LmInt t = 0; t < M->nt; t++)
-    if (M->tet[4 * t] >= 0 && LmALocal(&M->tet[4 * t], a) >= 0 && LmALocal(&M->tet[4 * t], b) >= 0) return t;
+    if (M->tet[8 * t] >= 0 && LmALocal(&M->tet[8 * t], a) >= 0 && LmALocal(&M->tet[8 * t], b) >= 0) return t;
   return -1;
 }
 
@@ -187,7 +187,7 @@ static double min_quality(LmAMesh *M)
 {
   double q = 1e300;
   for (LmInt t = 0; t < M->nt; t++)
-    if (M->tet[4 * t] >= 0) q = PetscMin(q, M->qual[t]);
+    if (M->tet[8 * t] >= 0) q = PetscMin(q, M->qual[t]);
   return q;
 }
 
@@ -263,7 +263,7 @@ static PetscErrorCode test_smooth(void)
   /* push an interior vertex and a face vertex off centre (within their balls) */
   M.xyz[3 * in] += 0.08, M.xyz[3 * in + 1] -= 0.06;
   M.xyz[3 * fz] += 0.09, M.xyz[3 * fz + 1] += 0.07;
-  for (LmInt t = 0; t < M.nt; t++) M.qual[t] = LmAMeshTetQuality(&M, &M.tet[4 * t]);
+  for (LmInt t = 0; t < M.nt; t++) M.qual[t] = LmAMeshTetQuality(&M, &M.tet[8 * t]);
   LM_EXPECT(am_problems(&M) == 0, "perturbed mesh valid");
   ball = M.ball2;
   for (int k = 0; k < 2; k++) {
