@@ -24,6 +24,8 @@ s, e, n = float(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3])
 print("adapt_bench: %d output tets in %.2f s wall (including I/O, on a shared machine): %.0f tets/s" % (n, e - s, n / (e - s)))
 PY
 grep -o '[0-9.]* s cpu ([0-9]* output tets per cpu second)' "$out/report.txt" | sed 's/^/adapt_bench: adaptation alone: /; s/$/ (target >= 100000 tets per second on one core)/' 
+# the quality figures of the output (the adapter's own report, in the input metric interpolated)
+awk '/^adapt: output/ {u = $0; sub(/.*max [0-9.e+-]*, /, "", u); sub(/ in .*/, "", u); getline; getline; q = $0; sub(/^ *metric radius ratio /, "", q); print "adapt_bench: quality: " u " unit edges; worst metric radius ratio " q}' "$out/report.txt"
 if [ -f /work/shared/tools/meshcheck.py ]; then
   /usr/bin/python3 /work/shared/tools/meshcheck.py "$out/shock_out.mesh" --json > "$out/meshcheck.json" || true
   /usr/bin/python3 - "$out/meshcheck.json" <<'PY'
