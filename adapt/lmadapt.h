@@ -244,6 +244,9 @@ typedef struct {
                                   metric is scaled to reach the complexity */
   double           wall_err;   /* -adapt_wall_err: relative interpolation error of the wall field (0: no wall metric) */
   double           wall_hmax;  /* -adapt_wall_hmax: largest tangential wall size (default hmax) */
+  double           goal_weight; /* -adapt_goal_weight a: error weight 1 + a exp(-(r/L)^2) about goal_point (0: none) */
+  double           goal_point[3]; /* -adapt_goal_point x,y,z */
+  double           goal_width; /* -adapt_goal_width L */
 } LmAdaptLoopParams;
 
 PETSC_EXTERN PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp);
@@ -252,7 +255,9 @@ PETSC_EXTERN PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *l
    (-adapt_bl), the wall metric (with wallf, the wall field per vertex, and -adapt_wall_err: tangential sizes
    from the surface Hessian of wallf, h^2 |H_t| = 8 err mean|wallf|, normal size -adapt_bl_first), clamps and
    gradation, the whole scaled to the complexity; with -adapt_bl_fixed only the flow metric is scaled (so the
-   layer's wall-normal and the wall's tangential sizes are kept).  wallf may be NULL.  Output met (6*np). */
+   layer's wall-normal and the wall's tangential sizes are kept).  With -adapt_goal_weight a the error is weighted by
+   1 + a exp(-(r/L)^2) about -adapt_goal_point (r the distance, L -adapt_goal_width): Hessians times the weight,
+   the fixed metric times the weight.  wallf may be NULL.  Output met (6*np). */
 PETSC_EXTERN PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume mesh, const double *u, const double *wallf, double *met);
 /* LmAdaptLoop - runs lp->cycles times solve -> metric -> adapt -> transfer, printing per cycle the
    elements, metric edge-length histogram and worst quality (and the solver summary).  *mesh is replaced

@@ -35,6 +35,12 @@ PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp)
   PetscCall(PetscOptionsBool("-adapt_bl_fixed", "keep the layer and wall metric's sizes; scale only the flow metric to the complexity", NULL, lp->bl_fixed, &lp->bl_fixed, NULL));
   PetscCall(PetscOptionsReal("-adapt_wall_err", "wall metric from the surface Hessian of the wall field (WSS): relative error level (0: none)", NULL, lp->wall_err, &lp->wall_err, NULL));
   PetscCall(PetscOptionsReal("-adapt_wall_hmax", "largest tangential size of the wall metric (default -adapt_hmax)", NULL, lp->wall_hmax, &lp->wall_hmax, NULL));
+  PetscCall(PetscOptionsReal("-adapt_goal_weight", "goal weighting: the metric's error weight is 1 + a exp(-(r/L)^2), r the distance to -adapt_goal_point (0: none)", NULL, lp->goal_weight, &lp->goal_weight, NULL));
+  {
+    PetscInt three = 3;
+    PetscCall(PetscOptionsRealArray("-adapt_goal_point", "centre x,y,z of the goal weighting (e.g. the section's centre)", NULL, lp->goal_point, &three, NULL));
+  }
+  PetscCall(PetscOptionsReal("-adapt_goal_width", "width L of the goal weighting", NULL, lp->goal_width, &lp->goal_width, NULL));
   for (int k = 0; k < 8; k++) wall[k] = 0;
   {
     PetscBool set;
@@ -47,6 +53,8 @@ PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp)
   PetscOptionsEnd();
   PetscCheck(lp->cycles >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_cycles %d must be >= 0", (int)lp->cycles);
   PetscCheck(lp->wall_err >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_wall_err %g must be >= 0", lp->wall_err);
+  PetscCheck(lp->goal_weight >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_goal_weight %g must be >= 0", lp->goal_weight);
+  PetscCheck(lp->goal_weight == 0 || lp->goal_width > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_goal_weight %g needs -adapt_goal_width > 0 (got %g)", lp->goal_weight, lp->goal_width);
   PetscCheck(lp->gradation > 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_gradation %g must be > 1", lp->gradation);
   PetscFunctionReturn(0);
 }
@@ -105,6 +113,23 @@ static PetscErrorCode wall_metric(const LmAdaptLoopParams *lp, LmVolume v, const
   PetscFunctionReturn(0);
 }
 
+/* Goal weighting (a stand-in for the adjoint weight of goal-oriented adaptation, Loseille, Dervieux & Alauzet,
+   J. Comput. Phys. 229 (2010)): the local interpolation error counts w = 1 + a exp(-(r/L)^2) times, r the
+   distance to the goal point, so a Hessian H is taken as w H (an L^p-optimal size shrinks with w) and a fixed
+   (layer or wall) metric M as w M (its sizes divided by sqrt(w)). */
+static PetscErrorCode goal_weights(const LmAdaptLoopParams *lp, LmVolume v, double **wgt)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc1((size_t)v->np + 1, wgt));
+  for (LmInt i = 0; i < v->np; i++) {
+    double d[3], r2;
+    for (int k = 0; k < 3; k++) d[k] = v->xyz[3 * i + k] - lp->goal_point[k];
+    r2 = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) / (lp->goal_width * lp->goal_width);
+    (*wgt)[i] = 1 + lp->goal_weight * exp(-r2);
+  }
+  PetscFunctionReturn(0);
+}
+
 /* met = s flow, intersected with the fixed part where there is one, clamped and graded; *C its complexity */
 static PetscErrorCode combine(const LmAdaptLoopParams *lp, LmVolume v, const double *flow, double s, const double *fix, const PetscBool *hasfix, double *met, double *C)
 {
@@ -121,15 +146,19 @@ static PetscErrorCode combine(const LmAdaptLoopParams *lp, LmVolume v, const dou
 
 PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume v, const double *u, const double *wallf, double *met)
 {
-  double    *f, *h, *flow, *fix = NULL, N = lp->complexity;
+  double    *f, *h, *flow, *fix = NULL, *wgt = NULL, N = lp->complexity;
   PetscBool *hasfix = NULL;
 
   PetscFunctionBegin;
   if (N <= 0) N = v->ntet / 8.485;
   PetscCall(PetscMalloc3((size_t)v->np + 1, &f, 6 * (size_t)v->np + 6, &h, 6 * (size_t)v->np + 6, &flow));
+  if (lp->goal_weight > 0) PetscCall(goal_weights(lp, v, &wgt));
   for (int comp = -1; comp < 3; comp++) { /* |u|, then u_x, u_y, u_z */
     for (LmInt i = 0; i < v->np; i++) f[i] = comp < 0 ? LmNorm3(&u[3 * i]) : u[3 * i + comp];
     PetscCall(LmRecoverHessian(v, f, h));
+    if (wgt)
+      for (LmInt i = 0; i < v->np; i++)
+        for (int k = 0; k < 6; k++) h[6 * i + k] *= wgt[i];
     PetscCall(LmMetricNormalizeLp(v, h, lp->p, N, lp->hmin, lp->hmax, lp->amax));
     if (comp < 0) PetscCall(PetscArraycpy(flow, h, 6 * (size_t)v->np));
     else
@@ -150,6 +179,10 @@ PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume v, const 
       PetscCall(PetscFree2(dist, nrm));
     }
     if (wallf && lp->wall_err > 0) PetscCall(wall_metric(lp, v, wallf, fix, hasfix));
+    if (wgt) /* the weighted error of the fixed sizes: sizes / sqrt(w) */
+      for (LmInt i = 0; i < v->np; i++)
+        if (hasfix[i])
+          for (int k = 0; k < 6; k++) fix[6 * i + k] *= wgt[i];
   }
   if (!lp->bl_fixed) {
     /* intersections and gradation raise the complexity: scale the whole back to N (complexity ~ scale^(3/2)) */
@@ -180,6 +213,7 @@ PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume v, const 
     PetscCall(PetscInfo(NULL, "adapt: metric complexity %g (target %g), flow metric scaled by %g\n", C, N, exp(used)));
   }
   PetscCall(PetscFree2(fix, hasfix));
+  PetscCall(PetscFree(wgt));
   PetscCall(PetscFree3(f, h, flow));
   PetscFunctionReturn(0);
 }

@@ -7,15 +7,17 @@
 # the finest and vs the next finer, and the observed order p = ln(d12/d23)/ln(h1/h2) of the three finest (h the
 # mean wall edge ~ sqrt(wall area / wall triangles)) with the Richardson estimate d23/(r^p - 1) of the finest
 # mesh's own error.  Profiles: bench/adapt_profile.py (one common centre and angle for all meshes).
-#   bench/adapt_reference.sh [WORKDIR]        (long: the 47.7k-tet solve is ~8 min CPU, 2.5 GB; not in the suite)
-# Env: TRIS (wall triangles of the remeshed surfaces, "3000 6000 9000"; the first is the start mesh),
+#   bench/adapt_reference.sh [WORKDIR]        (long: the 47.7k-tet solve is ~6 min CPU, 2.5 GB, the 89k-tet one
+#   ~25 min CPU, 6 GB; not in the suite)
+# Env: TRIS (wall triangles of the remeshed surfaces, "3000 6000 9000 14000"; the first is the start mesh; the
+# finest is the loop's reference, bench/adapt_loop.sh FINE_TRI),
 # FLOW_OPTS (solver options, "-ns_direct -ns_curved_wall"), TAG (suffix of the output names, "c").
 # Meshes WORKDIR/iso<T>.msh that exist are used as they are (e.g. those of bench/adapt_loop.sh).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 lumen=${LUMEN_EXE:-$here/build/lumen}
 work=${1:-/tmp/lumen_adapt_loop}
-tris=(${TRIS:-3000 6000 9000})
+tris=(${TRIS:-3000 6000 9000 14000})
 flowopts=${FLOW_OPTS:--ns_direct -ns_curved_wall}
 tag=${TAG:-c}
 plane=13,28,30,0,0,1
@@ -63,6 +65,20 @@ print("%8s %8s %9s %9s %7s %14s %8s %10s %11s %12s" % ("wall_tri", "tets", "wall
 for i, r in enumerate(rows):
     dn = "%.2f%%" % (100 * ap.l2(S[i], S[i + 1])) if i + 1 < len(rows) else "-"
     print("%8s %8s %9s %9s %7s %14s %8s %10.2f %10.2f%% %12s" % (r[0], r[1], r[2], r[3], r[4], r[5], r[6], h[i] / h[-1], 100 * ap.l2(S[i], S[-1]), dn))
+def order(i):  # observed order of the triple i, i+1, i+2 (NaN when the differences do not fall)
+    d12, d23 = ap.l2(S[i], S[i + 1]), ap.l2(S[i + 1], S[i + 2])
+    r12, r23 = h[i] / h[i + 1], h[i + 1] / h[i + 2]
+    def g(p): return (r12 ** p - 1) * r23 ** p / (r23 ** p - 1) - d12 / d23
+    lo, hi, p = 0.05, 8.0, float("nan")
+    if g(lo) < 0 < g(hi):
+        for _ in range(100):
+            p = 0.5 * (lo + hi)
+            if g(p) > 0: hi = p
+            else: lo = p
+    return d12, d23, r12, r23, p
+for i in range(len(rows) - 3):  # the coarser triples (the finest one below)
+    d12, d23, r12, r23, p = order(i)
+    print("adapt_reference: triple %s/%s/%s: d12 %.2f%%, d23 %.2f%%: observed order p = %.2f, Richardson estimate of the error of the %s mesh %.2f%%" % (rows[i][0], rows[i + 1][0], rows[i + 2][0], 100 * d12, 100 * d23, p, rows[i + 2][0], 100 * d23 / (r23 ** p - 1)))
 if len(rows) >= 3:
     d12, d23 = ap.l2(S[-3], S[-2]), ap.l2(S[-2], S[-1])
     r12, r23 = h[-3] / h[-2], h[-2] / h[-1]

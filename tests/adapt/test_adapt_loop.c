@@ -80,6 +80,36 @@ int main(int argc, char **argv)
     }
     LM_EXPECT(err < 1e-12, "the loop returns the last solution (error %g)", err);
   }
+  {
+    /* goal weighting: with a constant Hessian (u = (x^2 + y^2 + z^2, 0, 0)) the metric is uniform; weighted by
+       1 + 8 exp(-(r/0.25)^2) about the corner (0,0,0), the trace there must grow by about 9^(4/7) = 3.5
+       against the far corner (weight ~1): the L^2-optimal metric of w H is det(wH)^(-1/7) w H = w^(4/7) det(H)^(-1/7) H) */
+    LmVolume w = NULL;
+    double  *uu, *m0, *m1, t0[2] = {0, 0}, t1[2] = {0, 0};
+    LmInt    near = -1, far = -1;
+    LM_TRY(tm_cube(6, &w));
+    PetscCall(PetscMalloc3(3 * (size_t)w->np, &uu, 6 * (size_t)w->np, &m0, 6 * (size_t)w->np, &m1));
+    for (LmInt i = 0; i < w->np; i++) {
+      const double *x = &w->xyz[3 * i];
+      uu[3 * i] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2], uu[3 * i + 1] = uu[3 * i + 2] = 0;
+      if (LmNorm3(x) < 1e-9) near = i;
+      if (fabs(x[0] - 1) + fabs(x[1] - 1) + fabs(x[2] - 1) < 1e-9) far = i;
+    }
+    LM_EXPECT(near >= 0 && far >= 0, "cube corners found (%d, %d)", (int)near, (int)far);
+    PetscCall(PetscMemzero(&lp, sizeof(lp)));
+    lp.p = 2, lp.complexity = 500, lp.hmin = 1e-3, lp.hmax = 10, lp.amax = 100, lp.gradation = 100, lp.nwall = 0;
+    LM_TRY(LmAdaptLoopMetric(&lp, w, uu, NULL, m0));
+    lp.goal_weight = 8, lp.goal_width = 0.25;
+    LM_TRY(LmAdaptLoopMetric(&lp, w, uu, NULL, m1));
+    if (near >= 0 && far >= 0) {
+      LmInt id[2] = {near, far};
+      for (int k = 0; k < 2; k++) t0[k] = m0[6 * id[k]] + m0[6 * id[k] + 2] + m0[6 * id[k] + 5], t1[k] = m1[6 * id[k]] + m1[6 * id[k] + 2] + m1[6 * id[k] + 5];
+      LM_EXPECT(fabs(t0[0] / t0[1] - 1) < 0.3, "unweighted metric uniform: trace %g at the goal, %g far", t0[0], t0[1]);
+      LM_EXPECT(t1[0] / t1[1] > 2.5 * t0[0] / t0[1] && t1[0] / t1[1] < 4.5 * t0[0] / t0[1], "goal weight 9 at the corner: trace ratio %g (unweighted %g, expected ~3.5x)", t1[0] / t1[1], t0[0] / t0[1]);
+    }
+    PetscCall(PetscFree3(uu, m0, m1));
+    PetscCall(LmVolumeDestroy(&w));
+  }
   PetscCall(PetscFree(u));
   PetscCall(PetscFree(p));
   PetscCall(LmVolumeDestroy(&v));
