@@ -259,6 +259,11 @@ PETSC_EXTERN PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *l
    1 + a exp(-(r/L)^2) about -adapt_goal_point (r the distance, L -adapt_goal_width): Hessians times the weight,
    the fixed metric times the weight.  wallf may be NULL.  Output met (6*np). */
 PETSC_EXTERN PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume mesh, const double *u, const double *wallf, double *met);
+/* LmAdaptSplitClosedTets - splits at its centroid (1 -> 4, orientation kept) every tetrahedron of v whose six
+   edges all lie on boundary triangles: its ten P2 velocity nodes are all on the boundary, which with no-slip walls
+   can leave a P1 pressure node without free velocity nodes (a singular Taylor-Hood system).  Output: the number
+   split (*nsplit).  Called by LmAdaptLoop on every adapted mesh.  Not collective. */
+PETSC_EXTERN PetscErrorCode LmAdaptSplitClosedTets(LmVolume v, LmInt *nsplit);
 /* LmAdaptLoop - runs lp->cycles times solve -> metric -> adapt -> transfer, printing per cycle the
    elements, metric edge-length histogram and worst quality (and the solver summary).  *mesh is replaced
    by the last adapted mesh; *u (3 per vertex: the vertex part of the P2 velocity) and *p (1 per vertex)

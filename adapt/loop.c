@@ -6,6 +6,8 @@
  * this library depending on it. */
 #include "adaptimpl.h"
 #include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
 
 PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp)
 {
@@ -218,6 +220,56 @@ PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume v, const 
   PetscFunctionReturn(0);
 }
 
+static int key_cmp(const void *a, const void *b)
+{
+  const uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+static uint64_t edge_key(LmInt a, LmInt b) { return a < b ? ((uint64_t)a << 32) | (uint64_t)b : ((uint64_t)b << 32) | (uint64_t)a; }
+
+/* Taylor-Hood (P2-P1) needs free velocity nodes in the support of every pressure node: a tetrahedron whose six
+   edges all lie on boundary triangles (e.g. a wall vertex of surface valence 3 in a single tet with three wall
+   faces, which the adaptation can leave) has all ten velocity nodes on the boundary, and with no-slip walls its
+   lonely vertex's pressure column is zero (MUMPS: numerically singular, INFOG(1) = -10).  Such a tet is split at
+   its centroid into four (each with an interior vertex, the condition of Boffi, SIAM J. Numer. Anal. 34 (1997)
+   for 3-D Taylor-Hood); orientation kept (each child replaces one vertex by the centroid). */
+PetscErrorCode LmAdaptSplitClosedTets(LmVolume v, LmInt *nsplit)
+{
+  uint64_t *keys;
+  LmInt     nk = 0, nt = v->ntet;
+
+  PetscFunctionBegin;
+  *nsplit = 0;
+  PetscCall(PetscMalloc1(3 * (size_t)v->nbtri + 1, &keys));
+  for (LmInt b = 0; b < v->nbtri; b++)
+    for (int j = 0; j < 3; j++) keys[nk++] = edge_key(v->btri[3 * b + j], v->btri[3 * b + (j + 1) % 3]);
+  qsort(keys, (size_t)nk, sizeof(*keys), key_cmp);
+  for (LmInt t = 0; t < nt; t++) {
+    LmInt  c[4], g, ch[4];
+    double x[3] = {0, 0, 0};
+    int    closed = 1;
+    for (int k = 0; k < 4; k++) c[k] = v->tet[4 * t + k];
+    for (int a = 0; a < 4 && closed; a++)
+      for (int b = a + 1; b < 4 && closed; b++) {
+        uint64_t e = edge_key(c[a], c[b]);
+        if (!bsearch(&e, keys, (size_t)nk, sizeof(*keys), key_cmp)) closed = 0;
+      }
+    if (!closed) continue;
+    for (int k = 0; k < 4; k++)
+      for (int d = 0; d < 3; d++) x[d] += 0.25 * v->xyz[3 * c[k] + d];
+    PetscCall(LmVolumeAddPoint(v, x, &g));
+    for (int k = 1; k < 4; k++) {
+      for (int j = 0; j < 4; j++) ch[j] = j == k ? g : c[j];
+      PetscCall(LmVolumeAddTet(v, ch, v->tet_region[t], NULL));
+    }
+    v->tet[4 * t] = g;
+    (*nsplit)++;
+  }
+  PetscCall(PetscFree(keys));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmAdaptLoop(LmAdapt ad, const LmAdaptLoopParams *lp, const LmAdaptSolver *solver, LmVolume *mesh, double **uout, double **pout)
 {
   LmVolume      v = *mesh;
@@ -249,6 +301,11 @@ PetscErrorCode LmAdaptLoop(LmAdapt ad, const LmAdaptLoopParams *lp, const LmAdap
     PetscCall(LmAdaptGetReport(ad, &rep));
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt cycle %d: %d -> %d tets, %.1f%% unit edges, worst metric quality %.3g, %.2f s\n", (int)c, (int)rep.ntet_in, (int)rep.ntet_out, 100 * rep.after.frac_unit, rep.after.qmin, rep.seconds));
     PetscCall(LmMeshMetricStatsPrint(&rep.after, "adapt cycle"));
+    {
+      LmInt nsplit;
+      PetscCall(LmAdaptSplitClosedTets(w, &nsplit));
+      if (nsplit) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt cycle %d: split %d tetrahedra whose six edges are all on the boundary (no free velocity node for a pressure node)\n", (int)c, (int)nsplit));
+    }
     PetscCall(LmVolumeEdges(w, &nen, &en));
     PetscCall(PetscMalloc2(3 * ((size_t)w->np + nen), &un, (size_t)w->np + 1, &pn));
     PetscCall(LmTransferP2(v, ne, edges, 3, u, w, nen, en, un));

@@ -12,7 +12,7 @@
 #   bench/adapt_loop.sh [WORKDIR] [CYCLES]      (long: many minutes on 2 cores; not in the default suite)
 # The meshes are WORKDIR/iso<T>.msh (isotropic, no layers, remeshed walls of T triangles), shared with
 # bench/adapt_reference.sh (the convergence of the reference itself); existing outputs are not redone.
-# Env: FINE_TRI (wall triangles of the fine mesh, 9000: 47.7k tets), COARSE_TRI (start mesh, 3000: 11.6k tets),
+# Env: FINE_TRI (wall triangles of the fine mesh, 14000: 89.5k tets; 9000: 47.7k), COARSE_TRI (start mesh, 3000: 11.6k tets),
 # COMPLEXITY (target metric complexity, 100), FLOW_OPTS (solver options, "-ns_direct -ns_curved_wall"), TAG
 # (suffix of the reference's outputs, "c"), SURF (surface the boundary points are projected on,
 # surf_iso<FINE_TRI>.vtp), METRIC_OPTS (the metric options; default below), LOOP_OPTS (more options), NAME
@@ -22,7 +22,7 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 lumen=${LUMEN_EXE:-$here/build/lumen}
 work=${1:-/tmp/lumen_adapt_loop}
 cycles=${2:-4}
-fine_tri=${FINE_TRI:-9000}
+fine_tri=${FINE_TRI:-14000}
 coarse_tri=${COARSE_TRI:-3000}
 complexity=${COMPLEXITY:-100}
 # the metric (docs/adapt.md, variant lay2g4: the best measured at >= 10x): a 2 mm wall-normal size kept by

@@ -110,6 +110,34 @@ int main(int argc, char **argv)
     PetscCall(PetscFree3(uu, m0, m1));
     PetscCall(LmVolumeDestroy(&w));
   }
+  {
+    /* a lone tetrahedron (all faces on the boundary) is split into 4 of positive volume summing to its own;
+       a structured cube mesh (every tet has an interior diagonal or more) is left as it is */
+    LmVolume     t1 = NULL, cube = NULL;
+    const double X[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    const LmInt  T[4] = {0, 1, 2, 3}, F[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    LmInt        ns = -1, nc = -1, ncube;
+    double       vsum = 0, vmin = 1;
+    LM_TRY(LmVolumeCreate(&t1));
+    for (int k = 0; k < 4; k++) LM_TRY(LmVolumeAddPoint(t1, X[k], NULL));
+    LM_TRY(LmVolumeAddTet(t1, T, 0, NULL));
+    for (int k = 0; k < 4; k++) LM_TRY(LmVolumeAddBoundaryTri(t1, F[k], LM_TAG_WALL, NULL));
+    LM_TRY(LmAdaptSplitClosedTets(t1, &ns));
+    for (LmInt t = 0; t < t1->ntet; t++) {
+      const double *a = &t1->xyz[3 * t1->tet[4 * t]], *b = &t1->xyz[3 * t1->tet[4 * t + 1]], *c = &t1->xyz[3 * t1->tet[4 * t + 2]], *d = &t1->xyz[3 * t1->tet[4 * t + 3]];
+      double e1[3], e2[3], e3[3], n[3], vol;
+      LmSub3(b, a, e1), LmSub3(c, a, e2), LmSub3(d, a, e3), LmCross3(e1, e2, n);
+      vol = LmDot3(n, e3) / 6, vsum += vol, vmin = PetscMin(vmin, vol);
+    }
+    LM_EXPECT(ns == 1 && t1->ntet == 4 && t1->np == 5, "lone tet: %d split, %d tets, %d points", (int)ns, (int)t1->ntet, (int)t1->np);
+    LM_EXPECT(vmin > 0 && fabs(vsum - 1.0 / 6) < 1e-12, "lone tet split: smallest volume %g, total %g (1/6)", vmin, vsum);
+    LM_TRY(tm_cube(3, &cube));
+    ncube = cube->ntet;
+    LM_TRY(LmAdaptSplitClosedTets(cube, &nc));
+    LM_EXPECT(nc == 0 && cube->ntet == ncube, "cube mesh: %d split (%d -> %d tets)", (int)nc, (int)ncube, (int)cube->ntet);
+    PetscCall(LmVolumeDestroy(&t1));
+    PetscCall(LmVolumeDestroy(&cube));
+  }
   PetscCall(PetscFree(u));
   PetscCall(PetscFree(p));
   PetscCall(LmVolumeDestroy(&v));
