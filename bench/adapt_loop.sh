@@ -13,7 +13,7 @@
 # The meshes are WORKDIR/iso<T>.msh (isotropic, no layers, remeshed walls of T triangles), shared with
 # bench/adapt_reference.sh (the convergence of the reference itself); existing outputs are not redone.
 # Env: FINE_TRI (wall triangles of the fine mesh, 14000: 89.5k tets; 9000: 47.7k), COARSE_TRI (start mesh, 3000: 11.6k tets),
-# COMPLEXITY (target metric complexity, 200), FLOW_OPTS (solver options, "-ns_direct -ns_curved_wall"), TAG
+# COMPLEXITY (target metric complexity, 300), FLOW_OPTS (solver options, "-ns_direct -ns_curved_wall"), TAG
 # (suffix of the reference's outputs, "c"), SURF (surface the boundary points are projected on,
 # surf_iso<FINE_TRI>.vtp), METRIC_OPTS (the metric options; default below), LOOP_OPTS (more options), NAME
 # (output prefix of the loop, "loop"), SKIP_FINE (do not run the reference solve).
@@ -24,14 +24,14 @@ work=${1:-/tmp/lumen_adapt_loop}
 cycles=${2:-4}
 fine_tri=${FINE_TRI:-14000}
 coarse_tri=${COARSE_TRI:-3000}
-complexity=${COMPLEXITY:-200}
-# the metric (docs/adapt.md, variant g3w40, session 6): a 2 mm wall-normal size kept by -adapt_bl_fixed (not
-# scaled with the complexity, which then hardly matters: the layer and wall metric set the mesh), tangential wall
-# sizes from the |WSS| wall metric (error level 0.04) up to 9 mm, gradation 3, core up to 14 mm, and the goal
-# weighting 1 + 3 exp(-(r/40 mm)^2) about the section's centre (sizes / 2 there, the arch upstream ~ / 1.4).
+complexity=${COMPLEXITY:-300}
+# the metric (docs/adapt.md, variant l2core8, session 6: the best at >= 10x against the 89.5k reference with the
+# steadiest cycles, 8.6 % at 10.9x; nothing passes): a 2 mm wall-normal size kept by -adapt_bl_fixed (not scaled
+# with the complexity, which then hardly matters: the layer and wall metric set the mesh), tangential wall sizes
+# from the |WSS| wall metric (error level 0.04) up to 9 mm, gradation 3, core up to 8 mm.  Goal weighting about
+# the section is available (-adapt_goal_weight 3 -adapt_goal_point 14.6,29.1,30 -adapt_goal_width 40: 10.5 %).
 metric="-adapt_bl -adapt_bl_fixed -adapt_bl_first 2 -adapt_bl_growth 0 -adapt_bl_thickness 0.5 -adapt_bl_aspect 4 -adapt_gradation 3"
-metric+=" -adapt_hmin 0.5 -adapt_hmax 14 -adapt_amax 20 -adapt_wall_err 0.04 -adapt_wall_hmax 9"
-metric+=" -adapt_goal_point 14.6,29.1,30 -adapt_goal_weight 3 -adapt_goal_width 40"
+metric+=" -adapt_hmin 0.5 -adapt_hmax 8 -adapt_amax 20 -adapt_wall_err 0.04 -adapt_wall_hmax 9"
 flowopts=${FLOW_OPTS:--ns_direct -ns_curved_wall}
 tag=${TAG:-c}
 plane=13,28,30,0,0,1     # across the descending aorta, 20 mm below the arch's centre
