@@ -6,6 +6,8 @@
  * this library depending on it. */
 #include "adaptimpl.h"
 #include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
 
 PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp)
 {
@@ -35,6 +37,12 @@ PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp)
   PetscCall(PetscOptionsBool("-adapt_bl_fixed", "keep the layer and wall metric's sizes; scale only the flow metric to the complexity", NULL, lp->bl_fixed, &lp->bl_fixed, NULL));
   PetscCall(PetscOptionsReal("-adapt_wall_err", "wall metric from the surface Hessian of the wall field (WSS): relative error level (0: none)", NULL, lp->wall_err, &lp->wall_err, NULL));
   PetscCall(PetscOptionsReal("-adapt_wall_hmax", "largest tangential size of the wall metric (default -adapt_hmax)", NULL, lp->wall_hmax, &lp->wall_hmax, NULL));
+  PetscCall(PetscOptionsReal("-adapt_goal_weight", "goal weighting: the metric's error weight is 1 + a exp(-(r/L)^2), r the distance to -adapt_goal_point (0: none)", NULL, lp->goal_weight, &lp->goal_weight, NULL));
+  {
+    PetscInt three = 3;
+    PetscCall(PetscOptionsRealArray("-adapt_goal_point", "centre x,y,z of the goal weighting (e.g. the section's centre)", NULL, lp->goal_point, &three, NULL));
+  }
+  PetscCall(PetscOptionsReal("-adapt_goal_width", "width L of the goal weighting", NULL, lp->goal_width, &lp->goal_width, NULL));
   for (int k = 0; k < 8; k++) wall[k] = 0;
   {
     PetscBool set;
@@ -47,6 +55,8 @@ PetscErrorCode LmAdaptLoopParamsSetFromOptions(LmAdaptLoopParams *lp)
   PetscOptionsEnd();
   PetscCheck(lp->cycles >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_cycles %d must be >= 0", (int)lp->cycles);
   PetscCheck(lp->wall_err >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_wall_err %g must be >= 0", lp->wall_err);
+  PetscCheck(lp->goal_weight >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_goal_weight %g must be >= 0", lp->goal_weight);
+  PetscCheck(lp->goal_weight == 0 || lp->goal_width > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_goal_weight %g needs -adapt_goal_width > 0 (got %g)", lp->goal_weight, lp->goal_width);
   PetscCheck(lp->gradation > 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-adapt_gradation %g must be > 1", lp->gradation);
   PetscFunctionReturn(0);
 }
@@ -105,6 +115,23 @@ static PetscErrorCode wall_metric(const LmAdaptLoopParams *lp, LmVolume v, const
   PetscFunctionReturn(0);
 }
 
+/* Goal weighting (a stand-in for the adjoint weight of goal-oriented adaptation, Loseille, Dervieux & Alauzet,
+   J. Comput. Phys. 229 (2010)): the local interpolation error counts w = 1 + a exp(-(r/L)^2) times, r the
+   distance to the goal point, so a Hessian H is taken as w H (an L^p-optimal size shrinks with w) and a fixed
+   (layer or wall) metric M as w M (its sizes divided by sqrt(w)). */
+static PetscErrorCode goal_weights(const LmAdaptLoopParams *lp, LmVolume v, double **wgt)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc1((size_t)v->np + 1, wgt));
+  for (LmInt i = 0; i < v->np; i++) {
+    double d[3], r2;
+    for (int k = 0; k < 3; k++) d[k] = v->xyz[3 * i + k] - lp->goal_point[k];
+    r2 = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) / (lp->goal_width * lp->goal_width);
+    (*wgt)[i] = 1 + lp->goal_weight * exp(-r2);
+  }
+  PetscFunctionReturn(0);
+}
+
 /* met = s flow, intersected with the fixed part where there is one, clamped and graded; *C its complexity */
 static PetscErrorCode combine(const LmAdaptLoopParams *lp, LmVolume v, const double *flow, double s, const double *fix, const PetscBool *hasfix, double *met, double *C)
 {
@@ -121,15 +148,19 @@ static PetscErrorCode combine(const LmAdaptLoopParams *lp, LmVolume v, const dou
 
 PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume v, const double *u, const double *wallf, double *met)
 {
-  double    *f, *h, *flow, *fix = NULL, N = lp->complexity;
+  double    *f, *h, *flow, *fix = NULL, *wgt = NULL, N = lp->complexity;
   PetscBool *hasfix = NULL;
 
   PetscFunctionBegin;
   if (N <= 0) N = v->ntet / 8.485;
   PetscCall(PetscMalloc3((size_t)v->np + 1, &f, 6 * (size_t)v->np + 6, &h, 6 * (size_t)v->np + 6, &flow));
+  if (lp->goal_weight > 0) PetscCall(goal_weights(lp, v, &wgt));
   for (int comp = -1; comp < 3; comp++) { /* |u|, then u_x, u_y, u_z */
     for (LmInt i = 0; i < v->np; i++) f[i] = comp < 0 ? LmNorm3(&u[3 * i]) : u[3 * i + comp];
     PetscCall(LmRecoverHessian(v, f, h));
+    if (wgt)
+      for (LmInt i = 0; i < v->np; i++)
+        for (int k = 0; k < 6; k++) h[6 * i + k] *= wgt[i];
     PetscCall(LmMetricNormalizeLp(v, h, lp->p, N, lp->hmin, lp->hmax, lp->amax));
     if (comp < 0) PetscCall(PetscArraycpy(flow, h, 6 * (size_t)v->np));
     else
@@ -150,6 +181,10 @@ PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume v, const 
       PetscCall(PetscFree2(dist, nrm));
     }
     if (wallf && lp->wall_err > 0) PetscCall(wall_metric(lp, v, wallf, fix, hasfix));
+    if (wgt) /* the weighted error of the fixed sizes: sizes / sqrt(w) */
+      for (LmInt i = 0; i < v->np; i++)
+        if (hasfix[i])
+          for (int k = 0; k < 6; k++) fix[6 * i + k] *= wgt[i];
   }
   if (!lp->bl_fixed) {
     /* intersections and gradation raise the complexity: scale the whole back to N (complexity ~ scale^(3/2)) */
@@ -180,7 +215,58 @@ PetscErrorCode LmAdaptLoopMetric(const LmAdaptLoopParams *lp, LmVolume v, const 
     PetscCall(PetscInfo(NULL, "adapt: metric complexity %g (target %g), flow metric scaled by %g\n", C, N, exp(used)));
   }
   PetscCall(PetscFree2(fix, hasfix));
+  PetscCall(PetscFree(wgt));
   PetscCall(PetscFree3(f, h, flow));
+  PetscFunctionReturn(0);
+}
+
+static int key_cmp(const void *a, const void *b)
+{
+  const uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+static uint64_t edge_key(LmInt a, LmInt b) { return a < b ? ((uint64_t)a << 32) | (uint64_t)b : ((uint64_t)b << 32) | (uint64_t)a; }
+
+/* Taylor-Hood (P2-P1) needs free velocity nodes in the support of every pressure node: a tetrahedron whose six
+   edges all lie on boundary triangles (e.g. a wall vertex of surface valence 3 in a single tet with three wall
+   faces, which the adaptation can leave) has all ten velocity nodes on the boundary, and with no-slip walls its
+   lonely vertex's pressure column is zero (MUMPS: numerically singular, INFOG(1) = -10).  Such a tet is split at
+   its centroid into four (each with an interior vertex, the condition of Boffi, SIAM J. Numer. Anal. 34 (1997)
+   for 3-D Taylor-Hood); orientation kept (each child replaces one vertex by the centroid). */
+PetscErrorCode LmAdaptSplitClosedTets(LmVolume v, LmInt *nsplit)
+{
+  uint64_t *keys;
+  LmInt     nk = 0, nt = v->ntet;
+
+  PetscFunctionBegin;
+  *nsplit = 0;
+  PetscCall(PetscMalloc1(3 * (size_t)v->nbtri + 1, &keys));
+  for (LmInt b = 0; b < v->nbtri; b++)
+    for (int j = 0; j < 3; j++) keys[nk++] = edge_key(v->btri[3 * b + j], v->btri[3 * b + (j + 1) % 3]);
+  qsort(keys, (size_t)nk, sizeof(*keys), key_cmp);
+  for (LmInt t = 0; t < nt; t++) {
+    LmInt  c[4], g, ch[4];
+    double x[3] = {0, 0, 0};
+    int    closed = 1;
+    for (int k = 0; k < 4; k++) c[k] = v->tet[4 * t + k];
+    for (int a = 0; a < 4 && closed; a++)
+      for (int b = a + 1; b < 4 && closed; b++) {
+        uint64_t e = edge_key(c[a], c[b]);
+        if (!bsearch(&e, keys, (size_t)nk, sizeof(*keys), key_cmp)) closed = 0;
+      }
+    if (!closed) continue;
+    for (int k = 0; k < 4; k++)
+      for (int d = 0; d < 3; d++) x[d] += 0.25 * v->xyz[3 * c[k] + d];
+    PetscCall(LmVolumeAddPoint(v, x, &g));
+    for (int k = 1; k < 4; k++) {
+      for (int j = 0; j < 4; j++) ch[j] = j == k ? g : c[j];
+      PetscCall(LmVolumeAddTet(v, ch, v->tet_region[t], NULL));
+    }
+    v->tet[4 * t] = g;
+    (*nsplit)++;
+  }
+  PetscCall(PetscFree(keys));
   PetscFunctionReturn(0);
 }
 
@@ -215,6 +301,11 @@ PetscErrorCode LmAdaptLoop(LmAdapt ad, const LmAdaptLoopParams *lp, const LmAdap
     PetscCall(LmAdaptGetReport(ad, &rep));
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt cycle %d: %d -> %d tets, %.1f%% unit edges, worst metric quality %.3g, %.2f s\n", (int)c, (int)rep.ntet_in, (int)rep.ntet_out, 100 * rep.after.frac_unit, rep.after.qmin, rep.seconds));
     PetscCall(LmMeshMetricStatsPrint(&rep.after, "adapt cycle"));
+    {
+      LmInt nsplit;
+      PetscCall(LmAdaptSplitClosedTets(w, &nsplit));
+      if (nsplit) PetscCall(PetscPrintf(PETSC_COMM_SELF, "adapt cycle %d: split %d tetrahedra whose six edges are all on the boundary (no free velocity node for a pressure node)\n", (int)c, (int)nsplit));
+    }
     PetscCall(LmVolumeEdges(w, &nen, &en));
     PetscCall(PetscMalloc2(3 * ((size_t)w->np + nen), &un, (size_t)w->np + 1, &pn));
     PetscCall(LmTransferP2(v, ne, edges, 3, u, w, nen, en, un));

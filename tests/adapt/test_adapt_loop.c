@@ -80,6 +80,64 @@ int main(int argc, char **argv)
     }
     LM_EXPECT(err < 1e-12, "the loop returns the last solution (error %g)", err);
   }
+  {
+    /* goal weighting: with a constant Hessian (u = (x^2 + y^2 + z^2, 0, 0)) the metric is uniform; weighted by
+       1 + 8 exp(-(r/0.25)^2) about the corner (0,0,0), the trace there must grow by about 9^(4/7) = 3.5
+       against the far corner (weight ~1): the L^2-optimal metric of w H is det(wH)^(-1/7) w H = w^(4/7) det(H)^(-1/7) H) */
+    LmVolume w = NULL;
+    double  *uu, *m0, *m1, t0[2] = {0, 0}, t1[2] = {0, 0};
+    LmInt    near = -1, far = -1;
+    LM_TRY(tm_cube(6, &w));
+    PetscCall(PetscMalloc3(3 * (size_t)w->np, &uu, 6 * (size_t)w->np, &m0, 6 * (size_t)w->np, &m1));
+    for (LmInt i = 0; i < w->np; i++) {
+      const double *x = &w->xyz[3 * i];
+      uu[3 * i] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2], uu[3 * i + 1] = uu[3 * i + 2] = 0;
+      if (LmNorm3(x) < 1e-9) near = i;
+      if (fabs(x[0] - 1) + fabs(x[1] - 1) + fabs(x[2] - 1) < 1e-9) far = i;
+    }
+    LM_EXPECT(near >= 0 && far >= 0, "cube corners found (%d, %d)", (int)near, (int)far);
+    PetscCall(PetscMemzero(&lp, sizeof(lp)));
+    lp.p = 2, lp.complexity = 500, lp.hmin = 1e-3, lp.hmax = 10, lp.amax = 100, lp.gradation = 100, lp.nwall = 0;
+    LM_TRY(LmAdaptLoopMetric(&lp, w, uu, NULL, m0));
+    lp.goal_weight = 8, lp.goal_width = 0.25;
+    LM_TRY(LmAdaptLoopMetric(&lp, w, uu, NULL, m1));
+    if (near >= 0 && far >= 0) {
+      LmInt id[2] = {near, far};
+      for (int k = 0; k < 2; k++) t0[k] = m0[6 * id[k]] + m0[6 * id[k] + 2] + m0[6 * id[k] + 5], t1[k] = m1[6 * id[k]] + m1[6 * id[k] + 2] + m1[6 * id[k] + 5];
+      LM_EXPECT(fabs(t0[0] / t0[1] - 1) < 0.3, "unweighted metric uniform: trace %g at the goal, %g far", t0[0], t0[1]);
+      LM_EXPECT(t1[0] / t1[1] > 2.5 * t0[0] / t0[1] && t1[0] / t1[1] < 4.5 * t0[0] / t0[1], "goal weight 9 at the corner: trace ratio %g (unweighted %g, expected ~3.5x)", t1[0] / t1[1], t0[0] / t0[1]);
+    }
+    PetscCall(PetscFree3(uu, m0, m1));
+    PetscCall(LmVolumeDestroy(&w));
+  }
+  {
+    /* a lone tetrahedron (all faces on the boundary) is split into 4 of positive volume summing to its own;
+       a structured cube mesh (every tet has an interior diagonal or more) is left as it is */
+    LmVolume     t1 = NULL, cube = NULL;
+    const double X[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    const LmInt  T[4] = {0, 1, 2, 3}, F[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    LmInt        ns = -1, nc = -1, ncube;
+    double       vsum = 0, vmin = 1;
+    LM_TRY(LmVolumeCreate(&t1));
+    for (int k = 0; k < 4; k++) LM_TRY(LmVolumeAddPoint(t1, X[k], NULL));
+    LM_TRY(LmVolumeAddTet(t1, T, 0, NULL));
+    for (int k = 0; k < 4; k++) LM_TRY(LmVolumeAddBoundaryTri(t1, F[k], LM_TAG_WALL, NULL));
+    LM_TRY(LmAdaptSplitClosedTets(t1, &ns));
+    for (LmInt t = 0; t < t1->ntet; t++) {
+      const double *a = &t1->xyz[3 * t1->tet[4 * t]], *b = &t1->xyz[3 * t1->tet[4 * t + 1]], *c = &t1->xyz[3 * t1->tet[4 * t + 2]], *d = &t1->xyz[3 * t1->tet[4 * t + 3]];
+      double e1[3], e2[3], e3[3], n[3], vol;
+      LmSub3(b, a, e1), LmSub3(c, a, e2), LmSub3(d, a, e3), LmCross3(e1, e2, n);
+      vol = LmDot3(n, e3) / 6, vsum += vol, vmin = PetscMin(vmin, vol);
+    }
+    LM_EXPECT(ns == 1 && t1->ntet == 4 && t1->np == 5, "lone tet: %d split, %d tets, %d points", (int)ns, (int)t1->ntet, (int)t1->np);
+    LM_EXPECT(vmin > 0 && fabs(vsum - 1.0 / 6) < 1e-12, "lone tet split: smallest volume %g, total %g (1/6)", vmin, vsum);
+    LM_TRY(tm_cube(3, &cube));
+    ncube = cube->ntet;
+    LM_TRY(LmAdaptSplitClosedTets(cube, &nc));
+    LM_EXPECT(nc == 0 && cube->ntet == ncube, "cube mesh: %d split (%d -> %d tets)", (int)nc, (int)ncube, (int)cube->ntet);
+    PetscCall(LmVolumeDestroy(&t1));
+    PetscCall(LmVolumeDestroy(&cube));
+  }
   PetscCall(PetscFree(u));
   PetscCall(PetscFree(p));
   PetscCall(LmVolumeDestroy(&v));
