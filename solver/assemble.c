@@ -322,6 +322,7 @@ static void kernel_params(LmNS ns, LmNSKernelParams *k)
   k->gamma     = ns->gamma;
   k->force     = ns->force;
   k->force_ctx = ns->force_ctx;
+  k->picard    = 0;
 }
 
 PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx)
@@ -379,34 +380,29 @@ PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
+/* assembles the Newton Jacobian (picard = 0) or the Oseen matrix (picard = 1) at the gathered iterate x into A */
+static PetscErrorCode assemble_matrix(LmNS ns, const PetscScalar *x, int picard, Mat A)
 {
-  LmNS               ns = (LmNS)ctx;
-  const PetscScalar *x;
-  LmNSKernelParams   kp;
-  double             t0, t1;
-  LmCSR              csr = {NULL, NULL, NULL}, *pcsr = NULL;
-  PetscBool          seq;
+  LmNSKernelParams kp;
+  LmCSR            csr = {NULL, NULL, NULL}, *pcsr = NULL;
+  PetscBool        seq;
 
   PetscFunctionBegin;
   kernel_params(ns, &kp);
-  PetscCall(VecScatterBegin(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
-  PetscCall(VecScatterEnd(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
-  t0 = cpu_seconds(); /* CPU time: the rate per core, independent of other load on the machine */
-  PetscCall(MatZeroEntries(P));
+  kp.picard = picard;
+  PetscCall(MatZeroEntries(A));
   /* serial and assembled before: direct insertion into the CSR arrays (PetscObjectStateIncrease through
      MatSeqAIJRestoreArray, so the preconditioner sees the new values) */
-  PetscCall(PetscObjectTypeCompare((PetscObject)P, MATSEQAIJ, &seq));
-  if (seq) PetscCall(MatAssembled(P, &seq));
+  PetscCall(PetscObjectTypeCompare((PetscObject)A, MATSEQAIJ, &seq));
+  if (seq) PetscCall(MatAssembled(A, &seq));
   if (seq) {
     PetscInt  nr;
     PetscBool done;
-    PetscCall(MatGetRowIJ(P, 0, PETSC_FALSE, PETSC_FALSE, &nr, &csr.ia, &csr.ja, &done));
+    PetscCall(MatGetRowIJ(A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &csr.ia, &csr.ja, &done));
     PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Jacobian: MatGetRowIJ failed");
-    PetscCall(MatSeqAIJGetArray(P, &csr.a));
+    PetscCall(MatSeqAIJGetArray(A, &csr.a));
     pcsr = &csr;
   }
-  PetscCall(VecGetArrayRead(ns->Xall, &x));
   for (PetscInt it = ns->tstart; it < ns->tend; it++) {
     const LmInt t = ns->tperm[it];
     double      X4[4][3], ue[30], pe[4], K[34 * 34];
@@ -417,26 +413,71 @@ PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
       LmP2MeshTetX(&ns->m, t, X10);
       LmP2P1JacobianIso(X10, ue, &kp, K);
     } else LmP2P1Jacobian(X4, ue, &kp, K);
-    PetscCall(mat_add_sorted(P, pcsr, idx, K));
+    PetscCall(mat_add_sorted(A, pcsr, idx, K));
   }
-  PetscCall(VecRestoreArrayRead(ns->Xall, &x));
   if (pcsr) {
     PetscInt  nr;
     PetscBool done;
-    PetscCall(MatSeqAIJRestoreArray(P, &csr.a));
-    PetscCall(MatRestoreRowIJ(P, 0, PETSC_FALSE, PETSC_FALSE, &nr, &csr.ia, &csr.ja, &done));
+    PetscCall(MatSeqAIJRestoreArray(A, &csr.a));
+    PetscCall(MatRestoreRowIJ(A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &csr.ia, &csr.ja, &done));
   }
   for (PetscInt n = 0; n < ns->nnode; n++) {
     const PetscInt u0 = ns->udof[n];
     if (!ns->isdir[n] || u0 < ns->rstart || u0 >= ns->rend) continue;
-    for (int c = 0; c < 3; c++) PetscCall(MatSetValue(P, u0 + c, u0 + c, 1.0, ADD_VALUES));
+    for (int c = 0; c < 3; c++) PetscCall(MatSetValue(A, u0 + c, u0 + c, 1.0, ADD_VALUES));
   }
-  PetscCall(MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
+  ns->njac++;
+  PetscFunctionReturn(0);
+}
+
+/* -ns_picard_its N, -ns_picard_rtol r: *picard = this Navier-Stokes iteration takes the Oseen matrix as its Jacobian
+   (a Picard / defect-correction step): one of the first N iterations of the solve, and (r > 0) the residual not yet
+   below r times the first residual of the solve */
+static PetscErrorCode picard_step(LmNS ns, SNES snes, PetscBool *picard)
+{
+  PetscInt  it;
+  PetscReal fn;
+
+  PetscFunctionBegin;
+  *picard = PETSC_FALSE;
+  if (ns->conv_scale <= 0 || ns->picard_its <= 0) PetscFunctionReturn(0);
+  PetscCall(SNESGetIterationNumber(snes, &it));
+  if (it >= ns->picard_its) PetscFunctionReturn(0);
+  PetscCall(SNESGetFunctionNorm(snes, &fn));
+  if (ns->picard_rtol > 0 && it > 0 && fn <= ns->picard_rtol * ns->step_fnorm0) PetscFunctionReturn(0);
+  *picard = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+/* the SNES Jacobian callback.  J == P: the Newton Jacobian (or, in a Picard step, the Oseen matrix) into P.
+   J = ns->J, P = ns->P (-ns_pmat oseen): the Newton Jacobian into J (the operator of the Krylov solve) and the
+   Oseen matrix into P (what the block preconditioner is built from); in a Picard step both are the Oseen matrix.
+   Any other J (matrix-free): P only. */
+PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
+{
+  LmNS               ns = (LmNS)ctx;
+  const PetscScalar *x;
+  double             t0, t1;
+  PetscBool          picard;
+
+  PetscFunctionBegin;
+  PetscCall(picard_step(ns, snes, &picard));
+  PetscCall(VecScatterBegin(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
+  t0 = cpu_seconds(); /* CPU time: the rate per core, independent of other load on the machine */
+  PetscCall(VecGetArrayRead(ns->Xall, &x));
+  if (picard) ns->stats.picard_its++;
+  if (J != P && J == ns->J && P == ns->P) {
+    PetscCall(assemble_matrix(ns, x, picard, J));
+    if (picard) PetscCall(MatCopy(J, P, SAME_NONZERO_PATTERN));
+    else PetscCall(assemble_matrix(ns, x, 1, P));
+  } else PetscCall(assemble_matrix(ns, x, picard, P));
+  PetscCall(VecRestoreArrayRead(ns->Xall, &x));
   t1 = cpu_seconds();
   ns->time_jac_total += t1 - t0;
-  ns->njac++;
-  if (J != P) {
+  if (J != P && !(J == ns->J && P == ns->P)) {
     PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
     PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
   }

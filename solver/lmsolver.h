@@ -58,7 +58,10 @@ PETSC_EXTERN PetscErrorCode LmNSSetBodyForce(LmNS ns, LmNSPointFn f, void *ctx);
 PETSC_EXTERN PetscErrorCode LmNSSetBoundaryVelocity(LmNS ns, LmNSPointFn g, void *ctx);
 PETSC_EXTERN PetscErrorCode LmNSSetOutletTraction(LmNS ns, LmNSPointFn h, void *ctx);
 /* LmNSSetFromOptions - options with prefix -ns_ (see -help): -ns_rho -ns_mu -ns_flow_rate -ns_re -ns_re_steps
-   -ns_re_halvings -ns_gamma -ns_direct -ns_rtol -ns_atol -ns_max_it, and -mesh_unit mm|cm|m.  Collective. */
+   -ns_re_halvings -ns_gamma -ns_direct -ns_rtol -ns_atol -ns_max_it, -ns_pmat newton|oseen (the block
+   preconditioner built from the Oseen matrix; sets PCSetUseAmat and PCFieldSplitSetOffDiagUseAmat), -ns_picard_its N
+   and -ns_picard_rtol r (the first N iterations of each Navier-Stokes solve are Picard steps: the Oseen matrix as
+   the Jacobian), and -mesh_unit mm|cm|m.  Collective. */
 PETSC_EXTERN PetscErrorCode LmNSSetFromOptions(LmNS ns);
 /* LmNSGetNodes - the P2 node numbering, valid right after LmNSSetMesh (before the solve): nodes 0..nv-1 are the
    mesh vertices, nodes nv..nv+ne-1 the edge midpoints, edge e joining vertices edges[2e], edges[2e+1].  Use it to
@@ -129,6 +132,7 @@ PETSC_EXTERN PetscErrorCode LmNSWriteResults(LmNS ns, const char *outdir);
 typedef struct {
   PetscInt newton_its, krylov_its, nsteps;
   PetscInt nse_newton_its, nse_krylov_its; /* the same over the Navier-Stokes steps only (Stokes guess excluded) */
+  PetscInt picard_its;      /* Navier-Stokes iterations whose Jacobian was the Oseen (Picard) matrix (-ns_picard_its) */
   PetscInt nfailed;         /* continuation attempts that failed and were retried with a smaller Re increment */
   double   jacobian_rate;   /* P2 tets per second per rank, Jacobian assembly */
   double   time_solve, time_jacobian; /* wall time of the solve; CPU time in Jacobian assembly */

@@ -51,6 +51,7 @@ PetscErrorCode LmNSDestroy(LmNS *ns)
   PetscCall(VecDestroy(&s->Xall));
   PetscCall(VecScatterDestroy(&s->toall));
   PetscCall(MatDestroy(&s->J));
+  PetscCall(MatDestroy(&s->P));
   PetscCall(SNESDestroy(&s->snes));
   PetscCall(PetscFree(s));
   *ns = NULL;
@@ -225,6 +226,12 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
   PetscCall(PetscOptionsBool("-ns_curved_wall", "isoparametric P2 wall: wall mid-edge nodes on the smooth wall surface", "LmNSSolve", ns->curved_wall, &ns->curved_wall, NULL));
   PetscCall(PetscOptionsEList("-ns_wss", "wall traction for the WSS: consistent (the momentum residual projected on the wall), projection (of the face gradients), average (face gradients averaged to nodes), auto (consistent with -ns_curved_wall, else average)", "LmNSSetWSSRecovery", LmNSWSSMethods, 4, LmNSWSSMethods[ns->wss_method], &ns->wss_method, NULL));
   PetscCall(PetscOptionsBool("-ns_direct", "MUMPS LU of the whole Newton system instead of the block preconditioner", "LmNSSolve", ns->direct, &ns->direct, NULL));
+  {
+    const char *pmats[] = {"newton", "oseen"};
+    PetscCall(PetscOptionsEList("-ns_pmat", "matrix the block preconditioner is built from: newton (the Newton Jacobian) or oseen (the Oseen/Picard matrix, without the reaction term; the Krylov operator stays the Newton Jacobian). Not used with -ns_direct", "LmNSSolve", pmats, 2, pmats[ns->pmat], &ns->pmat, NULL));
+  }
+  PetscCall(PetscOptionsInt("-ns_picard_its", "Picard (defect-correction) steps: the first N iterations of each Navier-Stokes solve take the Oseen matrix as their Jacobian, then Newton", "LmNSSolve", ns->picard_its, &ns->picard_its, NULL));
+  PetscCall(PetscOptionsReal("-ns_picard_rtol", "with -ns_picard_its: switch to Newton earlier, once the residual is below this fraction of the solve's first residual (0: after the N steps only)", "LmNSSolve", ns->picard_rtol, &ns->picard_rtol, NULL));
   PetscCall(PetscOptionsReal("-ns_rtol", "Newton relative tolerance", "LmNSSolve", ns->rtol, &ns->rtol, NULL));
   PetscCall(PetscOptionsReal("-ns_atol", "Newton absolute tolerance", "LmNSSolve", ns->atol, &ns->atol, NULL));
   PetscCall(PetscOptionsInt("-ns_max_it", "Newton iterations per continuation step", "LmNSSolve", ns->max_it, &ns->max_it, NULL));
@@ -241,6 +248,8 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
   PetscCheck(ns->re_steps >= 1 && ns->re_steps <= 60, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_steps %d must be in [1, 60]", (int)ns->re_steps);
   PetscCheck(ns->re_halvings >= 0 && ns->re_halvings <= 20, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_halvings %d must be in [0, 20]", (int)ns->re_halvings);
   PetscCheck(ns->gamma_factor >= 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_gamma %g must be >= 0", ns->gamma_factor);
+  PetscCheck(ns->picard_its >= 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_picard_its %d must be >= 0", (int)ns->picard_its);
+  PetscCheck(ns->picard_rtol >= 0 && ns->picard_rtol < 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_picard_rtol %g must be in [0, 1)", ns->picard_rtol);
   PetscCheck(ns->max_it >= 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_max_it %d must be >= 1", (int)ns->max_it);
   PetscFunctionReturn(0);
 }
@@ -266,13 +275,29 @@ static PetscErrorCode ns_setup(LmNS ns)
   PetscCall(VecScatterCreateToAll(ns->X, &ns->toall, &ns->Xall));
   PetscCall(SNESCreate(ns->comm, &ns->snes));
   PetscCall(SNESSetFunction(ns->snes, ns->F, LmNSFormFunction, ns));
-  PetscCall(SNESSetJacobian(ns->snes, ns->J, ns->J, LmNSFormJacobian, ns));
+  if (ns->pmat == LM_PMAT_OSEEN && !ns->direct) {
+    /* the block preconditioner from the Oseen matrix, the Krylov operator the Newton Jacobian: PCFIELDSPLIT then
+       takes the operators of its splits and the off-diagonal blocks from the Amat (PETSc: with a separate
+       preconditioning matrix, -pc_use_amat -pc_fieldsplit_off_diag_use_amat) */
+    PetscCall(LmNSCreateMatrix(ns, &ns->P));
+    PetscCall(SNESSetJacobian(ns->snes, ns->J, ns->P, LmNSFormJacobian, ns));
+  } else PetscCall(SNESSetJacobian(ns->snes, ns->J, ns->J, LmNSFormJacobian, ns));
   PetscCall(SNESSetTolerances(ns->snes, ns->atol, ns->rtol, 1e-14, ns->max_it, 100000));
   /* -ns_direct: the Stokes guess by the MUMPS LU as well (measured on the medium bench pipe: 1 GMRES iteration and
      a numeric-only second factorisation, ~1 s CPU less than the block-preconditioned guess to 1e-3 with its GAMG
      set-up; docs/solver.md); -ns_guess_rtol R > 0 brings the block-preconditioned guess back */
   if (ns->direct) PetscCall(LmNSDefaultOption("-ns_guess_rtol", "0"));
   PetscCall(LmNSSetUpSolver(ns));
+  if (ns->P) {
+    KSP       ksp;
+    PC        pc;
+    PetscBool fs;
+    PetscCall(SNESGetKSP(ns->snes, &ksp));
+    PetscCall(KSPGetPC(ksp, &pc));
+    PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCFIELDSPLIT, &fs));
+    PetscCall(PCSetUseAmat(pc, PETSC_TRUE));
+    if (fs) PetscCall(PCFieldSplitSetOffDiagUseAmat(pc, PETSC_TRUE));
+  }
   PetscCall(SNESSetFromOptions(ns->snes));
   PetscFunctionReturn(0);
 }
@@ -309,6 +334,7 @@ static PetscErrorCode solve_step(LmNS ns, const char *what, PetscBool *ok)
      where Stokes is nearly Navier-Stokes) must not chase round-off with its relative tolerance; the Krylov solve
      stops at a tenth of that floor (CONVERGED_ATOL) instead of failing on round-off */
   if (ns->nhist == 0) ns->fscale = fnorm0;
+  ns->step_fnorm0 = fnorm0;
   {
     const PetscReal floor_ = PetscMax(ns->atol, 1e-11 * ns->fscale);
     KSP             ksp;

@@ -106,6 +106,11 @@ struct _p_LmNS {
   /* PETSc objects */
   Vec         X, F;
   Mat         J;
+  Mat         P;          /* -ns_pmat oseen: the Oseen (Picard) matrix, SNES's preconditioning matrix (else NULL) */
+  PetscInt    pmat;       /* LM_PMAT_*: -ns_pmat */
+  PetscInt    picard_its; /* -ns_picard_its: Picard (Oseen) steps at the start of each Navier-Stokes solve */
+  double      picard_rtol;/* -ns_picard_rtol: ... while the residual is above this fraction of the first one */
+  double      step_fnorm0;/* ns.c: the first residual of the current SNES solve */
   SNES        snes;
   VecScatter  toall;
   Vec         Xall;
@@ -134,6 +139,8 @@ struct _p_LmNS {
 
 /* precond.c */
 PetscErrorCode LmNSDefaultOption(const char *, const char *);
+/* -ns_pmat: the preconditioning matrix of the iterative solver, the Newton Jacobian itself or the Oseen matrix */
+enum { LM_PMAT_NEWTON, LM_PMAT_OSEEN };
 
 /* assemble.c */
 PetscErrorCode LmNSSetUpLayout(LmNS ns);
@@ -166,6 +173,8 @@ typedef struct {
   double rho, mu, gamma;
   LmNSPointFn force;
   void       *force_ctx;
+  int         picard; /* Jacobian kernels: 1 = Oseen (Picard) linearisation, without the Newton reaction term
+                         rho phi_i phi_j d_d u_c; 0 = Newton */
 } LmNSKernelParams;
 void LmP2P1Residual(const double X[4][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double R[34]);
 void LmP2P1Jacobian(const double X[4][3], const double ue[30], const LmNSKernelParams *k, double K[34 * 34]);

@@ -1,6 +1,7 @@
 /* P2-P1 Navier-Stokes element kernels on isoparametric (curved) tetrahedra: the same residual and Newton Jacobian
  * as p2p1_kernels.c (see there for the formulas), with the Jacobian of the quadratic map evaluated at each of the
- * 14 quadrature points (isogeom.c).  The integrands are rational on a curved element; the degree-5 rule
+ * 14 quadrature points (isogeom.c); LmNSKernelParams.picard gives the Oseen matrix instead of the Newton one.
+ * The integrands are rational on a curved element; the degree-5 rule
  * integrates them to O(h^6) relative accuracy, and div u det J (mass conservation) exactly. */
 #include "nsimpl.h"
 #include <string.h>
@@ -57,6 +58,7 @@ void LmP2P1JacobianIso(const double X[10][3], const double ue[30], const LmNSKer
     double        phi[10], dphi[10][3], u[3], G[3][3], a[10];
     const double  w = qpoint(X, L, ue, phi, dphi, u, G);
 
+    if (k->picard) memset(G, 0, sizeof(G)); /* Oseen (Picard) matrix: no reaction term */
     for (int j = 0; j < 10; j++) a[j] = u[0] * dphi[j][0] + u[1] * dphi[j][1] + u[2] * dphi[j][2];
     for (int i = 0; i < 10; i++)
       for (int j = 0; j < 10; j++) {

@@ -6,6 +6,9 @@
  * Jacobian (Newton):  d R_{ic} / d u_{jd} = int mu grad phi_i.grad phi_j delta_cd + rho phi_i (u.grad phi_j) delta_cd
  *                     + rho phi_i phi_j d_d u_c + gamma d_c phi_i d_d phi_j,
  *                     d R_{ic} / d p_k = -int psi_k d_c phi_i  (and its transpose in the pressure rows).
+ * Oseen (Picard) matrix (LmNSKernelParams.picard): the same without the reaction term rho phi_i phi_j d_d u_c, i.e.
+ * the convection by the frozen velocity u only (Elman, Silvester & Wathen, Finite Elements and Fast Iterative
+ * Solvers, 2nd ed., sec. 8.3: the Picard/Oseen linearisation, whose matrix is a convection-diffusion operator). 
  * Affine elements: the degree-2 terms (viscous, grad-div, pressure coupling) use the 4-point rule, the degree-5
  * convection terms the 14-point rule; both are exact for these integrands. */
 #include "nsimpl.h"
@@ -107,6 +110,7 @@ void LmP2P1Jacobian(const double X[4][3], const double ue[30], const LmNSKernelP
       LmP2Eval(L, phi);
       LmP2Grad(L, g, dphi);
       eval_u(phi, dphi, ue, u, G);
+      if (k->picard) memset(G, 0, sizeof(G)); /* Oseen: no reaction term */
       for (int j = 0; j < 10; j++) a[j] = u[0] * dphi[j][0] + u[1] * dphi[j][1] + u[2] * dphi[j][2];
       for (int i = 0; i < 10; i++) {
         const double s = w * phi[i];
