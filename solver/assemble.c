@@ -442,9 +442,9 @@ static PetscErrorCode picard_step(LmNS ns, SNES snes, PetscBool *picard)
 
   PetscFunctionBegin;
   *picard = PETSC_FALSE;
-  if (ns->conv_scale <= 0 || ns->picard_its <= 0) PetscFunctionReturn(0);
+  if (ns->conv_scale <= 0 || ns->picard_n <= 0) PetscFunctionReturn(0);
   PetscCall(SNESGetIterationNumber(snes, &it));
-  if (it >= ns->picard_its) PetscFunctionReturn(0);
+  if (it >= ns->picard_n) PetscFunctionReturn(0);
   PetscCall(SNESGetFunctionNorm(snes, &fn));
   if (ns->picard_rtol > 0 && it > 0 && fn <= ns->picard_rtol * ns->step_fnorm0) PetscFunctionReturn(0);
   *picard = PETSC_TRUE;

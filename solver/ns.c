@@ -23,6 +23,8 @@ PetscErrorCode LmNSCreate(MPI_Comm comm, LmNS *ns)
   s->inflow_scale = 1.0;
   s->conv_scale   = 1.0;
   s->wss_method   = LM_WSS_AUTO;
+  s->picard_its   = -1; /* auto: see LmNSSolve */
+  s->picard_rtol  = 1e-3;
   *ns             = s;
   PetscFunctionReturn(0);
 }
@@ -230,7 +232,7 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
     const char *pmats[] = {"newton", "oseen"};
     PetscCall(PetscOptionsEList("-ns_pmat", "matrix the block preconditioner is built from: newton (the Newton Jacobian) or oseen (the Oseen/Picard matrix, without the reaction term; the Krylov operator stays the Newton Jacobian). Not used with -ns_direct", "LmNSSolve", pmats, 2, pmats[ns->pmat], &ns->pmat, NULL));
   }
-  PetscCall(PetscOptionsInt("-ns_picard_its", "Picard (defect-correction) steps: the first N iterations of each Navier-Stokes solve take the Oseen matrix as their Jacobian, then Newton", "LmNSSolve", ns->picard_its, &ns->picard_its, NULL));
+  PetscCall(PetscOptionsInt("-ns_picard_its", "Picard (defect-correction) steps: the first N iterations of each Navier-Stokes solve take the Oseen matrix as their Jacobian, then Newton (-1: 10 with the block preconditioner from the Stokes guess, 0 with -ns_direct or an initial guess)", "LmNSSolve", ns->picard_its, &ns->picard_its, NULL));
   PetscCall(PetscOptionsReal("-ns_picard_rtol", "with -ns_picard_its: switch to Newton earlier, once the residual is below this fraction of the solve's first residual (0: after the N steps only)", "LmNSSolve", ns->picard_rtol, &ns->picard_rtol, NULL));
   PetscCall(PetscOptionsReal("-ns_rtol", "Newton relative tolerance", "LmNSSolve", ns->rtol, &ns->rtol, NULL));
   PetscCall(PetscOptionsReal("-ns_atol", "Newton absolute tolerance", "LmNSSolve", ns->atol, &ns->atol, NULL));
@@ -248,7 +250,7 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
   PetscCheck(ns->re_steps >= 1 && ns->re_steps <= 60, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_steps %d must be in [1, 60]", (int)ns->re_steps);
   PetscCheck(ns->re_halvings >= 0 && ns->re_halvings <= 20, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_halvings %d must be in [0, 20]", (int)ns->re_halvings);
   PetscCheck(ns->gamma_factor >= 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_gamma %g must be >= 0", ns->gamma_factor);
-  PetscCheck(ns->picard_its >= 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_picard_its %d must be >= 0", (int)ns->picard_its);
+  PetscCheck(ns->picard_its >= -1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_picard_its %d must be >= 0 (or -1: the default)", (int)ns->picard_its);
   PetscCheck(ns->picard_rtol >= 0 && ns->picard_rtol < 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_picard_rtol %g must be in [0, 1)", ns->picard_rtol);
   PetscCheck(ns->max_it >= 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_max_it %d must be >= 1", (int)ns->max_it);
   PetscFunctionReturn(0);
@@ -453,6 +455,14 @@ PetscErrorCode LmNSSolve(LmNS ns)
   ns->time_jac_total = 0;
   ns->njac           = 0;
   K                  = ns->rho > 0 ? ns->re_steps : 1;
+  /* Picard steps before Newton (Elman, Silvester & Wathen 2014, sec. 8.3: a few Picard iterations, globally
+     convergent for moderate Re, then Newton).  Measured on the aortic-arch phantom at Re 450 (docs/solver.md):
+     Newton from the Stokes guess reaches an iterate far from any flow field whose Jacobian the block preconditioner
+     cannot handle (the session-5 default needed a retried continuation step, 446 s CPU on the 2450 mesh); up to 10
+     Picard steps, ending once the residual is 1e-3 of the first one, then Newton converged on the 1500, 2450 and
+     3000 meshes without any retry (148-216 s CPU).  Not with -ns_direct (Newton with an exact solve converges from
+     the Stokes guess, and its cost is the factorisations) nor from the user's initial guess (near the solution). */
+  ns->picard_n = ns->picard_its >= 0 ? ns->picard_its : (ns->direct || ns->guess_u ? 0 : 10);
   PetscCall(VecZeroEntries(ns->X));
   if (ns->guess_u) {
     /* the user's guess: Newton at the full inflow */

@@ -108,7 +108,8 @@ struct _p_LmNS {
   Mat         J;
   Mat         P;          /* -ns_pmat oseen: the Oseen (Picard) matrix, SNES's preconditioning matrix (else NULL) */
   PetscInt    pmat;       /* LM_PMAT_*: -ns_pmat */
-  PetscInt    picard_its; /* -ns_picard_its: Picard (Oseen) steps at the start of each Navier-Stokes solve */
+  PetscInt    picard_its; /* -ns_picard_its: Picard (Oseen) steps at the start of each Navier-Stokes solve (-1: auto) */
+  PetscInt    picard_n;   /* ns.c: the number in effect for this solve */
   double      picard_rtol;/* -ns_picard_rtol: ... while the residual is above this fraction of the first one */
   double      step_fnorm0;/* ns.c: the first residual of the current SNES solve */
   SNES        snes;

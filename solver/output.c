@@ -104,7 +104,7 @@ static PetscErrorCode write_summary(LmNS ns, const LmWallField *w, const char *p
   fprintf(fp, "},\n");
   fprintf(fp, "  \"wss\": {\"max\": %.8g, \"mean\": %.8g, \"wall_area\": %.8g},\n", wmax, asum > 0 ? wsum / asum : 0, asum);
   fprintf(fp, "  \"mass_imbalance\": %.3e,\n", ns->stats.mass_imbalance);
-  fprintf(fp, "  \"solver\": {\"newton_its\": %d, \"krylov_its\": %d, \"steps\": %d, \"failed_steps\": %d, \"time_s\": %.4g, \"jacobian_cpu_s\": %.4g, \"jacobian_tets_per_s\": %.0f, \"ranks\": %d, \"preconditioner\": \"%s\"},\n", (int)ns->stats.newton_its, (int)ns->stats.krylov_its, (int)ns->stats.nsteps, (int)ns->stats.nfailed, ns->stats.time_solve, ns->stats.time_jacobian, ns->stats.jacobian_rate, (int)ns->size, ns->direct ? "mumps" : "fieldsplit");
+  fprintf(fp, "  \"solver\": {\"newton_its\": %d, \"krylov_its\": %d, \"steps\": %d, \"failed_steps\": %d, \"picard_its\": %d, \"time_s\": %.4g, \"jacobian_cpu_s\": %.4g, \"jacobian_tets_per_s\": %.0f, \"ranks\": %d, \"preconditioner\": \"%s\"},\n", (int)ns->stats.newton_its, (int)ns->stats.krylov_its, (int)ns->stats.nsteps, (int)ns->stats.nfailed, (int)ns->stats.picard_its, ns->stats.time_solve, ns->stats.time_jacobian, ns->stats.jacobian_rate, (int)ns->size, ns->direct ? "mumps" : "fieldsplit");
   fprintf(fp, "  \"history\": [");
   for (PetscInt i = 0; i < ns->nhist; i++) fprintf(fp, "%s\n    {\"step\": \"%s\", \"inflow_scale\": %.6g, \"newton_its\": %d, \"krylov_its\": %d, \"residual0\": %.3e, \"residual\": %.3e, \"reason\": \"%s\"}", i ? "," : "", ns->hist_scale[i] == 0 ? "stokes" : "newton", ns->hist_scale[i], (int)ns->hist_newton[i], (int)ns->hist_krylov[i], ns->hist_fnorm0[i], ns->hist_fnorm[i], SNESConvergedReasons[ns->hist_reason[i]]);
   fprintf(fp, "\n  ]\n}\n");

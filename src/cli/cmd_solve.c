@@ -18,6 +18,8 @@ const char LmCmdSolveUsage[] =
   "                          -ns_refactor_its its; the Stokes guess by its own LU, numeric refactorisation at\n"
   "                          the first Newton step) instead of the default: FGMRES + field-split Schur (grad-div\n"
   "                          Schur approximation, GAMG velocity block), inexact Newton (Eisenstat-Walker)\n"
+  "  -ns_picard_its N        Picard (Oseen) steps before Newton in each solve, until the residual is -ns_picard_rtol\n"
+  "                          (1e-3) of its start (default 10 with the iterative solver, 0 with -ns_direct)\n"
   "  -ns_forces TAG[,TAG]    forces on these tags into summary.json (volume-integral form on walls/inlets)\n"
   "  -ns_curved_wall         isoparametric P2 wall (mid-edge wall nodes on the smooth surface): accurate WSS\n"
   "  -ns_inlet_profile EXPR  inlet velocity (m/s) in x,y,z (mesh units), r (to the cap centroid), R (cap radius),\n"
