@@ -11,7 +11,8 @@
 # (build/tests/solver/solver_bench_mesh: graded rings, prisms split into tets).  Time is wall time (report CPU
 # separately on a shared machine: both are printed, and the FreeFEM ratio is given for both).  "krylov/newton" is the
 # outer FGMRES count per Newton step (Newton steps at full Re, not the Stokes guess); "vel/outer" the mean number
-# of inner velocity-block GMRES iterations per outer iteration.  Env: RE (450), STEPS (1: Re continuation steps),
+# of inner velocity-block GMRES iterations per outer iteration.  After the iterative levels the script prints the
+# acceptance line: krylov/newton of the finest over the coarsest level run, PASS when at most 1.5x.  Env: RE (450), STEPS (1: Re continuation steps),
 # LEVELS (default "0 1 2"; e.g. "0 1" skips the fine level), EXTRA (more lumen options, e.g. "-ns_schur pcd"),
 # FREEFEM (1; 0 skips the comparison).
 # Each level is solved twice: "iter" (the default block preconditioner) and "direct" (-ns_direct: GMRES + one kept
@@ -82,8 +83,23 @@ kpn = sum(h["krylov_its"] for h in steps) / max(1, sum(h["newton_its"] for h in 
 vpo = inner / max(1, sv["krylov_its"])
 print("%-18s %8d %9d %7d %14.1f %10.1f %12.0f %8.1f %8.1f %8.1f %9.0f %8.3f" % (name, s["mesh"]["tetrahedra"], s["mesh"]["unknowns"], newton, kpn, vpo, sv["jacobian_tets_per_s"], float(sys.argv[8]), cpu, mem, s["mesh"]["unknowns"] / cpu, 100 * max(errs)))
 open(sys.argv[1] + ".tau", "w").write("%.12g %.12g %.6g %s" % (tau, max(errs), cpu, sys.argv[8]))
+open(sys.argv[1] + ".kpn", "w").write("%.6g %.6g\n" % (kpn, vpo))
 PY
 done
+# acceptance: outer Krylov iterations per Newton step, finest over coarsest iterative level, at most 1.5x
+if [ "$mode" = iter ]; then
+  set -- $lv
+  if [ $# -ge 2 ]; then
+    first=$1; last=${!#}
+    if [ -f "$work/outiter$first/summary.json.kpn" ] && [ -f "$work/outiter$last/summary.json.kpn" ]; then
+      read -r k0 v0 < "$work/outiter$first/summary.json.kpn"
+      read -r k1 v1 < "$work/outiter$last/summary.json.kpn"
+      python3 -c "import sys; k0, k1, v0, v1 = map(float, sys.argv[1:5]); g = k1 / k0; print('krylov/newton growth %s -> %s: %.1f -> %.1f = %.2fx (inner %.1f -> %.1f = %.2fx); target <= 1.5x: %s' % (sys.argv[5], sys.argv[6], k0, k1, g, v0, v1, v1 / max(v0, 1e-30), 'PASS' if g <= 1.5 else 'FAIL'))" "$k0" "$k1" "$v0" "$v1" "${names[$first]}" "${names[$last]}"
+    else
+      echo "krylov/newton growth: FAIL (a level did not run: ${names[$first]} or ${names[$last]})"
+    fi
+  fi
+fi
 done
 # FreeFEM++ on the medium mesh
 ref=""
