@@ -3,7 +3,7 @@ project('lumen', ['c', 'cpp'],
   meson_version : '>=1.0',
   license : 'BSD-2-Clause',
   default_options : ['c_std=c11', 'cpp_std=c++17', 'warning_level=2',
-                     'buildtype=debugoptimized', 'b_ndebug=if-release'])
+                     'buildtype=release', 'b_ndebug=if-release'])
 
 cc = meson.get_compiler('c')
 cxx = meson.get_compiler('cpp')

@@ -46,7 +46,7 @@ blas_openblas() {
 }
 
 build() {
-  [ -f build/build.ninja ] || meson setup build --buildtype=debugoptimized
+  [ -f build/build.ninja ] || meson setup build --buildtype=release
   ninja -C build
 }
 
