@@ -274,7 +274,7 @@ static PetscErrorCode rd_entities(Msh *m, MshData *d)
       PetscCall(rd_size(m, sec, "number of physical tags", &nph));
       PetscCall(check_count(m, nph, m->binary ? 4 : 2, sec, "physical tags"));
       for (size_t k = 0; k < nph; k++) {
-        int ph;
+        int ph = 0;
         PetscCall(rd_int(m, sec, "physical tag", INT32_MIN + 1, INT32_MAX, &ph));
         if (k == 0) ph0 = ph < 0 ? -ph : ph;
       }
@@ -440,7 +440,7 @@ static PetscErrorCode rd_elements(Msh *m, MshData *d)
     else PetscCall(check_count(m, n, 2 * (size_t)(1 + nv), sec, "elements"));
     if (kind >= 0) PetscCall(grow_kind(d, kind, d->ne[kind] + n));
     for (size_t i = 0; i < n; i++) {
-      uint64_t tg, v;
+      uint64_t tg = 0, v = 0;
       PetscCall(rd_tag(m, sec, "element tag", &tg));
       for (int c = 0; c < nv; c++) {
         PetscCall(rd_tag(m, sec, "node tag", &v));
@@ -495,7 +495,7 @@ static PetscErrorCode rd_elements_v2(Msh *m, MshData *d)
   PetscCall(rd_size(m, sec, "number of elements", &ne));
   PetscCall(check_count(m, ne, 8, sec, "elements"));
   for (size_t i = 0; i < ne; i++) {
-    uint64_t tg, v;
+    uint64_t tg = 0, v = 0;
     int      type, ntags, nv, kind, tags[2] = {0, 0};
     PetscCall(rd_tag(m, sec, "element tag", &tg));
     PetscCall(rd_int(m, sec, "element type", 1, 1000, &type));
@@ -877,7 +877,7 @@ static void put_f64(FILE *fp, double v) { fwrite(&v, 8, 1, fp); }
 static PetscErrorCode msh_write_body(FILE *fp, const char *path, void *ctx)
 {
   const MshOut *o = (const MshOut *)ctx;
-  LmInt        *ft, nft, *rt, nrt, nent, *pent, maxf = 0, maxr = 0;
+  LmInt        *ft = NULL, nft = 0, *rt = NULL, nrt = 0, nent, *pent, maxf = 0, maxr = 0;
   OutEnt       *ent;
   int           bin = o->binary;
   uint64_t      eoff[4];

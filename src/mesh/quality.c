@@ -167,7 +167,7 @@ static void SetName(LmQualityStats *g, const LmTagTable *t, LmInt id)
 PetscErrorCode LmSurfaceQuality(LmSurface s, LmQuality *q)
 {
   double *kap, *work;
-  LmInt   nid, *ids, *grp;
+  LmInt   nid = 0, *ids = NULL, *grp;
 
   PetscFunctionBegin;
   PetscCall(LmSurfaceCheck(s));
@@ -205,7 +205,7 @@ PetscErrorCode LmSurfaceQuality(LmSurface s, LmQuality *q)
 PetscErrorCode LmVolumeQuality(LmVolume v, LmQuality *q)
 {
   double *kap, *eta, *dmin, *dmax, *vol6, *pj, *pjs, *work;
-  LmInt   nid, *ids, *tg, *pg, nmax;
+  LmInt   nid = 0, *ids = NULL, *tg, *pg, nmax;
 
   PetscFunctionBegin;
   PetscCall(LmVolumeCheck(v));
