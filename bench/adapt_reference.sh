@@ -80,16 +80,8 @@ for i in range(len(rows) - 3):  # the coarser triples (the finest one below)
     d12, d23, r12, r23, p = order(i)
     print("adapt_reference: triple %s/%s/%s: d12 %.2f%%, d23 %.2f%%: observed order p = %.2f, Richardson estimate of the error of the %s mesh %.2f%%" % (rows[i][0], rows[i + 1][0], rows[i + 2][0], 100 * d12, 100 * d23, p, rows[i + 2][0], 100 * d23 / (r23 ** p - 1)))
 if len(rows) >= 3:
-    d12, d23 = ap.l2(S[-3], S[-2]), ap.l2(S[-2], S[-1])
-    r12, r23 = h[-3] / h[-2], h[-2] / h[-1]
-    # observed order with unequal ratios: d12/d23 = (r12^p - 1) r23^p / (r23^p - 1), solved by bisection
-    def g(p): return (r12 ** p - 1) * r23 ** p / (r23 ** p - 1) - d12 / d23
-    lo, hi, p = 0.05, 8.0, float("nan")
-    if g(lo) < 0 < g(hi):
-        for _ in range(100):
-            p = 0.5 * (lo + hi)
-            if g(p) > 0: hi = p
-            else: lo = p
+    # the finest triple; observed order with unequal ratios: d12/d23 = (r12^p - 1) r23^p / (r23^p - 1)
+    d12, d23, r12, r23, p = order(len(rows) - 3)
     est = d23 / (r23 ** p - 1) if p == p else float("nan")
     if p == p:  # the Richardson-extrapolated profile f3 + (f3 - f2)/(r23^p - 1) on the common angles
         with open("iso%s%s_extrapolated.csv" % (tris[-1], tag), "w") as f:
