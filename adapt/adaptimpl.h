@@ -111,6 +111,7 @@ PetscErrorCode LmAMeshShell(LmAMesh *M, LmInt t, LmInt a, LmInt b, LmInt *n, LmI
 /* replace the old tets by the new ones (4*nnew vertices, hint[4*nnew]: tag of a face that is not an
    external face of the cavity, -1 when such a face must not appear), region per new tet, quality.
    *ok false (and nothing changed) when the new faces do not close the cavity conformingly. */
+PetscErrorCode LmAMeshCommitTets(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nnew, const LmInt *nv, const LmInt *reg, const double *q, LmInt *slot);
 PetscErrorCode LmAMeshReplace(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nnew, const LmInt *nv, const LmInt *hint, const LmInt *reg, const double *q, PetscBool *ok);
 double         LmAMeshTetQuality(LmAMesh *M, const LmInt c[4]);
 double         LmAMeshOrient(LmAMesh *M, const LmInt c[4]);

@@ -67,29 +67,8 @@ static PetscErrorCode split_commit(LmAMesh *M, LmInt n, const LmInt *sh, LmInt a
       if (nbr[i][k] < 0) PetscFunctionReturn(0);
     }
   }
-  /* slots as LmAMeshReplace assigns them */
-  for (LmInt j = 0; j < nnew; j++) {
-    if (j < n) slot[j] = sh[j];
-    else if (M->nfree) slot[j] = M->freelist[--M->nfree];
-    else {
-      if (M->nt == M->tcap) PetscCall(LmAMeshGrowTets(M, M->nt + 1));
-      slot[j] = M->nt++;
-    }
-  }
   M->mgen++, M->hgen++; /* as LmAMeshReplace */
-  M->nalive += nnew - n;
-  for (LmInt j = 0; j < nnew; j++) {
-    LmInt t = slot[j];
-    for (int k = 0; k < 4; k++) {
-      M->tet[8 * t + k]       = M->tv[4 * j + k];
-      M->v2t[M->tv[4 * j + k]] = t;
-    }
-    M->region[t]  = M->tr[j];
-    M->qual[t]    = M->tq[j];
-    M->stamp[t]   = M->curstamp;
-    M->mark[t]    = 0;
-    M->fail[0][t] = M->fail[1][t] = M->fail[2][t] = 0;
-  }
+  PetscCall(LmAMeshCommitTets(M, n, sh, nnew, M->tv, M->tr, M->tq, slot));
   for (LmInt i = 0; i < n; i++) {
     int ia = LmALocal(pc[i], a), ib = LmALocal(pc[i], b);
     for (int h = 0; h < 2; h++) {

@@ -710,6 +710,45 @@ static LmAFaceSlot *hash_get(LmAMesh *M, const LmInt *k, PetscBool *found)
   }
 }
 
+/* LmAMeshCommitTets - the commit shared by every cavity replacement: slot[i] for new tet i is old[i] while
+   there are old slots, then a freed slot, then a new one at the end; the old slots left over are freed.  Writes
+   the new tets' vertices (nv, 4 per tet), v2t, regions, qualities (q, or measured when q is NULL) and resets
+   their stamps, marks and failure counters.  Adjacency and face tags are the caller's.  Not collective. */
+PetscErrorCode LmAMeshCommitTets(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nnew, const LmInt *nv, const LmInt *reg, const double *q, LmInt *slot)
+{
+  PetscFunctionBegin;
+  for (LmInt i = 0; i < nnew; i++) {
+    if (i < nold) slot[i] = old[i];
+    else if (M->nfree) slot[i] = M->freelist[--M->nfree];
+    else {
+      if (M->nt == M->tcap) PetscCall(LmAMeshGrowTets(M, M->nt + 1));
+      slot[i] = M->nt++;
+    }
+  }
+  for (LmInt i = nnew; i < nold; i++) {
+    if (M->nfree == M->freecap) {
+      M->freecap = 2 * M->freecap + 64;
+      PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)M->freecap, &M->freelist));
+    }
+    M->tet[8 * old[i]]        = -1;
+    M->freelist[M->nfree++] = old[i];
+  }
+  M->nalive += nnew - nold;
+  for (LmInt i = 0; i < nnew; i++) {
+    LmInt t = slot[i];
+    for (int k = 0; k < 4; k++) {
+      M->tet[8 * t + k] = nv[4 * i + k];
+      M->v2t[nv[4 * i + k]] = t;
+    }
+    M->region[t] = reg[i];
+    M->qual[t]   = q ? q[i] : LmAMeshTetQuality(M, &nv[4 * i]);
+    M->stamp[t]  = M->curstamp;
+    M->mark[t]   = 0;
+    M->fail[0][t] = M->fail[1][t] = M->fail[2][t] = 0;
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode LmAMeshReplace(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nnew, const LmInt *nv, const LmInt *hint, const LmInt *reg, const double *q, PetscBool *ok)
 {
   LmInt next = 0, need;
@@ -807,35 +846,7 @@ PetscErrorCode LmAMeshReplace(LmAMesh *M, LmInt nold, const LmInt *old, LmInt nn
     for (int f = 0; f < 4; f++)
       if (M->nlink[4 * i + f] == -1 && hint[4 * i + f] < 0) PetscFunctionReturn(0);
   /* commit: slots */
-  for (LmInt i = 0; i < nnew; i++) {
-    if (i < nold) M->nslot[i] = old[i];
-    else if (M->nfree) M->nslot[i] = M->freelist[--M->nfree];
-    else {
-      if (M->nt == M->tcap) PetscCall(LmAMeshGrowTets(M, M->nt + 1));
-      M->nslot[i] = M->nt++;
-    }
-  }
-  for (LmInt i = nnew; i < nold; i++) {
-    if (M->nfree == M->freecap) {
-      M->freecap = 2 * M->freecap + 64;
-      PetscCall(PetscRealloc(sizeof(LmInt) * (size_t)M->freecap, &M->freelist));
-    }
-    M->tet[8 * old[i]]        = -1;
-    M->freelist[M->nfree++] = old[i];
-  }
-  M->nalive += nnew - nold;
-  for (LmInt i = 0; i < nnew; i++) {
-    LmInt t = M->nslot[i];
-    for (int k = 0; k < 4; k++) {
-      M->tet[8 * t + k] = nv[4 * i + k];
-      M->v2t[nv[4 * i + k]] = t;
-    }
-    M->region[t] = reg[i];
-    M->qual[t]   = q ? q[i] : LmAMeshTetQuality(M, &nv[4 * i]);
-    M->stamp[t]  = M->curstamp;
-    M->mark[t]   = 0;
-    M->fail[0][t] = M->fail[1][t] = M->fail[2][t] = 0;
-  }
+  PetscCall(LmAMeshCommitTets(M, nold, old, nnew, nv, reg, q, M->nslot));
   for (LmInt i = 0; i < nnew; i++) {
     LmInt t = M->nslot[i];
     for (int f = 0; f < 4; f++) {
