@@ -12,7 +12,9 @@
 #   bench/adapt_loop.sh [WORKDIR] [CYCLES]      (long: many minutes on 2 cores; not in the default suite)
 # The meshes are WORKDIR/iso<T>.msh (isotropic, no layers, remeshed walls of T triangles), shared with
 # bench/adapt_reference.sh (the convergence of the reference itself); existing outputs are not redone.
-# Env: FINE_TRI (wall triangles of the fine mesh, 14000: 89.5k tets; 9000: 47.7k), COARSE_TRI (start mesh, 3000: 11.6k tets),
+# Env: PHANTOM_OPTS (options of `lumen phantom arch`, default "-phantom_noise 0 -phantom_spacing 0.25 -phantom_blur 2":
+# a smooth wall, the same geometry at every remesh level; "" is the noisy default phantom of sessions 5-6),
+# FINE_TRI (wall triangles of the fine mesh, 14000: 89.5k tets; 9000: 47.7k), COARSE_TRI (start mesh, 3000: 11.6k tets),
 # COMPLEXITY (target metric complexity, 300), FLOW_OPTS (solver options, "-ns_direct -ns_curved_wall"), TAG
 # (suffix of the reference's outputs, "c"), SURF (surface the boundary points are projected on,
 # surf_iso<FINE_TRI>.vtp), METRIC_OPTS (the metric options; default below), LOOP_OPTS (more options), NAME
@@ -40,7 +42,18 @@ flow=(-mesh_unit mm -ns_re 450 $flowopts)
 mkdir -p "$work"
 cd "$work"
 t() { /usr/bin/time -f "%U+%S s cpu %e s wall %M KB" -o "$1.time" "${@:2}"; }
-[ -s raw.stl ] || [ -s rep.vtp ] || t phantom "$lumen" phantom arch -o raw.stl > phantom.log 2>&1
+# the phantom: one smooth geometry for every mesh (docs/adapt.md, session 7): with the default noisy voxel phantom
+# (-phantom_noise 0.25 at 0.5 mm, 2 mm features) each remesh level follows a different part of the noise, i.e. a
+# different wall; the options are kept in WORKDIR/phantom.opts and a WORKDIR made with other ones is refused
+# (a WORKDIR without that file but with raw.stl/rep.vtp is the session 5-6 default noisy phantom, options "")
+popts=${PHANTOM_OPTS--phantom_noise 0 -phantom_spacing 0.25 -phantom_blur 2}
+if [ -s phantom.opts ]; then have=$(cat phantom.opts); elif [ -s raw.stl ] || [ -s rep.vtp ]; then have=""; else have=$popts; fi
+if [ "$have" != "$popts" ]; then
+  echo "$0: $work was made with phantom options '$have', asked for '$popts' (PHANTOM_OPTS): use another WORKDIR" >&2; exit 1
+fi
+[ -s raw.stl ] || [ -s rep.vtp ] || t phantom "$lumen" phantom arch $popts -o raw.stl > phantom.log 2>&1
+[ -s phantom.opts ] || [ -z "$popts" ] || echo "$popts" > phantom.opts
+echo "$(basename "$0"): phantom arch ${popts:-(defaults: noisy wall)}"
 [ -s rep.vtp ] || t repair "$lumen" repair raw.stl -o rep.vtp > repair.log 2>&1
 for T in "$coarse_tri" "$fine_tri"; do   # the same names as bench/adapt_reference.sh, which can share WORKDIR
   [ -s iso$T.msh ] && continue

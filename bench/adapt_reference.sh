@@ -9,7 +9,9 @@
 # mesh's own error.  Profiles: bench/adapt_profile.py (one common centre and angle for all meshes).
 #   bench/adapt_reference.sh [WORKDIR]        (long: the 47.7k-tet solve is ~6 min CPU, 2.5 GB, the 89k-tet one
 #   ~25 min CPU, 6 GB; not in the suite)
-# Env: TRIS (wall triangles of the remeshed surfaces, "3000 6000 9000 14000"; the first is the start mesh; the
+# Env: PHANTOM_OPTS (options of `lumen phantom arch`, default "-phantom_noise 0 -phantom_spacing 0.25 -phantom_blur 2":
+# a smooth wall, the same geometry at every remesh level; "" is the noisy default phantom of sessions 5-6),
+# TRIS (wall triangles of the remeshed surfaces, "3000 6000 9000 14000"; the first is the start mesh; the
 # finest is the loop's reference, bench/adapt_loop.sh FINE_TRI),
 # FLOW_OPTS (solver options, "-ns_direct -ns_curved_wall"), TAG (suffix of the output names, "c").
 # Meshes WORKDIR/iso<T>.msh that exist are used as they are (e.g. those of bench/adapt_loop.sh).
@@ -25,7 +27,18 @@ ref=30,28,30
 mkdir -p "$work"
 cd "$work"
 t() { /usr/bin/time -f "%U+%S s cpu %e s wall %M KB" -o "$1.time" "${@:2}"; }
-[ -s raw.stl ] || [ -s rep.vtp ] || t phantom "$lumen" phantom arch -o raw.stl > phantom.log 2>&1
+# the phantom: one smooth geometry for every mesh (docs/adapt.md, session 7): with the default noisy voxel phantom
+# (-phantom_noise 0.25 at 0.5 mm, 2 mm features) each remesh level follows a different part of the noise, i.e. a
+# different wall; the options are kept in WORKDIR/phantom.opts and a WORKDIR made with other ones is refused
+# (a WORKDIR without that file but with raw.stl/rep.vtp is the session 5-6 default noisy phantom, options "")
+popts=${PHANTOM_OPTS--phantom_noise 0 -phantom_spacing 0.25 -phantom_blur 2}
+if [ -s phantom.opts ]; then have=$(cat phantom.opts); elif [ -s raw.stl ] || [ -s rep.vtp ]; then have=""; else have=$popts; fi
+if [ "$have" != "$popts" ]; then
+  echo "$0: $work was made with phantom options '$have', asked for '$popts' (PHANTOM_OPTS): use another WORKDIR" >&2; exit 1
+fi
+[ -s raw.stl ] || [ -s rep.vtp ] || t phantom "$lumen" phantom arch $popts -o raw.stl > phantom.log 2>&1
+[ -s phantom.opts ] || [ -z "$popts" ] || echo "$popts" > phantom.opts
+echo "$(basename "$0"): phantom arch ${popts:-(defaults: noisy wall)}"
 [ -s rep.vtp ] || t repair "$lumen" repair raw.stl -o rep.vtp > repair.log 2>&1
 for T in "${tris[@]}"; do
   [ -s iso$T.msh ] && continue
