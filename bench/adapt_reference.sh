@@ -102,4 +102,13 @@ if len(rows) >= 3:
             for a, w2, w3 in zip(ap.GRID, S[-2], S[-1]): f.write("%.6f,%.8g\n" % (a, w3 + (w3 - w2) / (r23 ** p - 1)))
         print("adapt_reference: wrote iso%s%s_extrapolated.csv (angles about the finest profile's centre)" % (tris[-1], tag))
     print("adapt_reference: d12 %.2f%%, d23 %.2f%% (h ratios %.2f, %.2f): observed order p = %.2f; Richardson estimate of the finest mesh's own L2 error %.2f%%" % (100 * d12, 100 * d23, r12, r23, p, 100 * est))
+    # asymptotic?  the differences fall level by level and the observed orders of successive triples agree
+    # (within a factor 1.5, p > 0.5): only then is the Richardson estimate of the finest mesh's error a measurement
+    ps = [order(i)[4] for i in range(len(rows) - 2)]
+    ds = [ap.l2(S[i], S[i + 1]) for i in range(len(rows) - 1)]
+    falling = all(ds[i + 1] < ds[i] for i in range(len(ds) - 1))
+    consistent = len(ps) >= 2 and all(q == q and q > 0.5 for q in ps) and max(ps) <= 1.5 * min(ps)
+    print("adapt_reference: level differences %s, observed orders of the triples %s: %s" % (" -> ".join("%.2f%%" % (100 * d) for d in ds), ", ".join("%.2f" % q for q in ps),
+          "asymptotic (falling, consistent orders): the finest mesh's own error is about %.2f%%" % (100 * est) if falling and consistent else
+          "NOT asymptotic (%s): the Richardson estimate is not a measurement" % ("differences not falling" if not falling else "orders inconsistent" if len(ps) >= 2 else "one triple only, no check of the order")))
 PY
