@@ -5,7 +5,9 @@
 // unsigned distance field (OpenVDB meshToUnsignedDistanceField; for a closed surface the magnitude of a
 // signed one, meshToSignedDistanceField, whose band is wide inside only): walking from a surface point along the
 // inward normal, the distance to the surface grows until the medial surface and then decreases, so its
-// maximum is the radius of the largest inscribed ball touching there; curvature-based h <= 2 pi/(n k);
+// maximum is the radius of the largest inscribed ball touching there (the distance is to the wall only: a
+// capped surface is closed for the field by flow extensions, see cap_extensions below); curvature-based
+// h <= 2 pi/(n k);
 // min/max clamps; a gradation bound h(v) <= h(w) + (g - 1) |v - w| along surface edges (a discrete
 // Lipschitz envelope, Borouchaki et al. 1998).  Values computed on the surface vertices are stamped into a
 // sparse FloatGrid (each vertex sets the voxels around it, and large triangles their interior, keeping the
@@ -16,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "sizefieldimpl.h"
@@ -44,6 +47,90 @@ static double grid_sample(void *g, const double x[3])
 }
 
 static void grid_free(void *g) { delete static_cast<openvdb::FloatGrid::Ptr *>(g); }
+
+// Flow extensions for the radius walk.  The caps (tags inlet / outlet_k) are cuts, not walls: from a wall
+// point at distance d < r of a cap, the walk along the inward normal runs parallel to the cap plane, and
+// the distance to the closed surface stops growing at d, so the "radius" fell to the voxel size near every
+// rim (the arch phantom: 0.3 mm edges within r of the inlet with -remesh_size_radius 0.4, 48k triangles
+// instead of a few thousand, and at a -remesh_triangles budget 25 mm edges elsewhere).  As VMTK does for the
+// flow, each cap is replaced by a straight tube of the rim's shape, 1.25 r_cap long along the cap's outward
+// normal (r_cap = sqrt(area / pi)), closed by the translated cap: the surface stays closed (the signed
+// field keeps its one-sided band) and the walk from any wall point sees the wall's continuation instead of
+// the cut.  Output: the points and triangles given to OpenVDB, the cap radius of every point that lies on a
+// cap only (0 elsewhere).  Caps are the tags named inlet* / outlet* (unnamed tags: >= LM_TAG_INLET).
+static bool is_cap(LmSurface s, LmInt tag)
+{
+  const char *name = NULL; // (LmTagTableName is not exported to this module)
+  for (LmInt i = 0; i < s->tags.n; i++)
+    if (s->tags.id[i] == tag) name = s->tags.name[i];
+  if (!name) return tag >= LM_TAG_INLET;
+  return !strncmp(name, "inlet", 5) || !strncmp(name, "outlet", 6);
+}
+
+static void cap_extensions(LmSurface s, std::vector<openvdb::Vec3s> &pts, std::vector<openvdb::Vec3I> &tris, std::vector<double> &rcap)
+{
+  LmInt maxtag = 0;
+  for (LmInt t = 0; t < s->ntri; t++) maxtag = std::max(maxtag, s->tag[t]);
+  pts.resize((size_t)s->np);
+  for (LmInt v = 0; v < s->np; v++) pts[v] = openvdb::Vec3s((float)s->xyz[3 * v], (float)s->xyz[3 * v + 1], (float)s->xyz[3 * v + 2]);
+  rcap.assign((size_t)s->np, 0.0);
+  std::vector<char> onwall((size_t)s->np, 0);
+  tris.clear();
+  std::vector<char> cap((size_t)maxtag + 1, 0);
+  for (LmInt tag = 0; tag <= maxtag; tag++) cap[tag] = is_cap(s, tag);
+  for (LmInt t = 0; t < s->ntri; t++)
+    if (!cap[s->tag[t]]) {
+      tris.push_back(openvdb::Vec3I(s->tri[3 * t], s->tri[3 * t + 1], s->tri[3 * t + 2]));
+      for (int k = 0; k < 3; k++) onwall[s->tri[3 * t + k]] = 1;
+    }
+  for (LmInt tag = 0; tag <= maxtag; tag++) {
+    if (!cap[tag]) continue;
+    std::vector<LmInt> ct;
+    double             N[3] = {0, 0, 0};
+    for (LmInt t = 0; t < s->ntri; t++)
+      if (s->tag[t] == tag) {
+        const LmInt *v = s->tri + 3 * t;
+        double       e1[3], e2[3], c[3];
+        LmSub3(s->xyz + 3 * v[1], s->xyz + 3 * v[0], e1);
+        LmSub3(s->xyz + 3 * v[2], s->xyz + 3 * v[0], e2);
+        LmCross3(e1, e2, c);
+        for (int i = 0; i < 3; i++) N[i] += c[i];
+        ct.push_back(t);
+      }
+    if (ct.empty()) continue;
+    double area2 = LmNorm3(N), r = std::sqrt(0.5 * area2 / PETSC_PI), len = 1.25 * r;
+    if (!(area2 > 0)) { // not a planar cut (a closed cap set with no net area): keep it as it is
+      for (LmInt t : ct) tris.push_back(openvdb::Vec3I(s->tri[3 * t], s->tri[3 * t + 1], s->tri[3 * t + 2]));
+      continue;
+    }
+    // the cap's directed edges (the rim: edges of one cap triangle) and translated copies of its points
+    std::vector<std::pair<LmInt, LmInt>> edges;
+    for (LmInt t : ct)
+      for (int k = 0; k < 3; k++) edges.push_back({s->tri[3 * t + k], s->tri[3 * t + (k + 1) % 3]});
+    std::vector<std::pair<LmInt, LmInt>> sorted(edges);
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<LmInt> cv;
+    for (auto &e : edges) cv.push_back(e.first);
+    std::sort(cv.begin(), cv.end());
+    cv.erase(std::unique(cv.begin(), cv.end()), cv.end());
+    std::vector<LmInt> cid(cv.size());
+    for (size_t i = 0; i < cv.size(); i++) {
+      LmInt v = cv[i];
+      cid[i]  = (LmInt)pts.size();
+      pts.push_back(openvdb::Vec3s((float)(s->xyz[3 * v] + len * N[0] / area2), (float)(s->xyz[3 * v + 1] + len * N[1] / area2), (float)(s->xyz[3 * v + 2] + len * N[2] / area2)));
+      if (!onwall[v]) rcap[v] = r;
+    }
+    auto id = [&](LmInt v) { return cid[std::lower_bound(cv.begin(), cv.end(), v) - cv.begin()]; };
+    for (LmInt t : ct) tris.push_back(openvdb::Vec3I(id(s->tri[3 * t]), id(s->tri[3 * t + 1]), id(s->tri[3 * t + 2])));
+    for (auto &e : edges) {
+      if (std::binary_search(sorted.begin(), sorted.end(), std::make_pair(e.second, e.first))) continue; // interior edge
+      // rim edge a->b (as in the cap triangle; the wall has b->a): the side strip keeps a->b
+      LmInt a = e.first, b = e.second, a2 = id(a), b2 = id(b);
+      tris.push_back(openvdb::Vec3I(a, b, b2));
+      tris.push_back(openvdb::Vec3I(a, b2, a2));
+    }
+  }
+}
 
 extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
 {
@@ -77,11 +164,16 @@ extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
   double vs = sf->voxel > 0 ? sf->voxel : std::max(diag / 400, elen * 0.5);
   auto   xform = openvdb::math::Transform::createLinearTransform(vs);
   if (sf->radius > 0) {
-    std::vector<openvdb::Vec3s> pts((size_t)s->np);
-    std::vector<openvdb::Vec3I> tris((size_t)s->ntri);
+    std::vector<openvdb::Vec3s> pts;
+    std::vector<openvdb::Vec3I> tris;
     std::vector<openvdb::Vec4I> quads;
-    for (LmInt v = 0; v < s->np; v++) pts[v] = openvdb::Vec3s((float)s->xyz[3 * v], (float)s->xyz[3 * v + 1], (float)s->xyz[3 * v + 2]);
-    for (LmInt t = 0; t < s->ntri; t++) tris[t] = openvdb::Vec3I(s->tri[3 * t], s->tri[3 * t + 1], s->tri[3 * t + 2]);
+    std::vector<double>         rcap;
+    if (sf->closed) cap_extensions(s, pts, tris, rcap);
+    else {
+      pts.resize((size_t)s->np), tris.resize((size_t)s->ntri), rcap.assign((size_t)s->np, 0.0);
+      for (LmInt v = 0; v < s->np; v++) pts[v] = openvdb::Vec3s((float)s->xyz[3 * v], (float)s->xyz[3 * v + 1], (float)s->xyz[3 * v + 2]);
+      for (LmInt t = 0; t < s->ntri; t++) tris[t] = openvdb::Vec3I(s->tri[3 * t], s->tri[3 * t + 1], s->tri[3 * t + 2]);
+    }
     float band = (float)std::min(64.0, std::max(8.0, 0.25 * diag / vs));
     // a closed surface needs the distances inside only: a signed field with a 3-voxel outer band (its
     // magnitude is the unsigned distance inside) costs a fraction of the two-sided unsigned band (arch
@@ -90,11 +182,32 @@ extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
                           : openvdb::tools::meshToUnsignedDistanceField<openvdb::FloatGrid>(*xform, pts, tris, quads, band);
     openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> smp(*udf);
     double rmax = band * vs;
+    // walk directions: the normals of the wall triangles only (a rim point's full normal leans 45 degrees
+    // towards the cap's)
+    std::vector<double> wn(3 * (size_t)s->np, 0.0);
+    for (LmInt t = 0; t < s->ntri; t++) {
+      if (sf->closed && is_cap(s, s->tag[t])) continue;
+      const LmInt *v = s->tri + 3 * t;
+      double       e1[3], e2[3], c[3];
+      LmSub3(s->xyz + 3 * v[1], s->xyz + 3 * v[0], e1);
+      LmSub3(s->xyz + 3 * v[2], s->xyz + 3 * v[0], e2);
+      LmCross3(e1, e2, c);
+      for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 3; i++) wn[3 * v[k] + i] += c[i];
+    }
+    for (LmInt v = 0; v < s->np; v++) {
+      double l = LmNorm3(&wn[3 * v]);
+      for (int i = 0; i < 3; i++) wn[3 * v + i] = l > 0 ? wn[3 * v + i] / l : nrm[3 * v + i];
+    }
     for (LmInt v = 0; v < s->np; v++) {
       const double *p = s->xyz + 3 * v;
       double        best = 0, prev = -1;
+      if (rcap[v] > 0) { // a point inside a cap: the cap's radius (its inward normal runs along the vessel)
+        hv[v] = sf->radius * rcap[v];
+        continue;
+      }
       for (double d = 0.5 * vs; d < rmax; d += 0.5 * vs) {
-        double val = std::fabs(smp.wsSample(openvdb::Vec3d(p[0] - d * nrm[3 * v], p[1] - d * nrm[3 * v + 1], p[2] - d * nrm[3 * v + 2])));
+        double val = std::fabs(smp.wsSample(openvdb::Vec3d(p[0] - d * wn[3 * v], p[1] - d * wn[3 * v + 1], p[2] - d * wn[3 * v + 2])));
         if (val < prev - 0.25 * vs) break;
         best = std::max(best, val);
         prev = val;

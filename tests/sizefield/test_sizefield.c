@@ -94,5 +94,26 @@ int main(int argc, char **argv)
   }
   LM_TRY(LmSizeFieldDestroy(&sf));
   LM_TRY(LmSurfaceDestroy(&s));
+  /* the radius next to a cap: the caps are cuts, not walls, so h = 0.5 r must hold up to the rims and on the
+     caps (before the flow extensions of vdb_bridge.cxx the distance to the cap plane cut the radius walk,
+     and h fell to the voxel size within r of every rim: 6x too many triangles on the arch phantom) */
+  LM_TRY(synth_capped_tube(2.0, 20.0, 64, 80, 8, &s));
+  LM_TRY(LmSizeFieldCreate(&sf));
+  LM_TRY(LmSizeFieldSetRadius(sf, 0.5));
+  LM_TRY(LmSizeFieldBuild(sf, s));
+  {
+    double err_rim = 0, err_cap = 0, err_mid = 0;
+    for (LmInt v = 0; v < s->np; v++) {
+      const double *x = s->xyz + 3 * v;
+      double        rho = sqrt(x[0] * x[0] + x[1] * x[1]), zc = PetscMin(x[2], 20 - x[2]), e = PetscAbsReal(LmSizeFieldEvaluate(sf, x) / 1.0 - 1);
+      if (rho > 1.99 && zc < 2.0) err_rim = PetscMax(err_rim, e);      /* wall within r of a cap */
+      else if (rho > 1.99) err_mid = PetscMax(err_mid, e);             /* wall farther away */
+      else err_cap = PetscMax(err_cap, e);                            /* cap points */
+    }
+    printf("radius field of a capped tube (h = 0.5 r = 1): largest relative error near the rims %.3f, elsewhere on the wall %.3f, on the caps %.3f\n", err_rim, err_mid, err_cap);
+    LM_EXPECT(err_rim < 0.2 && err_mid < 0.2 && err_cap < 0.2, "capped tube sizes off by %.3f (rims) %.3f (wall) %.3f (caps)", err_rim, err_mid, err_cap);
+  }
+  LM_TRY(LmSizeFieldDestroy(&sf));
+  LM_TRY(LmSurfaceDestroy(&s));
   LM_TEST_END();
 }
