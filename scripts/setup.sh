@@ -90,7 +90,7 @@ case "$mode" in
     deps; build
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
     rc=0
-    # suite 'long' (solver_arch_iterative_*: the arch phantom at Re 450 on 3 meshes, 2.5-4 CPU min each) runs with `scripts/setup.sh longtest`
+    # suite 'long' (solver_arch_iterative_2450/_3000: the arch phantom at Re 450, 2-4 CPU min each) runs with `scripts/setup.sh longtest`
     run_suite build release --no-suite long || rc=1
     build_asan
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

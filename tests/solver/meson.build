@@ -7,11 +7,12 @@ test('solver_poiseuille', e, env : test_env, suite : ['solver'], timeout : 300)
 e = executable('test_parallel', 'test_parallel.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
 test('solver_parallel', find_program('mpiexec'), args : ['-n', '2', e], env : test_env, suite : ['solver'], timeout : 300)
 executable('solver_bench_mesh', 'solver_bench_mesh.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
-# the aortic-arch phantom at Re 450 with the default iterative solver on three pipeline boundary-layer meshes (2.5-4
-# CPU minutes each, so suite 'long', run by scripts/setup.sh longtest; the 2450 mesh also against -ns_direct):
-# docs/solver.md, 'Arch at Re 450'
+# the aortic-arch phantom at Re 450 with the default iterative solver on three pipeline boundary-layer meshes
+# (docs/solver.md, 'Arch at Re 450 on sane meshes'): the 1500-triangle mesh (~1 CPU minute for the solve since the
+# size-field fix) in the default suite, the 2450 (also against -ns_direct) and 3000 meshes (2-4 CPU minutes) in
+# suite 'long' (scripts/setup.sh longtest)
 foreach tri : ['1500', '2450', '3000']
-  test('solver_arch_iterative_' + tri, find_program('bash'), args : [files('test_arch_iterative.sh'), tri] + (tri == '2450' ? ['direct'] : []), env : test_env, suite : ['solver', 'long'], timeout : 3600)
+  test('solver_arch_iterative_' + tri, find_program('bash'), args : [files('test_arch_iterative.sh'), tri] + (tri == '2450' ? ['direct'] : []), env : test_env, suite : tri == '1500' ? ['solver'] : ['solver', 'long'], timeout : 3600)
 endforeach
 e = executable('test_poiseuille_volume', 'test_poiseuille_volume.c', dependencies : lumen_dep, include_directories : test_inc)
 test('solver_poiseuille_volume', e, env : test_env, suite : ['solver'], timeout : 300)

@@ -11,7 +11,8 @@
 # field split, mass balance (inflow = sum of outflows) to 1e-8.  With 'direct': the same mesh solved with -ns_direct
 # (MUMPS; with the same Picard steps: -ns_direct's default Newton from the Stokes guess stagnated on the 2450 mesh,
 # residual 1.6e-5 after 14 iterations and 158 CPU s, docs/solver.md), and the wall shear stress of the iterative solve equals the direct one to 1e-6 relative (L2 over the wall
-# nodes, and max).  Prints the figures: unknowns, Newton / Picard / Krylov iterations, CPU and wall time, memory.
+# nodes, and max); the flow is plausible (inlet mean pressure and the descending aorta's flow share, against the
+# figures below).  Prints the figures: unknowns, Newton / Picard / Krylov iterations, CPU and wall time, memory.
 set -u
 exe=${LUMEN_EXE:?}
 tri=${1:?usage: test_arch_iterative.sh TRIANGLES [direct]}
@@ -67,11 +68,14 @@ if direct:
     except (OSError, AttributeError):
         rel = mx = 1
     print("WSS vs -ns_direct: L2 %.2e, max %.2e" % (rel, mx))
-print("RESULT %d %d %d %d %.3e %.3e %.3e" % (ok_reason, sv["preconditioner"] == "fieldsplit", drop >= 1e8, sv.get("picard_its", 0) > 0, rel, mx, s["mass_imbalance"]))
+pin = s["mean_pressures"]["inlet"]; share = s["flow_rates"]["outlet_1"] / -s["flow_rates"]["inlet"]
+print("inlet mean pressure %.2f Pa, outlet_1 (descending aorta) flow share %.4f" % (pin, share))
+print("RESULT %d %d %d %d %.3e %.3e %.3e %d" % (ok_reason, sv["preconditioner"] == "fieldsplit", drop >= 1e8, sv.get("picard_its", 0) > 0, rel, mx, s["mass_imbalance"],
+      abs(pin - 7.5) < 2.5 and 0.55 < share < 0.66))
 PY
 )
 echo "$out" | grep -v '^RESULT'
-read -r _ okr okp okd okpi rel mx mass <<< "$(echo "$out" | grep '^RESULT')"
+read -r _ okr okp okd okpi rel mx mass okphys <<< "$(echo "$out" | grep '^RESULT')"
 check "the Stokes guess and the Newton solve at Re 450 converged (SNES reason), no retried continuation step" "[ '${okr:-0}' = 1 ]"
 check "default preconditioner is the field split" "[ '${okp:-0}' = 1 ]"
 check "Newton residual dropped by >= 1e8" "[ '${okd:-0}' = 1 ]"
@@ -79,6 +83,10 @@ check "Picard steps before Newton (the default)" "[ '${okpi:-0}' = 1 ]"
 if [ "$direct" = direct ]; then
   check "WSS matches -ns_direct to 1e-6 (L2 ${rel:-none}, max ${mx:-none})" "$py -c 'import sys; sys.exit(0 if float(\"${rel:-1}\") < 1e-6 and float(\"${mx:-1}\") < 1e-6 else 1)'"
 fi
+# the flow itself, against independent figures: the pipeline meshes of 1500 / 2450 / 3000 triangles give an inlet
+# mean pressure of 8.3 / 7.2 / 6.9 Pa and an outlet_1 share of 0.607 / 0.607 / 0.603, an isotropic 11.6k-tet mesh of
+# the finer phantom (spacing 0.5) 7.2 Pa; the size-field defect fixed in session 7 gave 24-285 Pa on such meshes
+check "plausible flow: inlet mean pressure 7.5 +- 2.5 Pa, outlet_1 flow share in (0.55, 0.66)" "[ '${okphys:-0}' = 1 ]"
 check "mass balance 1e-8 (${mass:-none})" "$py -c 'import sys; sys.exit(0 if float(\"${mass:-1}\") < 1e-8 else 1)'"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
