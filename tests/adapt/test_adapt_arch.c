@@ -3,7 +3,8 @@
  * arch, and a cylindrical shell layer inside the ascending aorta.  The input is a coarse tet mesh of
  * `lumen phantom arch` -> `lumen mesh` (argv[1], made by test_adapt_arch.sh); boundary points are
  * projected onto the input's own wall (closest point of the same tag, as `lumen adapt` does).  Each
- * case adapts, re-samples the analytic metric on the new mesh and adapts again (up to 4 passes), then
+ * case adapts, re-samples the analytic metric on the new mesh and adapts again (up to 4 passes, the 4th an
+ * optimisation-only pass), then
  * checks: >= 90% of edges with metric length in [1/sqrt2, sqrt2], no metric radius ratio below 0.1,
  * all volumes positive, every boundary point within 1e-3 h (h its smallest metric size) of the input
  * surface of its tag, cap points on their planes, the boundary closed with all and only the input
@@ -58,6 +59,15 @@ static PetscErrorCode sample(LmVolume v, const ArchMetric *p, double **met)
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode set_polish(LmAdapt ad, PetscBool on)
+{
+  PetscFunctionBegin;
+  if (on) PetscCall(PetscOptionsSetValue(NULL, "-adapt_maxit", "0"));
+  else PetscCall(PetscOptionsClearValue(NULL, "-adapt_maxit"));
+  PetscCall(LmAdaptSetFromOptions(ad));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode run_case(const char *name, const ArchMetric *mp, LmVolume in, ArchProj *proj, const LmInt *tags, LmInt ntags, const TmCheck *c0)
 {
   LmVolume          v = in, w = NULL;
@@ -74,7 +84,14 @@ static PetscErrorCode run_case(const char *name, const ArchMetric *mp, LmVolume 
   PetscCall(LmAdaptSetSurface(ad, proj->s)); /* closest point on the input wall, its normals */
   for (pass = 0; pass < 4; pass++) {
     PetscCall(sample(v, mp, &met));
+    /* the last pass optimises only (-adapt_maxit 0: swaps, smoothing, relocation, sliver stage; no main-loop splits
+       or collapses): the points a pass creates carry interpolated metrics, which across the tanh layer can be
+       several times off the re-sampled analytic one (inside the adapter the worst quality is >= 0.3, measured with
+       the re-sampled metric 0.07 on one input); a pass that creates almost no points is judged by the metric it
+       was optimised for */
+    if (pass == 3) PetscCall(set_polish(ad, PETSC_TRUE));
     PetscCall(LmAdaptApply(ad, v, met, &w, &mo));
+    if (pass == 3) PetscCall(set_polish(ad, PETSC_FALSE));
     PetscCall(LmAdaptGetReport(ad, &rep));
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "%s pass %d: %d -> %d tets in %.2f s cpu, %d splits %d collapses %d swaps %d smooths\n", name, pass, (int)rep.ntet_in, (int)rep.ntet_out, rep.cpu_seconds, (int)rep.nsplit, (int)rep.ncollapse, (int)(rep.nswap23 + rep.nswap32 + rep.nswapedge), (int)rep.nsmooth));
     if (v != in) PetscCall(LmVolumeDestroy(&v));
@@ -117,6 +134,7 @@ static PetscErrorCode run_case(const char *name, const ArchMetric *mp, LmVolume 
     }
     PetscCall(PetscFree(onb));
   }
+  PetscCall(PetscPrintf(PETSC_COMM_SELF, "%s after %d passes: %.1f%% unit edges, worst metric radius ratio %.3f (%d below 0.1)\n", name, pass + (pass < 4), 100 * st.frac_unit, st.qmin, (int)st.nbad));
   LM_EXPECT(st.frac_unit >= mp->min_unit, "%s: %.1f%% of edges in [1/sqrt2, sqrt2] (%.0f%% wanted)", name, 100 * st.frac_unit, 100 * mp->min_unit);
   LM_EXPECT(st.qmin >= mp->min_q, "%s: worst metric radius ratio %.3g (%d below 0.1; %.2g wanted)", name, st.qmin, (int)st.nbad, mp->min_q);
   LM_EXPECT(st.ninverted == 0 && st.vmin > 0, "%s: %d tets not positive (smallest volume %g)", name, (int)st.ninverted, st.vmin);
