@@ -28,7 +28,8 @@ fine_tri=${FINE_TRI:-14000}
 coarse_tri=${COARSE_TRI:-3000}
 complexity=${COMPLEXITY:-300}
 # the metric (docs/adapt.md, variant l2core8, session 6: the best at >= 10x against the 89.5k reference with the
-# steadiest cycles, 8.6 % at 10.9x; nothing passes): a 2 mm wall-normal size kept by -adapt_bl_fixed (not scaled
+# steadiest cycles, 8.6 % at 10.9x; session 7, on the smooth phantom against its 92.3k reference: 6.02 % at 11.5x,
+# still the steadiest at >= 10x; nothing passes): a 2 mm wall-normal size kept by -adapt_bl_fixed (not scaled
 # with the complexity, which then hardly matters: the layer and wall metric set the mesh), tangential wall sizes
 # from the |WSS| wall metric (error level 0.04) up to 9 mm, gradation 3, core up to 8 mm.  Goal weighting about
 # the section is available (-adapt_goal_weight 3 -adapt_goal_point 14.6,29.1,30 -adapt_goal_width 40: 10.5 %).
