@@ -10,8 +10,9 @@
 # both codes stop Newton at comparable accuracy (lumen: residual 1e-9 relative, FreeFEM: update 1e-7 relative).  Meshes come from lumen's test generator
 # (build/tests/solver/solver_bench_mesh: graded rings, prisms split into tets).  Time is wall time (report CPU
 # separately on a shared machine: both are printed, and the FreeFEM ratio is given for both).  "krylov/newton" is the
-# outer FGMRES count per Newton step (Newton steps at full Re, not the Stokes guess); "vel/outer" the mean number
-# of inner velocity-block GMRES iterations per outer iteration.  After the iterative levels the script prints the
+# outer FGMRES count per Newton step (every Navier-Stokes iteration, the Picard steps included, not the Stokes
+# guess); "vel/outer" the mean number of inner velocity-block GMRES iterations per outer iteration (Stokes guess
+# included), so krylov/newton x vel/outer is the inner (velocity-block) count per Newton step, the total work.  After the iterative levels the script prints the
 # acceptance line: krylov/newton of the finest over the coarsest level run, PASS when at most 1.5x.  Env: RE (450), STEPS (1: Re continuation steps),
 # LEVELS (default "0 1 2"; e.g. "0 1" skips the fine level), EXTRA (more lumen options, e.g. "-ns_schur pcd"),
 # FREEFEM (1; 0 skips the comparison).
@@ -94,7 +95,7 @@ if [ "$mode" = iter ]; then
     if [ -f "$work/outiter$first/summary.json.kpn" ] && [ -f "$work/outiter$last/summary.json.kpn" ]; then
       read -r k0 v0 < "$work/outiter$first/summary.json.kpn"
       read -r k1 v1 < "$work/outiter$last/summary.json.kpn"
-      python3 -c "import sys; k0, k1, v0, v1 = map(float, sys.argv[1:5]); g = k1 / k0; print('krylov/newton growth %s -> %s: %.1f -> %.1f = %.2fx (inner %.1f -> %.1f = %.2fx); target <= 1.5x: %s' % (sys.argv[5], sys.argv[6], k0, k1, g, v0, v1, v1 / max(v0, 1e-30), 'PASS' if g <= 1.5 else 'FAIL'))" "$k0" "$k1" "$v0" "$v1" "${names[$first]}" "${names[$last]}"
+      python3 -c "import sys; k0, k1, v0, v1 = map(float, sys.argv[1:5]); g = k1 / k0; w0, w1 = k0 * v0, k1 * v1; print('krylov/newton growth %s -> %s: outer (FGMRES) %.1f -> %.1f = %.2fx; inner (velocity-block) per outer %.1f -> %.1f = %.2fx, per Newton step %.0f -> %.0f = %.2fx; target outer <= 1.5x: %s; inner per Newton step <= 1.5x: %s' % (sys.argv[5], sys.argv[6], k0, k1, g, v0, v1, v1 / max(v0, 1e-30), w0, w1, w1 / max(w0, 1e-30), 'PASS' if g <= 1.5 else 'FAIL', 'PASS' if w1 <= 1.5 * w0 else 'FAIL'))" "$k0" "$k1" "$v0" "$v1" "${names[$first]}" "${names[$last]}"
     else
       echo "krylov/newton growth: FAIL (a level did not run: ${names[$first]} or ${names[$last]})"
     fi

@@ -464,6 +464,7 @@ PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
 
   PetscFunctionBegin;
   PetscCall(picard_step(ns, snes, &picard));
+  PetscCall(LmNSSolverSetIteration(ns, picard));
   PetscCall(VecScatterBegin(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
   PetscCall(VecScatterEnd(ns->toall, X, ns->Xall, INSERT_VALUES, SCATTER_FORWARD));
   t0 = cpu_seconds(); /* CPU time: the rate per core, independent of other load on the machine */

@@ -135,6 +135,10 @@ struct _p_LmNS {
   double      krtol_user, guess_rtol;
   PetscInt    refactor_its;   /* precond.c, -ns_direct: GMRES its with the kept LU that trigger a new factorisation */
   PetscBool   schur_pcd;      /* precond.c: -ns_schur pcd */
+  PetscBool   vel_p2mg;       /* precond.c: -ns_vel_pc p2mg */
+  PetscBool   vel_nearnull;   /* precond.c: -ns_vel_nearnull (rigid-body modes for the velocity AMG) */
+  double      newton_ewmax;   /* precond.c: -ns_newton_ew_rtolmax (0: the EW rtol_max of the Picard steps too) */
+  double      ewmax_user;     /* precond.c: the EW rtol_max in effect for the Picard steps */
   PetscInt    wss_method; /* LM_WSS_*: -ns_wss (auto: consistent on a curved wall, average on a straight-sided one) */
 };
 
@@ -169,6 +173,12 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns);
 PetscErrorCode LmNSSolverSetStep(LmNS ns, PetscBool guess);
 /* pcd.c: the user Schur matrix (MATSHELL): PCD + grad-div (use_pcd) or -(mu + gamma) M_p^{-1} */
 PetscErrorCode LmNSCreateSchurPCD(LmNS ns, PetscBool use_pcd, Mat *S);
+/* p2mg.c: the rigid-body near null space of the velocity split, carrying the P2 -> P1 p-multigrid data (collective) */
+PetscErrorCode LmNSVelocityNearNullSpace(LmNS ns, MatNullSpace *nsp);
+/* p2mg.c: registers the PC type "lmp2mg" (the two-level P2 -> P1 p-multigrid of the velocity split; not collective) */
+PetscErrorCode LmNSRegisterP2MG(void);
+/* precond.c: per-iteration solver settings, called by the Jacobian callback; picard = this iteration is a Picard step */
+PetscErrorCode LmNSSolverSetIteration(LmNS ns, PetscBool picard);
 /* p2p1_kernels.c */
 typedef struct {
   double rho, mu, gamma;

@@ -97,6 +97,15 @@ static PetscErrorCode setup_fieldsplit(LmNS ns)
   PetscCall(KSPGMRESSetRestart(ksp, 200));
   PetscCall(KSPSetTolerances(ksp, 1e-8, PETSC_DEFAULT, PETSC_DEFAULT, 400));
   PetscCall(PCSetType(pc, PCFIELDSPLIT));
+  if (ns->vel_nearnull || ns->vel_p2mg) {
+    /* rigid-body near null space of the velocity block (PCFIELDSPLIT attaches it to the split's matrix); it also
+       carries the data of the P2 -> P1 p-multigrid (p2mg.c).  Without -ns_vel_nearnull it is used by nothing but
+       the p-multigrid's fine level (whose smoother ignores it) */
+    MatNullSpace nsp;
+    PetscCall(LmNSVelocityNearNullSpace(ns, &nsp));
+    PetscCall(PetscObjectCompose((PetscObject)isu, "nearnullspace", (PetscObject)nsp));
+    PetscCall(MatNullSpaceDestroy(&nsp));
+  }
   PetscCall(PCFieldSplitSetIS(pc, "0", isu));
   PetscCall(PCFieldSplitSetIS(pc, "1", isp));
   PetscCall(PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR));
@@ -109,7 +118,15 @@ static PetscErrorCode setup_fieldsplit(LmNS ns)
   PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_type", "gmres"));
   PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_max_it", "5"));
   PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_rtol", "1e-2"));
-  PetscCall(LmNSDefaultOption("-fieldsplit_0_pc_type", "gamg"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_pc_type", ns->vel_p2mg ? "lmp2mg" : "gamg"));
+  /* the p-multigrid (-ns_vel_pc p2mg): fine-level Richardson/SOR, the P1 coarse level by one GAMG cycle (SOR) */
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_p2mg_mg_levels_ksp_type", "richardson"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_p2mg_mg_levels_pc_type", "sor"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_p2mg_mg_levels_sub_pc_type", "lu"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_p2mg_mg_coarse_ksp_type", "preonly"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_p2mg_mg_coarse_pc_type", "gamg"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_p2mg_mg_coarse_mg_levels_ksp_type", "richardson"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_p2mg_mg_coarse_mg_levels_pc_type", "sor"));
   PetscCall(LmNSDefaultOption("-fieldsplit_0_mg_levels_ksp_type", "richardson"));
   PetscCall(LmNSDefaultOption("-fieldsplit_0_mg_levels_pc_type", "sor"));
   PetscCall(LmNSDefaultOption("-fieldsplit_1_ksp_type", "preonly"));
@@ -129,7 +146,18 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
   PetscCall(PetscOptionsReal("-ns_guess_rtol", "relative accuracy of the Stokes solve that is Newton's initial guess: one Krylov solve to a tenth of it (0: solved like a Newton step, with the Eisenstat-Walker sequence). Default 1e-3; with -ns_direct the default is 0, the guess by the MUMPS LU, and R > 0 solves it by the block preconditioner", "LmNSSolve", ns->guess_rtol, &ns->guess_rtol, NULL));
   ns->refactor_its = 10;
   PetscCall(PetscOptionsInt("-ns_refactor_its", "-ns_direct: factorise again when GMRES with the kept LU needed more iterations than this", "LmNSSolve", ns->refactor_its, &ns->refactor_its, NULL));
+  {
+    const char *vpcs[] = {"gamg", "p2mg"};
+    PetscInt    vpc    = 0;
+    PetscCall(PetscOptionsEList("-ns_vel_pc", "velocity-block preconditioner: gamg (smoothed aggregation AMG) or p2mg (P2 -> P1 p-multigrid, GAMG on the P1 level)", "LmNSSolve", vpcs, 2, vpcs[vpc], &vpc, NULL));
+    ns->vel_p2mg = vpc == 1;
+  }
+  ns->vel_nearnull = PETSC_FALSE;
+  PetscCall(PetscOptionsBool("-ns_vel_nearnull", "rigid-body modes as the near null space of the velocity AMG", "LmNSSolve", ns->vel_nearnull, &ns->vel_nearnull, NULL));
+  ns->newton_ewmax = 0;
+  PetscCall(PetscOptionsReal("-ns_newton_ew_rtolmax", "largest Eisenstat-Walker Krylov rtol in the Newton iterations after the Picard steps (0: as in the Picard steps, -snes_ksp_ew_rtolmax)", "LmNSSolve", ns->newton_ewmax, &ns->newton_ewmax, NULL));
   PetscOptionsEnd();
+  PetscCheck(ns->newton_ewmax >= 0 && ns->newton_ewmax < 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_newton_ew_rtolmax %g must be in [0, 1)", ns->newton_ewmax);
   PetscCheck(ns->guess_rtol >= 0 && ns->guess_rtol < 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_guess_rtol %g must be in [0, 1)", ns->guess_rtol);
   PetscCheck(ns->refactor_its >= 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_refactor_its %d must be >= 1", (int)ns->refactor_its);
   ns->schur_pcd = schur == 1;
@@ -147,6 +175,7 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
     PetscCall(SNESSetUpdate(ns->snes, direct_refactor));
     PetscFunctionReturn(0);
   }
+  PetscCall(LmNSRegisterP2MG());
   PetscCall(setup_fieldsplit(ns));
   PetscCall(LmNSDefaultOption("-snes_ksp_ew", "1"));
   PetscFunctionReturn(0);
@@ -196,5 +225,24 @@ PetscErrorCode LmNSSolverSetStep(LmNS ns, PetscBool guess)
     PetscCall(SNESKSPSetUseEW(ns->snes, ns->ew_user));
     if (!ns->ew_user) PetscCall(KSPSetTolerances(ksp, ns->krtol_user, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
   }
+  PetscFunctionReturn(0);
+}
+
+/* Eisenstat-Walker forcing with a cap for the Newton phase (-ns_newton_ew_rtolmax): in the Picard steps the EW
+   rtol_max the user chose (PETSc's 0.9 by default: loose Oseen solves are cheap and Picard converges only linearly
+   anyway), in the Newton steps at most -ns_newton_ew_rtolmax, so that a slowly converging Newton iteration cannot
+   loosen its own forcing (slow Newton -> rtol near 0.9 -> one Krylov iteration -> slower Newton). */
+PetscErrorCode LmNSSolverSetIteration(LmNS ns, PetscBool picard)
+{
+  PetscBool ew;
+  PetscReal rmax;
+
+  PetscFunctionBegin;
+  if (ns->direct || ns->newton_ewmax <= 0) PetscFunctionReturn(0);
+  PetscCall(SNESKSPGetUseEW(ns->snes, &ew));
+  if (!ew) PetscFunctionReturn(0);
+  if (ns->ewmax_user <= 0) PetscCall(SNESKSPGetParametersEW(ns->snes, NULL, NULL, &ns->ewmax_user, NULL, NULL, NULL, NULL));
+  rmax = picard ? ns->ewmax_user : PetscMin(ns->ewmax_user, ns->newton_ewmax);
+  PetscCall(SNESKSPSetParametersEW(ns->snes, PETSC_DEFAULT, PETSC_DEFAULT, rmax, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
   PetscFunctionReturn(0);
 }
