@@ -12,8 +12,13 @@
  *   S^{-1} ~ -(mu + gamma) M_p^{-1}                 (-ns_schur graddiv, the default), or
  *   S^{-1} ~ -M_p^{-1} (F_p A_p^{-1} + gamma I)     (-ns_schur pcd: pressure convection-diffusion, pcd.c),
  * given to PETSc as the user Schur matrix (a MATSHELL applied through PCMAT; M_p^{-1} by Jacobi, prefix
- * -ns_pcd_mp_).  The velocity block is solved by 5 GMRES iterations (rtol 1e-2) preconditioned by smoothed-
- * aggregation AMG (PCGAMG, block size 3) with SOR level smoothers (Richardson/SOR: Chebyshev/Jacobi, the GAMG
+ * -ns_pcd_mp_).  The velocity block (session 7) is solved by right-preconditioned GMRES to rtol 1e-2, at most 10
+ * iterations, preconditioned by the P2 -> P1 two-level p-multigrid of p2mg.c (fine level Richardson/SOR, P1 level
+ * one GAMG cycle); the Newton iterations after the Picard steps cap the Eisenstat-Walker rtol at
+ * -ns_newton_ew_rtolmax 0.1 (LmNSSolverSetIteration).  Measured (docs/solver.md, session 7): medium bench pipe
+ * 113 -> 30 outer iterations per Newton step, 182 -> 149 s CPU; arch phantom 4 mm BL mesh converged, 145 s CPU.
+ * Before (-ns_vel_pc gamg -fieldsplit_0_ksp_max_it 5 -fieldsplit_0_ksp_pc_side left -ns_newton_ew_rtolmax 0):
+ * 5 GMRES iterations preconditioned by smoothed-aggregation AMG (PCGAMG, block size 3) with SOR level smoothers (Richardson/SOR: Chebyshev/Jacobi, the GAMG
  * default, needs an SPD-like spectrum; on the convection-dominated, anisotropic boundary-layer block it took the
  * arch phantom's Stokes guess 285 outer iterations against 31, and the coarse pipe 60 -> 39 per Newton step).
  * FGMRES(200) stops at 400 iterations: a failed solve is retried by the Re continuation (ns.c).  Newton is inexact (Eisenstat-Walker forcing, -snes_ksp_ew).
@@ -115,9 +120,12 @@ static PetscErrorCode setup_fieldsplit(LmNS ns)
   PetscCall(MatDestroy(&Sp));
   PetscCall(ISDestroy(&isu));
   PetscCall(ISDestroy(&isp));
+  /* the velocity block to a relative accuracy 1e-2 of its true residual (right preconditioning: GMRES's rtol is
+     then that of the unpreconditioned residual), at most 10 iterations (session 7; before: 5 iterations, left) */
   PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_type", "gmres"));
-  PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_max_it", "5"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_max_it", "10"));
   PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_rtol", "1e-2"));
+  PetscCall(LmNSDefaultOption("-fieldsplit_0_ksp_pc_side", "right"));
   PetscCall(LmNSDefaultOption("-fieldsplit_0_pc_type", ns->vel_p2mg ? "lmp2mg" : "gamg"));
   /* the p-multigrid (-ns_vel_pc p2mg): fine-level Richardson/SOR, the P1 coarse level by one GAMG cycle (SOR) */
   PetscCall(LmNSDefaultOption("-fieldsplit_0_p2mg_mg_levels_ksp_type", "richardson"));
@@ -148,19 +156,20 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
   PetscCall(PetscOptionsInt("-ns_refactor_its", "-ns_direct: factorise again when GMRES with the kept LU needed more iterations than this", "LmNSSolve", ns->refactor_its, &ns->refactor_its, NULL));
   {
     const char *vpcs[] = {"gamg", "p2mg"};
-    PetscInt    vpc    = 0;
+    PetscInt    vpc    = 1;
     PetscCall(PetscOptionsEList("-ns_vel_pc", "velocity-block preconditioner: gamg (smoothed aggregation AMG) or p2mg (P2 -> P1 p-multigrid, GAMG on the P1 level)", "LmNSSolve", vpcs, 2, vpcs[vpc], &vpc, NULL));
     ns->vel_p2mg = vpc == 1;
   }
   ns->vel_nearnull = PETSC_FALSE;
   PetscCall(PetscOptionsBool("-ns_vel_nearnull", "rigid-body modes as the near null space of the velocity AMG", "LmNSSolve", ns->vel_nearnull, &ns->vel_nearnull, NULL));
-  ns->newton_ewmax = 0;
+  ns->newton_ewmax = 0.1;
   PetscCall(PetscOptionsReal("-ns_newton_ew_rtolmax", "largest Eisenstat-Walker Krylov rtol in the Newton iterations after the Picard steps (0: as in the Picard steps, -snes_ksp_ew_rtolmax)", "LmNSSolve", ns->newton_ewmax, &ns->newton_ewmax, NULL));
   PetscOptionsEnd();
   PetscCheck(ns->newton_ewmax >= 0 && ns->newton_ewmax < 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_newton_ew_rtolmax %g must be in [0, 1)", ns->newton_ewmax);
   PetscCheck(ns->guess_rtol >= 0 && ns->guess_rtol < 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_guess_rtol %g must be in [0, 1)", ns->guess_rtol);
   PetscCheck(ns->refactor_its >= 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_refactor_its %d must be >= 1", (int)ns->refactor_its);
   ns->schur_pcd = schur == 1;
+  PetscCall(LmNSRegisterP2MG()); /* also for -ns_direct: its Stokes guess with -ns_guess_rtol R > 0 is block-preconditioned */
   if (ns->direct) {
     /* GMRES on the current Jacobian, preconditioned by a MUMPS LU that is kept (across the Newton iterations and
        the continuation steps: -snes_lag_preconditioner -2, i.e. built once, with persistence) until GMRES needs
@@ -175,7 +184,6 @@ PetscErrorCode LmNSSetUpSolver(LmNS ns)
     PetscCall(SNESSetUpdate(ns->snes, direct_refactor));
     PetscFunctionReturn(0);
   }
-  PetscCall(LmNSRegisterP2MG());
   PetscCall(setup_fieldsplit(ns));
   PetscCall(LmNSDefaultOption("-snes_ksp_ew", "1"));
   PetscFunctionReturn(0);
