@@ -2,7 +2,7 @@
 # Solver (suite 'long', scripts/setup.sh longtest): the aortic-arch phantom (mm) meshed with a boundary layer by the
 # pipeline (lumen mesh: repair, remesh to TRIANGLES requested wall triangles, 2 prism layers split into tets, TetGen
 # core) and solved at Re = 450 with the DEFAULT options: FGMRES + field-split Schur (grad-div Schur approximation,
-# GAMG velocity block), inexact Newton (Eisenstat-Walker) after up to 10 Picard (Oseen) steps, adaptive Re
+# P2 -> P1 p-multigrid velocity block since session 7), inexact Newton (Eisenstat-Walker) after up to 10 Picard (Oseen) steps, adaptive Re
 # continuation.  One meson test per mesh (solver_arch_1500, _2450, _3000: the meshes of docs/solver.md, 'Arch at
 # Re 450'); each takes 2.5-4 CPU minutes, hence suite 'long'.
 # Usage: test_arch_iterative.sh TRIANGLES [direct]
