@@ -62,7 +62,7 @@ for i in $lv; do
   k=$mode$i
   ok=1
   for r in $(seq 1 "$REPEAT"); do
-    /usr/bin/time -f "%M %U %S %e" -o "$work/mem$k.$r" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$k" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" -fieldsplit_0_ksp_converged_reason $opt $EXTRA > "$work/log$k" 2>&1 || { echo "${names[$i]} ($mode): lumen solve failed:"; grep -v fieldsplit_0_ "$work/log$k" | tail -5; ok=0; break; }
+    /usr/bin/time -f "%M %U %S %e" -o "$work/mem$k.$r" "$lumen" solve "$work/${names[$i]}.msh" -o "$work/out$k" -mesh_unit mm -ns_re "$RE" -ns_re_steps "$STEPS" -fieldsplit_0_ksp_converged_reason $opt $EXTRA > "$work/log$k" 2>&1 || { echo "${names[$i]} ($mode): lumen solve failed:"; (grep -v fieldsplit_0_ "$work/log$k" || true) | tail -5; ok=0; break; }
   done
   [ $ok = 1 ] || continue
   # the run with the median CPU time (user + sys) of the REPEAT runs
