@@ -132,6 +132,27 @@ static void cap_extensions(LmSurface s, std::vector<openvdb::Vec3s> &pts, std::v
   }
 }
 
+// Area-weighted unit vertex normals of s into n (3 per point), over all triangles or (skip_caps) over the
+// non-cap ones; a point with no such triangle takes fallback's normal (or 0 without one).
+static void vertex_normals(LmSurface s, bool skip_caps, const std::vector<double> *fallback, std::vector<double> &n)
+{
+  n.assign(3 * (size_t)s->np, 0.0);
+  for (LmInt t = 0; t < s->ntri; t++) {
+    if (skip_caps && is_cap(s, s->tag[t])) continue;
+    const LmInt *v = s->tri + 3 * t;
+    double       e1[3], e2[3], c[3];
+    LmSub3(s->xyz + 3 * v[1], s->xyz + 3 * v[0], e1);
+    LmSub3(s->xyz + 3 * v[2], s->xyz + 3 * v[0], e2);
+    LmCross3(e1, e2, c);
+    for (int k = 0; k < 3; k++)
+      for (int i = 0; i < 3; i++) n[3 * v[k] + i] += c[i];
+  }
+  for (LmInt v = 0; v < s->np; v++) {
+    double l = LmNorm3(&n[3 * v]);
+    for (int i = 0; i < 3; i++) n[3 * v + i] = l > 0 ? n[3 * v + i] / l : (fallback ? (*fallback)[3 * v + i] : 0);
+  }
+}
+
 extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
 {
   PetscFunctionBegin;
@@ -144,23 +165,11 @@ extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
     }
   diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
   // vertex normals (area weighted) and vertex neighbours through triangles
-  std::vector<double> nrm(3 * (size_t)s->np, 0.0), hv((size_t)s->np, LmSizeFieldClampValue(sf, sf->h));
+  std::vector<double> nrm, hv((size_t)s->np, LmSizeFieldClampValue(sf, sf->h));
   double              elen = 0;
-  for (LmInt t = 0; t < s->ntri; t++) {
-    const LmInt *v = s->tri + 3 * t;
-    double       e1[3], e2[3], c[3];
-    LmSub3(s->xyz + 3 * v[1], s->xyz + 3 * v[0], e1);
-    LmSub3(s->xyz + 3 * v[2], s->xyz + 3 * v[0], e2);
-    LmCross3(e1, e2, c);
-    for (int k = 0; k < 3; k++)
-      for (int i = 0; i < 3; i++) nrm[3 * v[k] + i] += c[i];
-    elen += LmNorm3(e1);
-  }
+  vertex_normals(s, false, NULL, nrm);
+  for (LmInt t = 0; t < s->ntri; t++) elen += LmDist3(s->xyz + 3 * s->tri[3 * t], s->xyz + 3 * s->tri[3 * t + 1]);
   elen /= s->ntri;
-  for (LmInt v = 0; v < s->np; v++) {
-    double l = LmNorm3(&nrm[3 * v]);
-    for (int i = 0; i < 3; i++) nrm[3 * v + i] = l > 0 ? nrm[3 * v + i] / l : 0;
-  }
   double vs = sf->voxel > 0 ? sf->voxel : std::max(diag / 400, elen * 0.5);
   auto   xform = openvdb::math::Transform::createLinearTransform(vs);
   if (sf->radius > 0) {
@@ -184,21 +193,8 @@ extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
     double rmax = band * vs;
     // walk directions: the normals of the wall triangles only (a rim point's full normal leans 45 degrees
     // towards the cap's)
-    std::vector<double> wn(3 * (size_t)s->np, 0.0);
-    for (LmInt t = 0; t < s->ntri; t++) {
-      if (sf->closed && is_cap(s, s->tag[t])) continue;
-      const LmInt *v = s->tri + 3 * t;
-      double       e1[3], e2[3], c[3];
-      LmSub3(s->xyz + 3 * v[1], s->xyz + 3 * v[0], e1);
-      LmSub3(s->xyz + 3 * v[2], s->xyz + 3 * v[0], e2);
-      LmCross3(e1, e2, c);
-      for (int k = 0; k < 3; k++)
-        for (int i = 0; i < 3; i++) wn[3 * v[k] + i] += c[i];
-    }
-    for (LmInt v = 0; v < s->np; v++) {
-      double l = LmNorm3(&wn[3 * v]);
-      for (int i = 0; i < 3; i++) wn[3 * v + i] = l > 0 ? wn[3 * v + i] / l : nrm[3 * v + i];
-    }
+    std::vector<double> wn;
+    vertex_normals(s, sf->closed, &nrm, wn);
     for (LmInt v = 0; v < s->np; v++) {
       const double *p = s->xyz + 3 * v;
       double        best = 0, prev = -1;
