@@ -43,12 +43,6 @@ static PetscErrorCode p2mg_data_destroy(void *ctx)
   PetscFunctionReturn(0);
 }
 
-static int cmp_int(const void *a, const void *b)
-{
-  const PetscInt x = *(const PetscInt *)a, y = *(const PetscInt *)b;
-  return (x > y) - (x < y);
-}
-
 /* the rigid-body modes (3 translations, 3 rotations) of n points with coordinates xyz (owned, 3 per point) as a
    near null space on a vector of local size 3n (block size 3) */
 static PetscErrorCode rigid_nsp(MPI_Comm comm, PetscInt n, const double *xyz, MatNullSpace *nsp)
@@ -152,7 +146,7 @@ PetscErrorCode LmNSVelocityNearNullSpace(LmNS ns, MatNullSpace *nsp)
         if (a < v0 || a >= v1) continue;
         for (int c = 0; c < 3; c++) d->sidx[d->soff[a - v0] + cnt[a - v0 + 1]++] = vstart + 3 * nvr + 3 * (e - e0) + c;
       }
-    for (PetscInt i = 0; i < nvr; i++) qsort(d->sidx + d->soff[i], (size_t)(d->soff[i + 1] - d->soff[i]), sizeof(PetscInt), cmp_int);
+    for (PetscInt i = 0; i < nvr; i++) PetscCall(PetscSortInt(d->soff[i + 1] - d->soff[i], d->sidx + d->soff[i]));
     d->nstar = nvr;
     PetscCall(PetscFree(cnt));
   }

@@ -56,8 +56,8 @@ static void grid_free(void *g) { delete static_cast<openvdb::FloatGrid::Ptr *>(g
 // flow, each cap is replaced by a straight tube of the rim's shape, 1.25 r_cap long along the cap's outward
 // normal (r_cap = sqrt(area / pi)), closed by the translated cap: the surface stays closed (the signed
 // field keeps its one-sided band) and the walk from any wall point sees the wall's continuation instead of
-// the cut.  Output: the points and triangles given to OpenVDB, the cap radius of every point that lies on a
-// cap only (0 elsewhere).  Caps are the tags named inlet* / outlet* (unnamed tags: >= LM_TAG_INLET).
+// the cut.  Input: cap (cap_table).  Output: the points and triangles given to OpenVDB, the cap radius of every
+// point that lies on a cap only (0 elsewhere).  Caps are the tags named inlet* / outlet* (unnamed tags: >= LM_TAG_INLET).
 static bool is_cap(LmSurface s, LmInt tag)
 {
   const char *name = NULL; // (LmTagTableName is not exported to this module)
@@ -67,17 +67,24 @@ static bool is_cap(LmSurface s, LmInt tag)
   return !strncmp(name, "inlet", 5) || !strncmp(name, "outlet", 6);
 }
 
-static void cap_extensions(LmSurface s, std::vector<openvdb::Vec3s> &pts, std::vector<openvdb::Vec3I> &tris, std::vector<double> &rcap)
+// per tag number: is it a cap (all false when not extend)
+static std::vector<char> cap_table(LmSurface s, bool extend)
 {
   LmInt maxtag = 0;
   for (LmInt t = 0; t < s->ntri; t++) maxtag = std::max(maxtag, s->tag[t]);
+  std::vector<char> cap((size_t)maxtag + 1, 0);
+  for (LmInt tag = 0; tag <= maxtag && extend; tag++) cap[tag] = is_cap(s, tag);
+  return cap;
+}
+
+static void cap_extensions(LmSurface s, const std::vector<char> &cap, std::vector<openvdb::Vec3s> &pts, std::vector<openvdb::Vec3I> &tris, std::vector<double> &rcap)
+{
+  LmInt maxtag = (LmInt)cap.size() - 1;
   pts.resize((size_t)s->np);
   for (LmInt v = 0; v < s->np; v++) pts[v] = openvdb::Vec3s((float)s->xyz[3 * v], (float)s->xyz[3 * v + 1], (float)s->xyz[3 * v + 2]);
   rcap.assign((size_t)s->np, 0.0);
   std::vector<char> onwall((size_t)s->np, 0);
   tris.clear();
-  std::vector<char> cap((size_t)maxtag + 1, 0);
-  for (LmInt tag = 0; tag <= maxtag; tag++) cap[tag] = is_cap(s, tag);
   for (LmInt t = 0; t < s->ntri; t++)
     if (!cap[s->tag[t]]) {
       tris.push_back(openvdb::Vec3I(s->tri[3 * t], s->tri[3 * t + 1], s->tri[3 * t + 2]));
@@ -132,13 +139,13 @@ static void cap_extensions(LmSurface s, std::vector<openvdb::Vec3s> &pts, std::v
   }
 }
 
-// Area-weighted unit vertex normals of s into n (3 per point), over all triangles or (skip_caps) over the
+// Area-weighted unit vertex normals of s into n (3 per point), over all triangles or (cap given) over the
 // non-cap ones; a point with no such triangle takes fallback's normal (or 0 without one).
-static void vertex_normals(LmSurface s, bool skip_caps, const std::vector<double> *fallback, std::vector<double> &n)
+static void vertex_normals(LmSurface s, const std::vector<char> *cap, const std::vector<double> *fallback, std::vector<double> &n)
 {
   n.assign(3 * (size_t)s->np, 0.0);
   for (LmInt t = 0; t < s->ntri; t++) {
-    if (skip_caps && is_cap(s, s->tag[t])) continue;
+    if (cap && (*cap)[s->tag[t]]) continue;
     const LmInt *v = s->tri + 3 * t;
     double       e1[3], e2[3], c[3];
     LmSub3(s->xyz + 3 * v[1], s->xyz + 3 * v[0], e1);
@@ -167,7 +174,7 @@ extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
   // vertex normals (area weighted) and vertex neighbours through triangles
   std::vector<double> nrm, hv((size_t)s->np, LmSizeFieldClampValue(sf, sf->h));
   double              elen = 0;
-  vertex_normals(s, false, NULL, nrm);
+  vertex_normals(s, NULL, NULL, nrm);
   for (LmInt t = 0; t < s->ntri; t++) elen += LmDist3(s->xyz + 3 * s->tri[3 * t], s->xyz + 3 * s->tri[3 * t + 1]);
   elen /= s->ntri;
   double vs = sf->voxel > 0 ? sf->voxel : std::max(diag / 400, elen * 0.5);
@@ -177,12 +184,8 @@ extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
     std::vector<openvdb::Vec3I> tris;
     std::vector<openvdb::Vec4I> quads;
     std::vector<double>         rcap;
-    if (sf->closed) cap_extensions(s, pts, tris, rcap);
-    else {
-      pts.resize((size_t)s->np), tris.resize((size_t)s->ntri), rcap.assign((size_t)s->np, 0.0);
-      for (LmInt v = 0; v < s->np; v++) pts[v] = openvdb::Vec3s((float)s->xyz[3 * v], (float)s->xyz[3 * v + 1], (float)s->xyz[3 * v + 2]);
-      for (LmInt t = 0; t < s->ntri; t++) tris[t] = openvdb::Vec3I(s->tri[3 * t], s->tri[3 * t + 1], s->tri[3 * t + 2]);
-    }
+    std::vector<char>           cap = cap_table(s, sf->closed); // an open surface: no cap extended
+    cap_extensions(s, cap, pts, tris, rcap);
     float band = (float)std::min(64.0, std::max(8.0, 0.25 * diag / vs));
     // a closed surface needs the distances inside only: a signed field with a 3-voxel outer band (its
     // magnitude is the unsigned distance inside) costs a fraction of the two-sided unsigned band (arch
@@ -194,7 +197,7 @@ extern "C" PetscErrorCode LmSizeFieldVdbBuild(LmSizeField sf, LmSurface s)
     // walk directions: the normals of the wall triangles only (a rim point's full normal leans 45 degrees
     // towards the cap's)
     std::vector<double> wn;
-    vertex_normals(s, sf->closed, &nrm, wn);
+    vertex_normals(s, &cap, &nrm, wn);
     for (LmInt v = 0; v < s->np; v++) {
       const double *p = s->xyz + 3 * v;
       double        best = 0, prev = -1;
