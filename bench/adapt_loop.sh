@@ -14,7 +14,8 @@
 # bench/adapt_reference.sh (the convergence of the reference itself); existing outputs are not redone.
 # Env: PHANTOM_OPTS (options of `lumen phantom arch`, default "-phantom_noise 0 -phantom_spacing 0.25 -phantom_blur 2":
 # a smooth wall, the same geometry at every remesh level; "" is the noisy default phantom of sessions 5-6),
-# FINE_TRI (wall triangles of the fine mesh, 14000: 89.5k tets; 9000: 47.7k), COARSE_TRI (start mesh, 3000: 11.6k tets),
+# FINE_TRI (wall triangles of the fine mesh, 20000: 155.6k tets on the smooth phantom, ~13 GB with -ns_direct;
+# 14000: 92.3k, 6 GB; 9000: 48.2k), COARSE_TRI (start mesh, 3000: 9.9k tets),
 # COMPLEXITY (target metric complexity, 300), FLOW_OPTS (solver options, "-ns_direct -ns_curved_wall"), TAG
 # (suffix of the reference's outputs, "c"), SURF (surface the boundary points are projected on,
 # surf_iso<FINE_TRI>.vtp), METRIC_OPTS (the metric options; default below), LOOP_OPTS (more options), NAME
@@ -24,17 +25,19 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 lumen=${LUMEN_EXE:-$here/build/lumen}
 work=${1:-/tmp/lumen_adapt_loop}
 cycles=${2:-4}
-fine_tri=${FINE_TRI:-14000}
+fine_tri=${FINE_TRI:-20000}
 coarse_tri=${COARSE_TRI:-3000}
 complexity=${COMPLEXITY:-300}
-# the metric (docs/adapt.md, variant l2core8, session 6: the best at >= 10x against the 89.5k reference with the
-# steadiest cycles, 8.6 % at 10.9x; session 7, on the smooth phantom against its 92.3k reference: 6.02 % at 11.5x,
-# still the steadiest at >= 10x; nothing passes): a 2 mm wall-normal size kept by -adapt_bl_fixed (not scaled
-# with the complexity, which then hardly matters: the layer and wall metric set the mesh), tangential wall sizes
-# from the |WSS| wall metric (error level 0.04) up to 9 mm, gradation 3, core up to 8 mm.  Goal weighting about
-# the section is available (-adapt_goal_weight 3 -adapt_goal_point 14.6,29.1,30 -adapt_goal_width 40: 10.5 %).
-metric="-adapt_bl -adapt_bl_fixed -adapt_bl_first 2 -adapt_bl_growth 0 -adapt_bl_thickness 0.5 -adapt_bl_aspect 4 -adapt_gradation 3"
-metric+=" -adapt_hmin 0.5 -adapt_hmax 8 -adapt_amax 20 -adapt_wall_err 0.04 -adapt_wall_hmax 9"
+# the metric (docs/adapt.md, session 8, variant s8l18h6: against the 155.6k-tet reference (FINE_TRI 20000) 4.55 %
+# at 11.3x at cycle 4, PASS; cycles 1-3 4.14 / 5.13 / 5.14 %; 3 of the 10 variants measured pass at cycle 4, the
+# others are 5.0-12 %: single runs near 5 % scatter by ~0.5-1 %): a 1.8 mm wall-normal size kept by -adapt_bl_fixed (not
+# scaled with the complexity, which then hardly matters: the layer and wall metric set the mesh), tangential size
+# 5x it, tangential wall sizes from the |WSS| wall metric (error level 0.04) up to 9 mm, gradation 3, core up to
+# 6 mm (13.8k tets at cycle 4).  Sessions 6-7's default (l2core8: first 2, aspect 4, core 8 mm, 8.0k tets) is
+# 6.88 % against the 155.6k reference.  Goal weighting about the section is available (-adapt_goal_weight 3
+# -adapt_goal_point 14.6,29.1,30 -adapt_goal_width 40).
+metric="-adapt_bl -adapt_bl_fixed -adapt_bl_first 1.8 -adapt_bl_growth 0 -adapt_bl_thickness 0.5 -adapt_bl_aspect 5 -adapt_gradation 3"
+metric+=" -adapt_hmin 0.5 -adapt_hmax 6 -adapt_amax 20 -adapt_wall_err 0.04 -adapt_wall_hmax 9"
 flowopts=${FLOW_OPTS:--ns_direct -ns_curved_wall}
 tag=${TAG:-c}
 plane=13,28,30,0,0,1     # across the descending aorta, 20 mm below the arch's centre

@@ -7,8 +7,12 @@
 # the finest and vs the next finer, and the observed order p = ln(d12/d23)/ln(h1/h2) of the three finest (h the
 # mean wall edge ~ sqrt(wall area / wall triangles)) with the Richardson estimate d23/(r^p - 1) of the finest
 # mesh's own error.  Profiles: bench/adapt_profile.py (one common centre and angle for all meshes).
-#   bench/adapt_reference.sh [WORKDIR]        (long: the 47.7k-tet solve is ~6 min CPU, 2.5 GB, the 89k-tet one
-#   ~25 min CPU, 6 GB; not in the suite)
+#   bench/adapt_reference.sh [WORKDIR]        (long: the 48.2k-tet solve is ~4 min CPU, 2.4 GB, the 92.3k-tet one
+#   ~27 min CPU, 6.0 GB; not in the suite)
+# Session 8's finer level: TRIS="3000 6000 9000 14000 20000" (155.6k tets, 708 874 unknowns): MUMPS needs 11.8 GB
+# for the factors (1.29e9 entries; no METIS in this MUMPS, PORD ordering; BLR at 1e-6 compresses nothing), peak
+# 12.9 GB with -ns_direct, 4 634 s CPU, 10 Newton its, 4 LU (docs/adapt.md, session 8); 28 000 triangles (251k tets) does not fit.
+# -ns_refactor_its 25 in FLOW_OPTS spares refactorisations (one costs ~20 min there, a GMRES iteration ~2 s).
 # Env: PHANTOM_OPTS (options of `lumen phantom arch`, default "-phantom_noise 0 -phantom_spacing 0.25 -phantom_blur 2":
 # a smooth wall, the same geometry at every remesh level; "" is the noisy default phantom of sessions 5-6),
 # TRIS (wall triangles of the remeshed surfaces, "3000 6000 9000 14000"; the first is the start mesh; the
