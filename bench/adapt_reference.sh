@@ -12,11 +12,13 @@
 # Session 8's finer level: TRIS="3000 6000 9000 14000 20000" (155.6k tets, 708 874 unknowns): MUMPS needs 11.8 GB
 # for the factors (1.29e9 entries; no METIS in this MUMPS, PORD ordering; BLR at 1e-6 compresses nothing), peak
 # 12.9 GB with -ns_direct, 4 634 s CPU, 10 Newton its, 4 LU (docs/adapt.md, session 8); 28 000 triangles (251k tets) does not fit.
-# -ns_refactor_its 25 in FLOW_OPTS spares refactorisations (one costs ~20 min there, a GMRES iteration ~2 s).
+# (-ns_refactor_its 25 in FLOW_OPTS was meant to spare refactorisations, ~20 min each there: measured, it did not, 4 LU
+# as with the default; GMRES with a stale LU took 54-77 iterations in the damped Newton steps.)
 # Env: PHANTOM_OPTS (options of `lumen phantom arch`, default "-phantom_noise 0 -phantom_spacing 0.25 -phantom_blur 2":
 # a smooth wall, the same geometry at every remesh level; "" is the noisy default phantom of sessions 5-6),
 # TRIS (wall triangles of the remeshed surfaces, "3000 6000 9000 14000"; the first is the start mesh; the
-# finest is the loop's reference, bench/adapt_loop.sh FINE_TRI),
+# finest is the loop's reference, bench/adapt_loop.sh FINE_TRI, whose default is 20000 since session 8: add 20000 to
+# TRIS to judge that reference),
 # FLOW_OPTS (solver options, "-ns_direct -ns_curved_wall"), TAG (suffix of the output names, "c").
 # Meshes WORKDIR/iso<T>.msh that exist are used as they are (e.g. those of bench/adapt_loop.sh).
 set -euo pipefail
