@@ -102,6 +102,27 @@ static void node_neighbours(const LmP2Mesh *m, PetscInt n, PetscInt *mark, Petsc
   }
 }
 
+/* -ns_graddiv weak: the velocity couplings of node n's rows, wide: the nodes of the tets at the vertices that
+   share a tet with n (the pressure stars through n: graddiv_weak.c); list (nl) the narrow neighbours of n, as from
+   node_neighbours; mark2 / list2 (nl2) the wide ones */
+static void node_neighbours_wide(const LmP2Mesh *m, PetscInt n, const PetscInt *list, PetscInt nl, PetscInt *mark2, PetscInt *list2, PetscInt *nl2)
+{
+  *nl2 = 0;
+  for (PetscInt a = 0; a < nl; a++) {
+    const PetscInt k = list[a];
+    if (k >= m->nv) continue;
+    for (PetscInt q = m->n2t_off[k]; q < m->n2t_off[k + 1]; q++) {
+      LmInt nodes[10];
+      LmP2TetNodes(m, m->n2t[q], nodes);
+      for (int b = 0; b < 10; b++)
+        if (mark2[nodes[b]] != n) {
+          mark2[nodes[b]] = n;
+          list2[(*nl2)++] = nodes[b];
+        }
+    }
+  }
+}
+
 /* serial: the exact CSR pattern of the Jacobian (what the element insertion with Dirichlet elimination produces:
    a Dirichlet velocity row holds its diagonal only; every other row the velocity dofs of the non-Dirichlet nodes and
    the pressures of the vertices of its node's tets), set with MatSeqAIJSetPreallocationCSR, so that the first
@@ -109,17 +130,25 @@ static void node_neighbours(const LmP2Mesh *m, PetscInt n, PetscInt *mark, Petsc
 static PetscErrorCode create_seq_pattern(LmNS ns, Mat J)
 {
   LmP2Mesh *m = &ns->m;
-  PetscInt *ia, *ja, *mark, *list, *cols, nz = 0;
+  PetscInt *ia, *ja, *mark, *list, *mark2 = NULL, *list2 = NULL, *cols, *colu, nz = 0;
 
   PetscFunctionBegin;
   PetscCall(PetscCalloc1(ns->ndof + 1, &ia));
   PetscCall(PetscMalloc1(ns->nnode, &mark));
   PetscCall(PetscMalloc1(ns->nnode, &list));
   PetscCall(PetscMalloc1(4 * ns->nnode, &cols));
+  colu = cols;
+  if (ns->graddiv_weak) {
+    PetscCall(PetscMalloc1(ns->nnode, &mark2));
+    PetscCall(PetscMalloc1(ns->nnode, &list2));
+    PetscCall(PetscMalloc1(4 * ns->nnode, &colu));
+  }
   for (int pass = 0; pass < 2; pass++) {
     for (PetscInt i = 0; i < ns->nnode; i++) mark[i] = -1;
+    if (mark2)
+      for (PetscInt i = 0; i < ns->nnode; i++) mark2[i] = -1;
     for (PetscInt n = 0; n < ns->nnode; n++) {
-      PetscInt nl, nc = 0;
+      PetscInt nl, nc = 0, ncu;
       node_neighbours(m, n, mark, list, &nl);
       for (PetscInt a = 0; a < nl; a++) {
         const PetscInt j = list[a];
@@ -127,16 +156,29 @@ static PetscErrorCode create_seq_pattern(LmNS ns, Mat J)
           for (int c = 0; c < 3; c++) cols[nc++] = ns->udof[j] + c;
         if (j < m->nv) cols[nc++] = ns->pdof[j];
       }
+      ncu = nc;
+      if (mark2) {
+        /* velocity rows: the wide velocity couplings, the narrow pressures; pressure rows stay narrow */
+        PetscInt nl2;
+        node_neighbours_wide(m, n, list, nl, mark2, list2, &nl2);
+        ncu = 0;
+        for (PetscInt a = 0; a < nl2; a++)
+          if (!ns->isdir[list2[a]])
+            for (int c = 0; c < 3; c++) colu[ncu++] = ns->udof[list2[a]] + c;
+        for (PetscInt a = 0; a < nl; a++)
+          if (list[a] < m->nv) colu[ncu++] = ns->pdof[list[a]];
+      }
       if (pass == 0) {
-        for (int c = 0; c < 3; c++) ia[ns->udof[n] + c + 1] = ns->isdir[n] ? 1 : nc;
+        for (int c = 0; c < 3; c++) ia[ns->udof[n] + c + 1] = ns->isdir[n] ? 1 : ncu;
         if (n < m->nv) ia[ns->pdof[n] + 1] = nc;
         continue;
       }
       PetscCall(PetscSortInt(nc, cols));
+      if (colu != cols) PetscCall(PetscSortInt(ncu, colu));
       for (int c = 0; c < 3; c++) {
         PetscInt *row = &ja[ia[ns->udof[n] + c]];
         if (ns->isdir[n]) row[0] = ns->udof[n] + c;
-        else PetscCall(PetscArraycpy(row, cols, nc));
+        else PetscCall(PetscArraycpy(row, colu, ncu));
       }
       if (n < m->nv) PetscCall(PetscArraycpy(&ja[ia[ns->pdof[n]]], cols, nc));
     }
@@ -151,14 +193,17 @@ static PetscErrorCode create_seq_pattern(LmNS ns, Mat J)
   PetscCall(PetscFree(ja));
   PetscCall(PetscFree(mark));
   PetscCall(PetscFree(list));
+  if (colu != cols) PetscCall(PetscFree(colu));
   PetscCall(PetscFree(cols));
+  PetscCall(PetscFree(mark2));
+  PetscCall(PetscFree(list2));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
 {
   LmP2Mesh *m = &ns->m;
-  PetscInt  nloc = ns->rend - ns->rstart, *dnz, *onz, *mark, *list;
+  PetscInt  nloc = ns->rend - ns->rstart, *dnz, *onz, *mark, *list, *mark2 = NULL, *list2 = NULL;
 
   PetscFunctionBegin;
   PetscCall(PetscCalloc1(nloc, &dnz));
@@ -166,6 +211,11 @@ PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
   PetscCall(PetscMalloc1(ns->nnode, &mark));
   PetscCall(PetscMalloc1(ns->nnode, &list));
   for (PetscInt i = 0; i < ns->nnode; i++) mark[i] = -1;
+  if (ns->graddiv_weak && ns->size > 1) {
+    PetscCall(PetscMalloc1(ns->nnode, &mark2));
+    PetscCall(PetscMalloc1(ns->nnode, &list2));
+    for (PetscInt i = 0; i < ns->nnode; i++) mark2[i] = -1;
+  }
   for (PetscInt n = 0; n < ns->nnode; n++) {
     const PetscBool isv  = n < m->nv;
     const PetscBool mine = isv ? (n >= ns->vrange[ns->rank] && n < ns->vrange[ns->rank + 1]) : (n - m->nv >= ns->erange[ns->rank] && n - m->nv < ns->erange[ns->rank + 1]);
@@ -183,10 +233,29 @@ PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
         else o++;
       }
     }
-    for (int c = 0; c < 3; c++) {
-      dnz[ns->udof[n] + c - ns->rstart] = d;
-      onz[ns->udof[n] + c - ns->rstart] = o;
-    }
+    if (mark2) {
+      /* -ns_graddiv weak: the velocity rows' wide velocity couplings (an upper bound: Dirichlet nodes counted) */
+      PetscInt nl2, du = 0, ou = 0;
+      node_neighbours_wide(m, n, list, nl, mark2, list2, &nl2);
+      for (PetscInt a = 0; a < nl2; a++) {
+        const PetscInt ud = ns->udof[list2[a]];
+        if (ud >= ns->rstart && ud < ns->rend) du += 3;
+        else ou += 3;
+      }
+      for (PetscInt a = 0; a < nl; a++) {
+        if (list[a] >= m->nv) continue;
+        if (ns->pdof[list[a]] >= ns->rstart && ns->pdof[list[a]] < ns->rend) du++;
+        else ou++;
+      }
+      for (int c = 0; c < 3; c++) {
+        dnz[ns->udof[n] + c - ns->rstart] = du;
+        onz[ns->udof[n] + c - ns->rstart] = ou;
+      }
+    } else
+      for (int c = 0; c < 3; c++) {
+        dnz[ns->udof[n] + c - ns->rstart] = d;
+        onz[ns->udof[n] + c - ns->rstart] = o;
+      }
     if (isv) {
       dnz[ns->pdof[n] - ns->rstart] = d;
       onz[ns->pdof[n] - ns->rstart] = o;
@@ -194,6 +263,8 @@ PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
   }
   PetscCall(PetscFree(mark));
   PetscCall(PetscFree(list));
+  PetscCall(PetscFree(mark2));
+  PetscCall(PetscFree(list2));
   PetscCall(MatCreate(ns->comm, J));
   PetscCall(MatSetSizes(*J, nloc, nloc, ns->ndof, ns->ndof));
   PetscCall(MatSetType(*J, MATAIJ));
@@ -319,7 +390,7 @@ static void kernel_params(LmNS ns, LmNSKernelParams *k)
 {
   k->rho       = ns->rho * ns->conv_scale;
   k->mu        = ns->mu;
-  k->gamma     = ns->gamma;
+  k->gamma     = ns->graddiv_weak ? 0 : ns->gamma; /* -ns_graddiv weak: the term is added in graddiv_weak.c */
   k->force     = ns->force;
   k->force_ctx = ns->force_ctx;
   k->picard    = 0;
@@ -377,6 +448,7 @@ PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx)
   }
   PetscCall(VecRestoreArrayRead(X, &xl));
   PetscCall(VecRestoreArray(F, &f));
+  if (ns->gd_off) PetscCall(LmNSWeakGradDivResidual(ns, F));
   PetscFunctionReturn(0);
 }
 
@@ -415,6 +487,7 @@ static PetscErrorCode assemble_matrix(LmNS ns, const PetscScalar *x, int picard,
     } else LmP2P1Jacobian(X4, ue, &kp, K);
     PetscCall(mat_add_sorted(A, pcsr, idx, K));
   }
+  if (ns->gd_off) PetscCall(LmNSWeakGradDivJacobian(ns, A, pcsr ? pcsr->ia : NULL, pcsr ? pcsr->ja : NULL, pcsr ? pcsr->a : NULL));
   if (pcsr) {
     PetscInt  nr;
     PetscBool done;
@@ -429,6 +502,13 @@ static PetscErrorCode assemble_matrix(LmNS ns, const PetscScalar *x, int picard,
   PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
   ns->njac++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LmNSAssembleJacobian(LmNS ns, const PetscScalar *x, int picard, Mat A)
+{
+  PetscFunctionBegin;
+  PetscCall(assemble_matrix(ns, x, picard, A));
   PetscFunctionReturn(0);
 }
 

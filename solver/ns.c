@@ -53,6 +53,7 @@ PetscErrorCode LmNSDestroy(LmNS *ns)
   PetscCall(VecDestroy(&s->Xall));
   PetscCall(VecScatterDestroy(&s->toall));
   PetscCall(MatDestroy(&s->J));
+  PetscCall(LmNSWeakGradDivDestroy(s));
   PetscCall(MatDestroy(&s->P));
   PetscCall(SNESDestroy(&s->snes));
   PetscCall(PetscFree(s));
@@ -222,6 +223,12 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
   if (set) PetscCall(LmNSSetReynolds(ns, ns->re));
   PetscCall(PetscOptionsInt("-ns_re_steps", "continuation steps in Re (inflow scaled by k/steps)", "LmNSSolve", ns->re_steps, &ns->re_steps, NULL));
   PetscCall(PetscOptionsInt("-ns_re_halvings", "continuation: a failed Newton solve is retried from the last converged Re with half the increment, at most this many times in a row", "LmNSSolve", ns->re_halvings, &ns->re_halvings, NULL));
+  {
+    const char *gdf[] = {"pointwise", "weak"};
+    PetscInt    gd    = ns->graddiv_weak ? 1 : 0;
+    PetscCall(PetscOptionsEList("-ns_graddiv", "form of the grad-div term: pointwise (gamma (div u, div v)) or weak (gamma B^T W^-1 B: measured in the pressure space, the discrete solution plain Taylor-Hood)", "LmNSSolve", gdf, 2, gdf[gd], &gd, NULL));
+    ns->graddiv_weak = gd == 1;
+  }
   PetscCall(PetscOptionsReal("-ns_gamma", "grad-div parameter as a multiple of max(mu, rho U D_h)", "LmNSSolve", ns->gamma_factor, &ns->gamma_factor, NULL));
   PetscCall(PetscOptionsString("-ns_inlet_profile", "inlet velocity (m/s, into the fluid) as an expression in x, y, z (mesh units), r (distance to the cap centroid), R (cap radius sqrt(A/pi)); scaled to -ns_flow_rate / -ns_re if given", "LmNSSetInletProfile", ns->inlet_expr_src, ns->inlet_expr_src, sizeof(ns->inlet_expr_src), &set));
   if (set) PetscCall(LmNSSetInletProfile(ns, ns->inlet_expr_src));
@@ -277,6 +284,7 @@ static PetscErrorCode ns_setup(LmNS ns)
   PetscCall(VecScatterCreateToAll(ns->X, &ns->toall, &ns->Xall));
   PetscCall(SNESCreate(ns->comm, &ns->snes));
   PetscCall(SNESSetFunction(ns->snes, ns->F, LmNSFormFunction, ns));
+  if (ns->graddiv_weak) PetscCall(LmNSWeakGradDivSetUp(ns));
   if (ns->pmat == LM_PMAT_OSEEN && !ns->direct) {
     /* the block preconditioner from the Oseen matrix, the Krylov operator the Newton Jacobian: PCFIELDSPLIT then
        takes the operators of its splits and the off-diagonal blocks from the Amat (PETSc: with a separate

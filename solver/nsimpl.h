@@ -137,6 +137,10 @@ struct _p_LmNS {
   PetscBool   schur_pcd;      /* precond.c: -ns_schur pcd */
   PetscBool   vel_p2mg;       /* precond.c: -ns_vel_pc p2mg */
   PetscBool   vel_nearnull;   /* precond.c: -ns_vel_nearnull (rigid-body modes for the velocity AMG) */
+  PetscBool   graddiv_weak;   /* -ns_graddiv weak (graddiv_weak.c): the grad-div term as gamma B^T W^-1 B */
+  PetscInt    gd_np;          /* graddiv_weak.c: owned pressure rows of B = dF_p/du (full numbering) ... */
+  PetscInt   *gd_row, *gd_off, *gd_col; /* ... their dofs, CSR offsets, velocity columns (sorted) */
+  double     *gd_val, *gd_w;  /* ... B's values; gamma / W_k (W the lumped P1 mass) */
   double      newton_ewmax;   /* precond.c: -ns_newton_ew_rtolmax (0: the EW rtol_max of the Picard steps too) */
   double      ewmax_user;     /* precond.c: the EW rtol_max in effect for the Picard steps */
   PetscInt    wss_method; /* LM_WSS_*: -ns_wss (auto: consistent on a curved wall, average on a straight-sided one) */
@@ -152,6 +156,13 @@ PetscErrorCode LmNSSetUpLayout(LmNS ns);
 PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J);
 PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx);
 PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx);
+/* the Newton (picard = 0) or Oseen (1) Jacobian at the gathered iterate x (all dofs) into A (assembled) */
+PetscErrorCode LmNSAssembleJacobian(LmNS ns, const PetscScalar *x, int picard, Mat A);
+/* graddiv_weak.c: -ns_graddiv weak */
+PetscErrorCode LmNSWeakGradDivSetUp(LmNS ns);
+PetscErrorCode LmNSWeakGradDivDestroy(LmNS ns);
+PetscErrorCode LmNSWeakGradDivResidual(LmNS ns, Vec F);
+PetscErrorCode LmNSWeakGradDivJacobian(LmNS ns, Mat A, const PetscInt *ia, const PetscInt *ja, PetscScalar *a);
 /* full residual (no Dirichlet elimination) of the gathered solution, 3*nnode velocity rows; serial */
 PetscErrorCode LmNSFullVelocityResidual(LmNS ns, double *R);
 /* the same, complete at the nodes with mark[node] != 0 (only the elements touching them are assembled) */

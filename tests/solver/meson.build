@@ -6,6 +6,7 @@ e = executable('test_poiseuille', 'test_poiseuille.c', solver_testgen, dependenc
 test('solver_poiseuille', e, env : test_env, suite : ['solver'], timeout : 300)
 e = executable('test_parallel', 'test_parallel.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
 test('solver_parallel', find_program('mpiexec'), args : ['-n', '2', e], env : test_env, suite : ['solver'], timeout : 300)
+test('solver_parallel_graddiv_weak', find_program('mpiexec'), args : ['-n', '2', e, '-ns_graddiv', 'weak'], env : test_env, suite : ['solver'], timeout : 300)
 executable('solver_bench_mesh', 'solver_bench_mesh.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
 # the aortic-arch phantom at Re 450 with the default iterative solver on three pipeline boundary-layer meshes
 # (docs/solver.md, 'Arch at Re 450 on sane meshes'): the 1500-triangle mesh (~1 CPU minute for the solve since the
@@ -18,5 +19,7 @@ e = executable('test_poiseuille_volume', 'test_poiseuille_volume.c', dependencie
 test('solver_poiseuille_volume', e, env : test_env, suite : ['solver'], timeout : 300)
 e = executable('test_inlet_profile', 'test_inlet_profile.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
 test('solver_inlet_profile', e, env : test_env, suite : ['solver', 'asan'], timeout : 300)
+e = executable('test_graddiv_weak', 'test_graddiv_weak.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
+test('solver_graddiv_weak', e, env : test_env, suite : ['solver', 'asan'], timeout : 300)
 e = executable('test_pcd', 'test_pcd.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
 test('solver_pcd', e, env : test_env, suite : ['solver', 'asan'], timeout : 300)
