@@ -10,61 +10,12 @@
 #include "lmsolver.h"
 #include "lmtest.h"
 #include "meshgen.h"
-#include <math.h>
-
-typedef struct {
-  double   *u, *p;
-  LmInt     nu, np;
-  LmNSStats st;
-  double    kpn; /* outer Krylov iterations per Newton iteration (Stokes guess excluded) */
-} Run;
-
-static PetscErrorCode run(LmVolume v, const char *const *opt, Run *r, PetscErrorCode *solve_err)
-{
-  LmNS          ns;
-  LmInt         nv, ne;
-  const double *u, *p;
-
-  PetscFunctionBegin;
-  for (int i = 0; opt[i]; i += 2) PetscCall(PetscOptionsSetValue(NULL, opt[i], opt[i + 1]));
-  PetscCall(LmNSCreate(PETSC_COMM_WORLD, &ns));
-  PetscCall(LmNSSetMesh(ns, v));
-  PetscCall(LmNSSetMeshUnit(ns, 1e-3));
-  PetscCall(LmNSSetReynolds(ns, 450));
-  PetscCall(LmNSSetFromOptions(ns));
-  PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
-  *solve_err = LmNSSolve(ns);
-  PetscCall(PetscPopErrorHandler());
-  if (!*solve_err) {
-    PetscCall(LmNSGetStats(ns, &r->st));
-    PetscCall(LmNSGetSolution(ns, &nv, &ne, NULL, &u, &p));
-    r->nu = 3 * (nv + ne);
-    r->np = nv;
-    PetscCall(PetscMalloc1(r->nu, &r->u));
-    PetscCall(PetscMalloc1(r->np, &r->p));
-    for (LmInt i = 0; i < r->nu; i++) r->u[i] = u[i];
-    for (LmInt i = 0; i < r->np; i++) r->p[i] = p[i];
-    r->kpn = r->st.nse_newton_its ? (double)r->st.nse_krylov_its / r->st.nse_newton_its : 0;
-  }
-  PetscCall(LmNSDestroy(&ns));
-  for (int i = 0; opt[i]; i += 2) PetscCall(PetscOptionsClearValue(NULL, opt[i]));
-  PetscFunctionReturn(0);
-}
-
-static double maxrel(const double *a, const double *b, LmInt n)
-{
-  double d = 0, s = 0;
-  for (LmInt i = 0; i < n; i++) {
-    d = PetscMax(d, fabs(a[i] - b[i]));
-    s = PetscMax(s, fabs(b[i]));
-  }
-  return s > 0 ? d / s : d;
-}
+#include "nsrun.h"
 
 int main(int argc, char **argv)
 {
   LmVolume          v = NULL;
-  Run               th = {0}, wd = {0}, wi = {0}, pi = {0};
+  LmTestNSRun       th = {0}, wd = {0}, wi = {0}, pi = {0};
   PetscErrorCode    e_th = 1, e_wd = 1, e_wi = 1, e_pi = 1;
   const char *const o_pi[] = {"-ns_graddiv", "pointwise", NULL};
   const char *const o_wi[] = {"-ns_graddiv", "weak", NULL};
@@ -74,29 +25,26 @@ int main(int argc, char **argv)
 
   LM_TEST_BEGIN(argc, argv);
   LM_TRY(LmTestPipe(1.5, 15, 3, 24, 3, &v));
-  LM_TRY(run(v, o_pi, &pi, &e_pi));
-  LM_TRY(run(v, o_wi, &wi, &e_wi));
-  LM_TRY(run(v, o_th, &th, &e_th));
-  LM_TRY(run(v, o_wd, &wd, &e_wd));
+  LM_TRY(LmTestNSSolve(v, o_pi, &pi, &e_pi));
+  LM_TRY(LmTestNSSolve(v, o_wi, &wi, &e_wi));
+  LM_TRY(LmTestNSSolve(v, o_th, &th, &e_th));
+  LM_TRY(LmTestNSSolve(v, o_wd, &wd, &e_wd));
   LM_EXPECT(!e_th && !e_wd && !e_wi && !e_pi, "solves: Taylor-Hood %d, weak direct %d, weak iterative %d, pointwise %d", (int)e_th, (int)e_wd, (int)e_wi, (int)e_pi);
   if (!e_th && !e_wd) {
-    const double du = maxrel(wd.u, th.u, th.nu), dp = maxrel(wd.p, th.p, th.np);
+    const double du = LmTestMaxRel(wd.u, th.u, th.nu), dp = LmTestMaxRel(wd.p, th.p, th.np);
     printf("graddiv_weak: %d unknowns; -ns_graddiv weak -ns_direct vs -ns_gamma 0 -ns_direct: u %.2e p %.2e (max, relative); Newton its %d vs %d\n", (int)th.st.ndofs, du, dp, (int)wd.st.newton_its, (int)th.st.newton_its);
     LM_EXPECT(du < 1e-8 && dp < 1e-8, "weak grad-div vs plain Taylor-Hood: u %.2e p %.2e", du, dp);
     LM_EXPECT(wd.st.newton_its == th.st.newton_its, "Newton its: weak %d, plain Taylor-Hood %d", (int)wd.st.newton_its, (int)th.st.newton_its);
   }
   if (!e_th && !e_wi && !e_pi) {
-    const double du = maxrel(wi.u, th.u, th.nu), dp = maxrel(wi.p, th.p, th.np);
+    const double du = LmTestMaxRel(wi.u, th.u, th.nu), dp = LmTestMaxRel(wi.p, th.p, th.np);
     printf("graddiv_weak: block preconditioner: weak vs Taylor-Hood u %.2e p %.2e; outer its per Newton step: weak %.1f, pointwise %.1f (ratio %.2f)\n", du, dp, wi.kpn, pi.kpn, wi.kpn / pi.kpn);
     LM_EXPECT(du < 1e-6 && dp < 1e-6, "weak grad-div, iterative, vs plain Taylor-Hood: u %.2e p %.2e", du, dp);
     LM_EXPECT(wi.kpn <= 0.75 * pi.kpn, "outer its per Newton step: weak %.1f vs pointwise %.1f", wi.kpn, pi.kpn);
   }
   {
-    Run *all[] = {&th, &wd, &wi, &pi};
-    for (int i = 0; i < 4; i++) {
-      LM_TRY(PetscFree(all[i]->u));
-      LM_TRY(PetscFree(all[i]->p));
-    }
+    LmTestNSRun *all[] = {&th, &wd, &wi, &pi};
+    for (int i = 0; i < 4; i++) LM_TRY(LmTestNSRunFree(all[i]));
   }
   LM_TRY(LmVolumeDestroy(&v));
   LM_TEST_END();

@@ -12,62 +12,12 @@
 #include "lmsolver.h"
 #include "lmtest.h"
 #include "meshgen.h"
-#include <math.h>
-
-typedef struct {
-  double  *u, *p;
-  LmInt    nu, np;
-  LmNSStats st;
-  double   kpn; /* outer Krylov iterations per Newton iteration (the Newton steps, Stokes guess excluded) */
-} Run;
-
-/* solve the pipe with the options given as name/value pairs (NULL-terminated), keeping the solution */
-static PetscErrorCode run(LmVolume v, const char *const *opt, Run *r, PetscErrorCode *solve_err)
-{
-  LmNS          ns;
-  LmInt         nv, ne;
-  const double *u, *p;
-
-  PetscFunctionBegin;
-  for (int i = 0; opt[i]; i += 2) PetscCall(PetscOptionsSetValue(NULL, opt[i], opt[i + 1]));
-  PetscCall(LmNSCreate(PETSC_COMM_WORLD, &ns));
-  PetscCall(LmNSSetMesh(ns, v));
-  PetscCall(LmNSSetMeshUnit(ns, 1e-3));
-  PetscCall(LmNSSetReynolds(ns, 450));
-  PetscCall(LmNSSetFromOptions(ns));
-  PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
-  *solve_err = LmNSSolve(ns);
-  PetscCall(PetscPopErrorHandler());
-  if (!*solve_err) {
-    PetscCall(LmNSGetStats(ns, &r->st));
-    PetscCall(LmNSGetSolution(ns, &nv, &ne, NULL, &u, &p));
-    r->nu = 3 * (nv + ne);
-    r->np = nv;
-    PetscCall(PetscMalloc1(r->nu, &r->u));
-    PetscCall(PetscMalloc1(r->np, &r->p));
-    for (LmInt i = 0; i < r->nu; i++) r->u[i] = u[i];
-    for (LmInt i = 0; i < r->np; i++) r->p[i] = p[i];
-    r->kpn = r->st.nse_newton_its ? (double)r->st.nse_krylov_its / r->st.nse_newton_its : 0;
-  }
-  PetscCall(LmNSDestroy(&ns));
-  for (int i = 0; opt[i]; i += 2) PetscCall(PetscOptionsClearValue(NULL, opt[i]));
-  PetscFunctionReturn(0);
-}
-
-static double maxrel(const double *a, const double *b, LmInt n)
-{
-  double d = 0, s = 0;
-  for (LmInt i = 0; i < n; i++) {
-    d = PetscMax(d, fabs(a[i] - b[i]));
-    s = PetscMax(s, fabs(b[i]));
-  }
-  return s > 0 ? d / s : d;
-}
+#include "nsrun.h"
 
 int main(int argc, char **argv)
 {
   LmVolume          v = NULL;
-  Run               pcd = {0}, ref = {0}, gd0 = {0}, pcd0 = {0}, none = {0};
+  LmTestNSRun       pcd = {0}, ref = {0}, gd0 = {0}, pcd0 = {0}, none = {0};
   PetscErrorCode    e_pcd = 1, e_ref = 1, e_gd0 = 1, e_pcd0 = 1, e_none = 0;
   const char *const o_pcd[]  = {"-ns_schur", "pcd", NULL};
   const char *const o_ref[]  = {"-ns_direct", "1", NULL};
@@ -77,14 +27,14 @@ int main(int argc, char **argv)
 
   LM_TEST_BEGIN(argc, argv);
   LM_TRY(LmTestPipe(1.5, 15, 3, 24, 3, &v));
-  LM_TRY(run(v, o_pcd, &pcd, &e_pcd));
-  LM_TRY(run(v, o_gd0, &gd0, &e_gd0));
-  LM_TRY(run(v, o_pcd0, &pcd0, &e_pcd0));
-  LM_TRY(run(v, o_none, &none, &e_none));
-  LM_TRY(run(v, o_ref, &ref, &e_ref)); /* last: -ns_direct sets lagging defaults in the options database */
+  LM_TRY(LmTestNSSolve(v, o_pcd, &pcd, &e_pcd));
+  LM_TRY(LmTestNSSolve(v, o_gd0, &gd0, &e_gd0));
+  LM_TRY(LmTestNSSolve(v, o_pcd0, &pcd0, &e_pcd0));
+  LM_TRY(LmTestNSSolve(v, o_none, &none, &e_none));
+  LM_TRY(LmTestNSSolve(v, o_ref, &ref, &e_ref)); /* last: -ns_direct sets lagging defaults in the options database */
   LM_EXPECT(!e_ref && !e_pcd, "solves: -ns_direct error %d, -ns_schur pcd error %d", (int)e_ref, (int)e_pcd);
   if (!e_ref && !e_pcd) {
-    const double du = maxrel(pcd.u, ref.u, ref.nu), dp = maxrel(pcd.p, ref.p, ref.np);
+    const double du = LmTestMaxRel(pcd.u, ref.u, ref.nu), dp = LmTestMaxRel(pcd.p, ref.p, ref.np);
     printf("pcd: %d unknowns, -ns_schur pcd: %d Newton its, %.1f outer Krylov its per Newton step; vs -ns_direct: u %.2e p %.2e (max, relative)\n", (int)ref.st.ndofs, (int)pcd.st.newton_its, pcd.kpn, du, dp);
     LM_EXPECT(du < 1e-6 && dp < 1e-6, "-ns_schur pcd vs -ns_direct: u %.2e p %.2e", du, dp);
   }
@@ -96,11 +46,8 @@ int main(int argc, char **argv)
   printf("pcd: -ns_max_it 1 -ns_re_halvings 2: LmNSSolve error %d (PETSC_ERR_NOT_CONVERGED = %d)\n", (int)e_none, (int)PETSC_ERR_NOT_CONVERGED);
   LM_EXPECT(e_none == PETSC_ERR_NOT_CONVERGED, "a solve that cannot converge: error %d, expected PETSC_ERR_NOT_CONVERGED", (int)e_none);
   {
-    Run *all[] = {&pcd, &ref, &gd0, &pcd0, &none};
-    for (int i = 0; i < 5; i++) {
-      LM_TRY(PetscFree(all[i]->u));
-      LM_TRY(PetscFree(all[i]->p));
-    }
+    LmTestNSRun *all[] = {&pcd, &ref, &gd0, &pcd0, &none};
+    for (int i = 0; i < 5; i++) LM_TRY(LmTestNSRunFree(all[i]));
   }
   LM_TRY(LmVolumeDestroy(&v));
   LM_TEST_END();
