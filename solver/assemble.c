@@ -127,7 +127,7 @@ static void node_neighbours_wide(const LmP2Mesh *m, PetscInt n, const PetscInt *
    a Dirichlet velocity row holds its diagonal only; every other row the velocity dofs of the non-Dirichlet nodes and
    the pressures of the vertices of its node's tets), set with MatSeqAIJSetPreallocationCSR, so that the first
    Jacobian already takes the direct CSR insertion (LmNSFormJacobian) */
-static PetscErrorCode create_seq_pattern(LmNS ns, Mat J)
+static PetscErrorCode create_seq_pattern(LmNS ns, PetscBool wide, Mat J)
 {
   LmP2Mesh *m = &ns->m;
   PetscInt *ia, *ja, *mark, *list, *mark2 = NULL, *list2 = NULL, *cols, *colu, nz = 0;
@@ -138,7 +138,7 @@ static PetscErrorCode create_seq_pattern(LmNS ns, Mat J)
   PetscCall(PetscMalloc1(ns->nnode, &list));
   PetscCall(PetscMalloc1(4 * ns->nnode, &cols));
   colu = cols;
-  if (ns->graddiv_weak) {
+  if (wide) {
     PetscCall(PetscMalloc1(ns->nnode, &mark2));
     PetscCall(PetscMalloc1(ns->nnode, &list2));
     PetscCall(PetscMalloc1(4 * ns->nnode, &colu));
@@ -200,7 +200,7 @@ static PetscErrorCode create_seq_pattern(LmNS ns, Mat J)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
+PetscErrorCode LmNSCreateMatrix(LmNS ns, PetscBool wide, Mat *J)
 {
   LmP2Mesh *m = &ns->m;
   PetscInt  nloc = ns->rend - ns->rstart, *dnz, *onz, *mark, *list, *mark2 = NULL, *list2 = NULL;
@@ -211,7 +211,7 @@ PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
   PetscCall(PetscMalloc1(ns->nnode, &mark));
   PetscCall(PetscMalloc1(ns->nnode, &list));
   for (PetscInt i = 0; i < ns->nnode; i++) mark[i] = -1;
-  if (ns->graddiv_weak && ns->size > 1) {
+  if (wide && ns->size > 1) {
     PetscCall(PetscMalloc1(ns->nnode, &mark2));
     PetscCall(PetscMalloc1(ns->nnode, &list2));
     for (PetscInt i = 0; i < ns->nnode; i++) mark2[i] = -1;
@@ -268,7 +268,7 @@ PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J)
   PetscCall(MatCreate(ns->comm, J));
   PetscCall(MatSetSizes(*J, nloc, nloc, ns->ndof, ns->ndof));
   PetscCall(MatSetType(*J, MATAIJ));
-  if (ns->size == 1) PetscCall(create_seq_pattern(ns, *J));
+  if (ns->size == 1) PetscCall(create_seq_pattern(ns, wide, *J));
   else PetscCall(MatMPIAIJSetPreallocation(*J, 0, dnz, 0, onz));
   PetscCall(MatSetOption(*J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
   PetscCall(PetscFree(dnz));
@@ -453,7 +453,7 @@ PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx)
 }
 
 /* assembles the Newton Jacobian (picard = 0) or the Oseen matrix (picard = 1) at the gathered iterate x into A */
-static PetscErrorCode assemble_matrix(LmNS ns, const PetscScalar *x, int picard, Mat A)
+PetscErrorCode LmNSAssembleJacobian(LmNS ns, const PetscScalar *x, int picard, Mat A)
 {
   LmNSKernelParams kp;
   LmCSR            csr = {NULL, NULL, NULL}, *pcsr = NULL;
@@ -505,13 +505,6 @@ static PetscErrorCode assemble_matrix(LmNS ns, const PetscScalar *x, int picard,
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode LmNSAssembleJacobian(LmNS ns, const PetscScalar *x, int picard, Mat A)
-{
-  PetscFunctionBegin;
-  PetscCall(assemble_matrix(ns, x, picard, A));
-  PetscFunctionReturn(0);
-}
-
 /* -ns_picard_its N, -ns_picard_rtol r: *picard = this Navier-Stokes iteration takes the Oseen matrix as its Jacobian
    (a Picard / defect-correction step): one of the first N iterations of the solve, and (r > 0) the residual not yet
    below r times the first residual of the solve */
@@ -551,10 +544,10 @@ PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx)
   PetscCall(VecGetArrayRead(ns->Xall, &x));
   if (picard) ns->stats.picard_its++;
   if (J != P && J == ns->J && P == ns->P) {
-    PetscCall(assemble_matrix(ns, x, picard, J));
+    PetscCall(LmNSAssembleJacobian(ns, x, picard, J));
     if (picard) PetscCall(MatCopy(J, P, SAME_NONZERO_PATTERN));
-    else PetscCall(assemble_matrix(ns, x, 1, P));
-  } else PetscCall(assemble_matrix(ns, x, picard, P));
+    else PetscCall(LmNSAssembleJacobian(ns, x, 1, P));
+  } else PetscCall(LmNSAssembleJacobian(ns, x, picard, P));
   PetscCall(VecRestoreArrayRead(ns->Xall, &x));
   t1 = cpu_seconds();
   ns->time_jac_total += t1 - t0;

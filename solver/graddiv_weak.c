@@ -25,23 +25,21 @@
   once into a matrix of the narrow pattern) and the weights gamma / W_k.
 
   Collective on ns.  Input: ns with its layout, Xall and ns->gamma set (before ns->J's first assembly).
-  Output: ns->gd_np, gd_row, gd_off, gd_col, gd_val, gd_w (freed by LmNSWeakGradDivDestroy).
+  Output: ns->gd_np, gd_off, gd_col, gd_val, gd_w (freed by LmNSWeakGradDivDestroy).
 @*/
 PetscErrorCode LmNSWeakGradDivSetUp(LmNS ns)
 {
   const LmP2Mesh *m = &ns->m;
   char           *isvel;
   double         *wl;
-  PetscInt        np = 0, nz = 0;
+  PetscInt        np, nz = 0;
   Mat             J0;
 
   PetscFunctionBegin;
   /* the divergence rows do not depend on the iterate: the Stokes Jacobian at zero, in a matrix of the narrow
      pattern (ns->J's first assembly must already carry the stars: in parallel it fixes the pattern) */
   PetscCall(VecZeroEntries(ns->Xall));
-  ns->graddiv_weak = PETSC_FALSE;
-  PetscCall(LmNSCreateMatrix(ns, &J0));
-  ns->graddiv_weak = PETSC_TRUE;
+  PetscCall(LmNSCreateMatrix(ns, PETSC_FALSE, &J0));
   {
     const PetscScalar *x;
     PetscCall(VecGetArrayRead(ns->Xall, &x));
@@ -51,9 +49,8 @@ PetscErrorCode LmNSWeakGradDivSetUp(LmNS ns)
   PetscCall(PetscCalloc1(ns->ndof, &isvel));
   for (PetscInt n = 0; n < ns->nnode; n++)
     for (int c = 0; c < 3; c++) isvel[ns->udof[n] + c] = 1;
-  for (PetscInt v = ns->vrange[ns->rank]; v < ns->vrange[ns->rank + 1]; v++) np++;
-  ns->gd_np = np;
-  PetscCall(PetscMalloc3(np, &ns->gd_row, np + 1, &ns->gd_off, np, &ns->gd_w));
+  np = ns->gd_np = ns->vrange[ns->rank + 1] - ns->vrange[ns->rank];
+  PetscCall(PetscMalloc2(np + 1, &ns->gd_off, np, &ns->gd_w));
   /* lumped P1 mass of the owned vertices: |T| / 4 from every tet at the vertex */
   PetscCall(PetscCalloc1(np, &wl));
   for (PetscInt v = ns->vrange[ns->rank]; v < ns->vrange[ns->rank + 1]; v++)
@@ -74,7 +71,6 @@ PetscErrorCode LmNSWeakGradDivSetUp(LmNS ns)
       const PetscScalar *vals;
       PetscCall(MatGetRow(J0, row, &nc, &cols, &vals));
       if (pass == 0) {
-        ns->gd_row[i] = row;
         ns->gd_off[i] = nz;
         ns->gd_w[i]   = ns->gamma / wl[i];
       }
@@ -105,7 +101,7 @@ PetscErrorCode LmNSWeakGradDivSetUp(LmNS ns)
 PetscErrorCode LmNSWeakGradDivDestroy(LmNS ns)
 {
   PetscFunctionBegin;
-  PetscCall(PetscFree3(ns->gd_row, ns->gd_off, ns->gd_w));
+  PetscCall(PetscFree2(ns->gd_off, ns->gd_w));
   PetscCall(PetscFree2(ns->gd_col, ns->gd_val));
   ns->gd_np = 0;
   PetscFunctionReturn(0);
@@ -127,7 +123,7 @@ PetscErrorCode LmNSWeakGradDivResidual(LmNS ns, Vec F)
   PetscCall(PetscMalloc1(ns->gd_np, &s));
   PetscCall(VecGetArrayRead(F, &f));
   for (PetscInt i = 0; i < ns->gd_np; i++) {
-    s[i] = ns->gd_w[i] * f[ns->gd_row[i] - lo];
+    s[i] = ns->gd_w[i] * f[ns->pdof[ns->vrange[ns->rank] + i] - lo];
     maxn = PetscMax(maxn, ns->gd_off[i + 1] - ns->gd_off[i]);
   }
   PetscCall(VecRestoreArrayRead(F, &f));

@@ -279,7 +279,7 @@ static PetscErrorCode ns_setup(LmNS ns)
   PetscCall(LmNSSetUpInlet(ns));
   /* grad-div parameter: gamma_factor * max(mu, rho U D_h) */
   ns->gamma = ns->gamma_factor * PetscMax(ns->mu, ns->rho * ns->inlet_umean * ns->inlet_dh);
-  PetscCall(LmNSCreateMatrix(ns, &ns->J));
+  PetscCall(LmNSCreateMatrix(ns, ns->graddiv_weak, &ns->J));
   PetscCall(MatCreateVecs(ns->J, &ns->X, &ns->F));
   PetscCall(VecScatterCreateToAll(ns->X, &ns->toall, &ns->Xall));
   PetscCall(SNESCreate(ns->comm, &ns->snes));
@@ -289,7 +289,7 @@ static PetscErrorCode ns_setup(LmNS ns)
     /* the block preconditioner from the Oseen matrix, the Krylov operator the Newton Jacobian: PCFIELDSPLIT then
        takes the operators of its splits and the off-diagonal blocks from the Amat (PETSc: with a separate
        preconditioning matrix, -pc_use_amat -pc_fieldsplit_off_diag_use_amat) */
-    PetscCall(LmNSCreateMatrix(ns, &ns->P));
+    PetscCall(LmNSCreateMatrix(ns, ns->graddiv_weak, &ns->P));
     PetscCall(SNESSetJacobian(ns->snes, ns->J, ns->P, LmNSFormJacobian, ns));
   } else PetscCall(SNESSetJacobian(ns->snes, ns->J, ns->J, LmNSFormJacobian, ns));
   PetscCall(SNESSetTolerances(ns->snes, ns->atol, ns->rtol, 1e-14, ns->max_it, 100000));

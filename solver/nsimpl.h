@@ -138,8 +138,8 @@ struct _p_LmNS {
   PetscBool   vel_p2mg;       /* precond.c: -ns_vel_pc p2mg */
   PetscBool   vel_nearnull;   /* precond.c: -ns_vel_nearnull (rigid-body modes for the velocity AMG) */
   PetscBool   graddiv_weak;   /* -ns_graddiv weak (graddiv_weak.c): the grad-div term as gamma B^T W^-1 B */
-  PetscInt    gd_np;          /* graddiv_weak.c: owned pressure rows of B = dF_p/du (full numbering) ... */
-  PetscInt   *gd_row, *gd_off, *gd_col; /* ... their dofs, CSR offsets, velocity columns (sorted) */
+  PetscInt    gd_np;          /* graddiv_weak.c: rows of B = dF_p/du of the owned vertices (vrange order) ... */
+  PetscInt   *gd_off, *gd_col;/* ... CSR offsets, velocity columns (full numbering, sorted) */
   double     *gd_val, *gd_w;  /* ... B's values; gamma / W_k (W the lumped P1 mass) */
   double      newton_ewmax;   /* precond.c: -ns_newton_ew_rtolmax (0: the EW rtol_max of the Picard steps too) */
   double      ewmax_user;     /* precond.c: the EW rtol_max in effect for the Picard steps */
@@ -153,7 +153,8 @@ enum { LM_PMAT_NEWTON, LM_PMAT_OSEEN };
 
 /* assemble.c */
 PetscErrorCode LmNSSetUpLayout(LmNS ns);
-PetscErrorCode LmNSCreateMatrix(LmNS ns, Mat *J);
+/* the Jacobian's matrix, its pattern exact in serial; wide: with the second-ring velocity couplings of -ns_graddiv weak */
+PetscErrorCode LmNSCreateMatrix(LmNS ns, PetscBool wide, Mat *J);
 PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx);
 PetscErrorCode LmNSFormJacobian(SNES snes, Vec X, Mat J, Mat P, void *ctx);
 /* the Newton (picard = 0) or Oseen (1) Jacobian at the gathered iterate x (all dofs) into A (assembled) */
