@@ -29,7 +29,9 @@ dl = dependency('dl')
 # CHOLMOD (already linked by PETSc) called directly by the remesher's map solves in worker threads;
 # pthreads for those threads (src/remesh/remesh.c, -remesh_threads)
 cholmod = declare_dependency(dependencies : cc.find_library('cholmod'), include_directories : include_directories('/usr/include/suitesparse', is_system : true))
-deps = [petsc, mpi, m, dl, cholmod, dependency('threads')]
+# LAPACK (already linked by PETSc) for the dense patch factorisations of the star smoother (solver/star_smoother.c)
+lapack = cc.find_library('lapack')
+deps = [petsc, mpi, m, dl, cholmod, lapack, dependency('threads')]
 lumen_vtk_sources = []
 lumen_vdb_sources = []
 lumen_tetgen_sources = []

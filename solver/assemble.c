@@ -390,7 +390,7 @@ static void kernel_params(LmNS ns, LmNSKernelParams *k)
 {
   k->rho       = ns->rho * ns->conv_scale;
   k->mu        = ns->mu;
-  k->gamma     = ns->graddiv_weak ? 0 : ns->gamma; /* -ns_graddiv weak: the term is added in graddiv_weak.c */
+  k->gamma     = ns->gamma_pointwise; /* -ns_graddiv weak: the weak term is added in graddiv_weak.c */
   k->force     = ns->force;
   k->force_ctx = ns->force_ctx;
   k->picard    = 0;

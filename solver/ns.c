@@ -230,6 +230,7 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
     ns->graddiv_weak = gd == 1;
   }
   PetscCall(PetscOptionsReal("-ns_gamma", "grad-div parameter as a multiple of max(mu, rho U D_h)", "LmNSSolve", ns->gamma_factor, &ns->gamma_factor, NULL));
+  PetscCall(PetscOptionsReal("-ns_graddiv_pointwise", "with -ns_graddiv weak: a pointwise grad-div term as well, with this multiple of max(mu, rho U D_h) (a consistent stabilisation: it changes the discrete solution)", "LmNSSolve", ns->gamma_pw_factor, &ns->gamma_pw_factor, NULL));
   PetscCall(PetscOptionsString("-ns_inlet_profile", "inlet velocity (m/s, into the fluid) as an expression in x, y, z (mesh units), r (distance to the cap centroid), R (cap radius sqrt(A/pi)); scaled to -ns_flow_rate / -ns_re if given", "LmNSSetInletProfile", ns->inlet_expr_src, ns->inlet_expr_src, sizeof(ns->inlet_expr_src), &set));
   if (set) PetscCall(LmNSSetInletProfile(ns, ns->inlet_expr_src));
   PetscCall(PetscOptionsBool("-ns_curved_wall", "isoparametric P2 wall: wall mid-edge nodes on the smooth wall surface", "LmNSSolve", ns->curved_wall, &ns->curved_wall, NULL));
@@ -257,6 +258,8 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
   PetscCheck(ns->re_steps >= 1 && ns->re_steps <= 60, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_steps %d must be in [1, 60]", (int)ns->re_steps);
   PetscCheck(ns->re_halvings >= 0 && ns->re_halvings <= 20, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_halvings %d must be in [0, 20]", (int)ns->re_halvings);
   PetscCheck(ns->gamma_factor >= 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_gamma %g must be >= 0", ns->gamma_factor);
+  PetscCheck(ns->gamma_pw_factor >= 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_graddiv_pointwise %g must be >= 0", ns->gamma_pw_factor);
+  PetscCheck(ns->gamma_pw_factor == 0 || ns->graddiv_weak, ns->comm, PETSC_ERR_ARG_INCOMP, "-ns_graddiv_pointwise %g needs -ns_graddiv weak (the pointwise form's parameter is -ns_gamma)", ns->gamma_pw_factor);
   PetscCheck(ns->picard_its >= -1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_picard_its %d must be >= 0 (or -1: the default)", (int)ns->picard_its);
   PetscCheck(ns->picard_rtol >= 0 && ns->picard_rtol < 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_picard_rtol %g must be in [0, 1)", ns->picard_rtol);
   PetscCheck(ns->max_it >= 1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_max_it %d must be >= 1", (int)ns->max_it);
@@ -279,6 +282,7 @@ static PetscErrorCode ns_setup(LmNS ns)
   PetscCall(LmNSSetUpInlet(ns));
   /* grad-div parameter: gamma_factor * max(mu, rho U D_h) */
   ns->gamma = ns->gamma_factor * PetscMax(ns->mu, ns->rho * ns->inlet_umean * ns->inlet_dh);
+  ns->gamma_pointwise = ns->graddiv_weak ? ns->gamma_pw_factor * PetscMax(ns->mu, ns->rho * ns->inlet_umean * ns->inlet_dh) : ns->gamma;
   PetscCall(LmNSCreateMatrix(ns, ns->graddiv_weak, &ns->J));
   PetscCall(MatCreateVecs(ns->J, &ns->X, &ns->F));
   PetscCall(VecScatterCreateToAll(ns->X, &ns->toall, &ns->Xall));

@@ -83,6 +83,8 @@ struct _p_LmNS {
   LmP2Mesh    m;
   PetscBool   have_mesh;
   double      rho, mu, unit, gamma_factor, gamma;
+  double      gamma_pw_factor, gamma_pointwise; /* the pointwise grad-div term's parameter: gamma, or with -ns_graddiv
+                                                   weak -ns_graddiv_pointwise x max(mu, rho U D_h) (0 by default) */
   double      flow_rate, re;
   PetscBool   set_q, set_re, direct, curved_wall;
   PetscInt    re_steps, re_halvings, max_it; /* continuation: initial increment 1/re_steps, halvings allowed */
@@ -187,8 +189,16 @@ PetscErrorCode LmNSSolverSetStep(LmNS ns, PetscBool guess);
 PetscErrorCode LmNSCreateSchurPCD(LmNS ns, PetscBool use_pcd, Mat *S);
 /* p2mg.c: the rigid-body near null space of the velocity split, carrying the P2 -> P1 p-multigrid data (collective) */
 PetscErrorCode LmNSVelocityNearNullSpace(LmNS ns, MatNullSpace *nsp);
+/* p2mg.c: the vertex stars of the owned vertices (the vertex's velocity dofs and those of its incident owned edges),
+   CSR over velocity-split global indices (sorted within a star), in vertex order */
+typedef struct {
+  PetscInt  n;
+  PetscInt *off, *idx;
+} LmStarPatches;
 /* p2mg.c: registers the PC type "lmp2mg" (the two-level P2 -> P1 p-multigrid of the velocity split; not collective) */
 PetscErrorCode LmNSRegisterP2MG(void);
+/* star_smoother.c: registers the PC type "lmstar" (multiplicative vertex-star smoother; not collective) */
+PetscErrorCode LmNSRegisterStarSmoother(void);
 /* precond.c: per-iteration solver settings, called by the Jacobian callback; picard = this iteration is a Picard step */
 PetscErrorCode LmNSSolverSetIteration(LmNS ns, PetscBool picard);
 /* p2p1_kernels.c */

@@ -12,7 +12,8 @@
  * of coarse levels where an aggregate is too small for the 3 rotations, so Jacobi/Chebyshev smoothing is needed); the fine level is smoothed by Richardson/SOR (default) or by an additive Schwarz
  * smoother whose subdomains are vertex stars (the dofs of a vertex and of the edges incident to it; Schoeberl's
  * patch smoother for grad-div-dominated operators: J. Schoeberl, Numer. Math. 84 (1999) 97-119; Farrell, Mitchell &
- * Wechsung, SIAM J. Sci. Comput. 41 (2019) A3073), chosen with -fieldsplit_0_p2mg_mg_levels_pc_type asm.
+ * Wechsung, SIAM J. Sci. Comput. 41 (2019) A3073), chosen with -fieldsplit_0_p2mg_mg_levels_pc_type lmstar
+ * (multiplicative, star_smoother.c) or asm (PETSc's additive or multiplicative Schwarz on the same subdomains).
  * This is the p-multigrid of Helenbrook, Mavriplis & Atkins (AIAA J. 41 (2003)) with an algebraic coarse solve.
  *
  * Use: -fieldsplit_0_pc_type lmp2mg (the PC type is registered by LmNSRegisterP2MG).  The PC finds its mesh data
@@ -24,10 +25,9 @@
 #include <stdlib.h>
 
 typedef struct {
-  Mat          P;          /* prolongation P1 -> P2 (velocity split numbering) */
-  MatNullSpace cnsp;       /* rigid-body modes of the coarse (vertex) space */
-  PetscInt     nstar;      /* vertex stars of the owned vertices */
-  PetscInt    *soff, *sidx;/* CSR, velocity split global indices (owned dofs only), sorted */
+  Mat            P;    /* prolongation P1 -> P2 (velocity split numbering) */
+  MatNullSpace   cnsp; /* rigid-body modes of the coarse (vertex) space */
+  LmStarPatches *star; /* the vertex stars (owned by their own container, "lumen_stars") */
 } P2MGData;
 
 static PetscErrorCode p2mg_data_destroy(void *ctx)
@@ -37,9 +37,18 @@ static PetscErrorCode p2mg_data_destroy(void *ctx)
   PetscFunctionBegin;
   PetscCall(MatDestroy(&d->P));
   PetscCall(MatNullSpaceDestroy(&d->cnsp));
-  PetscCall(PetscFree(d->soff));
-  PetscCall(PetscFree(d->sidx));
   PetscCall(PetscFree(d));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode star_data_destroy(void *ctx)
+{
+  LmStarPatches *sp = (LmStarPatches *)ctx;
+
+  PetscFunctionBegin;
+  PetscCall(PetscFree(sp->off));
+  PetscCall(PetscFree(sp->idx));
+  PetscCall(PetscFree(sp));
   PetscFunctionReturn(0);
 }
 
@@ -123,32 +132,47 @@ PetscErrorCode LmNSVelocityNearNullSpace(LmNS ns, MatNullSpace *nsp)
   PetscCall(MatAssemblyBegin(d->P, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(d->P, MAT_FINAL_ASSEMBLY));
   PetscCall(PetscFree(cnum));
-  /* vertex stars of the owned vertices: the vertex and its owned incident edges (3 dofs each) */
+  /* vertex stars, restricted to the owned dofs: the vertex (if owned) and its owned incident edges, 3 dofs each, for
+     every vertex whose star has an owned dof (in parallel an owned edge may have both end vertices on other ranks) */
   {
-    PetscInt *cnt;
-    PetscCall(PetscCalloc1(nvr + 1, &cnt));
+    LmStarPatches *sp;
+    PetscInt      *cnt, *fill, ns_ = 0;
+    PetscCall(PetscNew(&sp));
+    PetscCall(PetscCalloc1(m->nv, &cnt));
+    for (PetscInt v = v0; v < v1; v++) cnt[v] = 1;
     for (PetscInt e = e0; e < e1; e++)
-      for (int k = 0; k < 2; k++) {
-        const PetscInt a = m->ev[2 * e + k];
-        if (a >= v0 && a < v1) cnt[a - v0 + 1]++;
-      }
-    PetscCall(PetscMalloc1(nvr + 1, &d->soff));
-    d->soff[0] = 0;
-    for (PetscInt i = 0; i < nvr; i++) d->soff[i + 1] = d->soff[i] + 3 * (1 + cnt[i + 1]);
-    PetscCall(PetscMalloc1(d->soff[nvr], &d->sidx));
-    for (PetscInt i = 0; i < nvr; i++) {
-      for (int c = 0; c < 3; c++) d->sidx[d->soff[i] + c] = vstart + 3 * i + c;
-      cnt[i + 1] = 3;
+      for (int k = 0; k < 2; k++) cnt[m->ev[2 * e + k]]++;
+    for (PetscInt v = 0; v < m->nv; v++) ns_ += cnt[v] > 0;
+    PetscCall(PetscMalloc1(ns_ + 1, &sp->off));
+    PetscCall(PetscMalloc1(m->nv, &fill)); /* vertex -> its star (-1: none), then the fill position */
+    sp->off[0] = 0;
+    sp->n      = 0;
+    for (PetscInt v = 0; v < m->nv; v++) {
+      fill[v] = -1;
+      if (!cnt[v]) continue;
+      fill[v]            = sp->n;
+      sp->off[sp->n + 1] = sp->off[sp->n] + 3 * cnt[v];
+      sp->n++;
     }
+    PetscCall(PetscMalloc1(sp->off[sp->n], &sp->idx));
+    for (PetscInt v = 0; v < m->nv; v++)
+      if (fill[v] >= 0) cnt[v] = sp->off[fill[v]];
+    for (PetscInt v = v0; v < v1; v++)
+      for (int c = 0; c < 3; c++) sp->idx[cnt[v]++] = vstart + 3 * (v - v0) + c;
     for (PetscInt e = e0; e < e1; e++)
       for (int k = 0; k < 2; k++) {
         const PetscInt a = m->ev[2 * e + k];
-        if (a < v0 || a >= v1) continue;
-        for (int c = 0; c < 3; c++) d->sidx[d->soff[a - v0] + cnt[a - v0 + 1]++] = vstart + 3 * nvr + 3 * (e - e0) + c;
+        for (int c = 0; c < 3; c++) sp->idx[cnt[a]++] = vstart + 3 * nvr + 3 * (e - e0) + c;
       }
-    for (PetscInt i = 0; i < nvr; i++) PetscCall(PetscSortInt(d->soff[i + 1] - d->soff[i], d->sidx + d->soff[i]));
-    d->nstar = nvr;
+    for (PetscInt i = 0; i < sp->n; i++) PetscCall(PetscSortInt(sp->off[i + 1] - sp->off[i], sp->idx + sp->off[i]));
+    PetscCall(PetscFree(fill));
     PetscCall(PetscFree(cnt));
+    d->star = sp;
+    PetscCall(PetscContainerCreate(PETSC_COMM_SELF, &cont));
+    PetscCall(PetscContainerSetPointer(cont, sp));
+    PetscCall(PetscContainerSetUserDestroy(cont, star_data_destroy));
+    PetscCall(PetscObjectCompose((PetscObject)*nsp, "lumen_stars", (PetscObject)cont));
+    PetscCall(PetscContainerDestroy(&cont));
   }
   PetscCall(PetscContainerCreate(PETSC_COMM_SELF, &cont));
   PetscCall(PetscContainerSetPointer(cont, d));
@@ -211,11 +235,12 @@ static PetscErrorCode PCSetUp_P2MG(PC pc)
     if (asm_) {
       /* vertex-star subdomains (owned dofs), one per owned vertex */
       IS *is;
-      PetscCall(PetscMalloc1(s->d->nstar, &is));
-      for (PetscInt i = 0; i < s->d->nstar; i++) PetscCall(ISCreateGeneral(PETSC_COMM_SELF, s->d->soff[i + 1] - s->d->soff[i], s->d->sidx + s->d->soff[i], PETSC_COPY_VALUES, &is[i]));
-      PetscCall(PCASMSetLocalSubdomains(spc, s->d->nstar, is, NULL));
+      const LmStarPatches *sp = s->d->star;
+      PetscCall(PetscMalloc1(sp->n, &is));
+      for (PetscInt i = 0; i < sp->n; i++) PetscCall(ISCreateGeneral(PETSC_COMM_SELF, sp->off[i + 1] - sp->off[i], sp->idx + sp->off[i], PETSC_COPY_VALUES, &is[i]));
+      PetscCall(PCASMSetLocalSubdomains(spc, sp->n, is, NULL));
       PetscCall(PCASMSetOverlap(spc, 0));
-      for (PetscInt i = 0; i < s->d->nstar; i++) PetscCall(ISDestroy(&is[i]));
+      for (PetscInt i = 0; i < sp->n; i++) PetscCall(ISDestroy(&is[i]));
       PetscCall(PetscFree(is));
     }
   } else PetscCall(PCSetOperators(s->mg, pc->mat, A));
@@ -284,5 +309,6 @@ PetscErrorCode LmNSRegisterP2MG(void)
 {
   PetscFunctionBegin;
   PetscCall(PCRegister("lmp2mg", PCCreate_P2MG));
+  PetscCall(LmNSRegisterStarSmoother());
   PetscFunctionReturn(0);
 }

@@ -47,9 +47,10 @@ PetscErrorCode LmNSComputeWSS(LmNS ns, LmWallField *w)
      consistent flux resolves them (19 % mean error on the coarse lumen pipe), nodal averaging smooths them (5 %).
      The consistent flux also carries the grad-div term gamma (div u_h, div phi_i) of the residual: with gamma >> mu
      (gamma = 450 mu at Re 450) it dominates the shear (10x the WSS on the aortic-arch phantom), so auto takes it only
-     where gamma <= mu (Stokes, low Re or -ns_gamma small), or with -ns_graddiv weak (its term is not part of the
-     element residual and vanishes with F_p at the solution) */
-  if (method == LM_WSS_AUTO) method = ns->curved_wall && (ns->graddiv_weak || ns->gamma <= 1.0001 * ns->mu) ? LM_WSS_CONSISTENT : LM_WSS_AVERAGE;
+     where the pointwise gamma <= mu (Stokes, low Re or -ns_gamma small), e.g. with -ns_graddiv weak (the weak term
+     is not part of the element residual and vanishes with F_p at the solution) unless -ns_graddiv_pointwise adds
+     a pointwise term */
+  if (method == LM_WSS_AUTO) method = ns->curved_wall && ns->gamma_pointwise <= 1.0001 * ns->mu ? LM_WSS_CONSISTENT : LM_WSS_AVERAGE;
   PetscCall(PetscMalloc1(ns->nnode, &loc));
   for (PetscInt i = 0; i < ns->nnode; i++) loc[i] = -1;
   for (LmInt b = 0; b < m->nbf; b++) {

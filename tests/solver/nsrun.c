@@ -13,9 +13,9 @@ PetscErrorCode LmTestNSSolve(LmVolume v, const char *const *opt, LmTestNSRun *r,
   PetscCall(LmNSSetMesh(ns, v));
   PetscCall(LmNSSetMeshUnit(ns, 1e-3));
   PetscCall(LmNSSetReynolds(ns, 450));
-  PetscCall(LmNSSetFromOptions(ns));
   PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
-  *solve_err = LmNSSolve(ns);
+  *solve_err = LmNSSetFromOptions(ns);
+  if (!*solve_err) *solve_err = LmNSSolve(ns);
   PetscCall(PetscPopErrorHandler());
   if (!*solve_err) {
     PetscCall(LmNSGetStats(ns, &r->st));

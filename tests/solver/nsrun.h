@@ -11,8 +11,8 @@ typedef struct {
 } LmTestNSRun;
 
 /* LmTestNSSolve - solve mesh v (mm) at Re 450 with the options given as name/value pairs (NULL-terminated, set
-   for this run only), keeping the solution in r (r->u, r->p PetscMalloc'ed: LmTestNSRunFree); the solve's error
-   code in *solve_err (errors of the solve are returned, not raised).  Collective on PETSC_COMM_WORLD. */
+   for this run only), keeping the solution in r (r->u, r->p PetscMalloc'ed: LmTestNSRunFree); the error
+   code of the options or the solve in *solve_err (returned, not raised).  Collective on PETSC_COMM_WORLD. */
 PetscErrorCode LmTestNSSolve(LmVolume v, const char *const *opt, LmTestNSRun *r, PetscErrorCode *solve_err);
 PetscErrorCode LmTestNSRunFree(LmTestNSRun *r);
 /* max |a - b| / max |b| over n values */
