@@ -281,8 +281,11 @@ static PetscErrorCode ns_setup(LmNS ns)
   PetscCall(LmNSSetUpLayout(ns));
   PetscCall(LmNSSetUpInlet(ns));
   /* grad-div parameter: gamma_factor * max(mu, rho U D_h) */
-  ns->gamma = ns->gamma_factor * PetscMax(ns->mu, ns->rho * ns->inlet_umean * ns->inlet_dh);
-  ns->gamma_pointwise = ns->graddiv_weak ? ns->gamma_pw_factor * PetscMax(ns->mu, ns->rho * ns->inlet_umean * ns->inlet_dh) : ns->gamma;
+  {
+    const double gref = PetscMax(ns->mu, ns->rho * ns->inlet_umean * ns->inlet_dh);
+    ns->gamma           = ns->gamma_factor * gref;
+    ns->gamma_pointwise = ns->graddiv_weak ? ns->gamma_pw_factor * gref : ns->gamma;
+  }
   PetscCall(LmNSCreateMatrix(ns, ns->graddiv_weak, &ns->J));
   PetscCall(MatCreateVecs(ns->J, &ns->X, &ns->F));
   PetscCall(VecScatterCreateToAll(ns->X, &ns->toall, &ns->Xall));

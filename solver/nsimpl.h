@@ -189,8 +189,9 @@ PetscErrorCode LmNSSolverSetStep(LmNS ns, PetscBool guess);
 PetscErrorCode LmNSCreateSchurPCD(LmNS ns, PetscBool use_pcd, Mat *S);
 /* p2mg.c: the rigid-body near null space of the velocity split, carrying the P2 -> P1 p-multigrid data (collective) */
 PetscErrorCode LmNSVelocityNearNullSpace(LmNS ns, MatNullSpace *nsp);
-/* p2mg.c: the vertex stars of the owned vertices (the vertex's velocity dofs and those of its incident owned edges),
-   CSR over velocity-split global indices (sorted within a star), in vertex order */
+/* p2mg.c: the vertex stars restricted to the owned dofs (the vertex's velocity dofs if it is owned, those of its
+   owned incident edges), of every vertex with such a dof; CSR over velocity-split global indices (sorted within a
+   star), in vertex order */
 typedef struct {
   PetscInt  n;
   PetscInt *off, *idx;

@@ -14,8 +14,8 @@
  * step, symmetric 6.1; a sweep ordered by the distance from the inlet along mesh edges (downwind, as for a
  * convection-dominated Gauss-Seidel) was worse too (7.4), and did not help on the aortic arch, so it was dropped.
  *
- * In parallel each rank sweeps over the stars of its owned vertices with its diagonal block (dofs of other ranks
- * dropped from the patch, their couplings ignored): multiplicative within a rank, additive across ranks.
+ * In parallel each rank sweeps over the stars that hold one of its dofs, restricted to its own dofs, with its
+ * diagonal block (couplings to other ranks ignored): multiplicative within a rank, additive across ranks.
  *
  * This is what PCASM with -pc_asm_local_type multiplicative and one subdomain per vertex computes, without one
  * KSP, one sub-matrix and two scatters per vertex: the sweep reads the rows of the patch straight from the CSR
@@ -33,7 +33,7 @@ static const char *const StarSweeps[] = {"forward", "backward", "symmetric", "St
 typedef struct {
   const LmStarPatches *sp;
   PetscInt      n;      /* patches kept (non-empty after dropping other ranks' dofs) */
-  PetscInt     *pid;    /* patch -> index into sp (sweep order) */
+  PetscInt     *pid;    /* patch -> its index in sp (for the error message) */
   PetscInt     *off;    /* n+1: offsets of the local dofs (local row numbers) */
   PetscInt     *dof;
   PetscInt     *luoff;  /* n+1: offsets of the LU factors (k^2 each) */
@@ -41,6 +41,7 @@ typedef struct {
   PetscBLASInt *piv;
   PetscScalar  *work;
   PetscInt      kmax;
+  PetscInt      nnz;    /* matrix entries in the rows of all patches (one sweep reads them once) */
   StarSweep     sweep;
   Mat           Ad;     /* the local diagonal block (a reference) */
 } PC_Star;
@@ -94,9 +95,8 @@ static PetscErrorCode PCSetUp_Star(PC pc)
     s->off[0] = s->luoff[0] = 0;
     s->n = 0;
     s->kmax = 0;
-    for (PetscInt q = 0; q < sp->n; q++) {
-      const PetscInt i = q;
-      PetscInt       k = 0;
+    for (PetscInt i = 0; i < sp->n; i++) {
+      PetscInt k = 0;
       for (PetscInt j = sp->off[i]; j < sp->off[i + 1]; j++)
         if (sp->idx[j] >= rstart && sp->idx[j] < rend) s->dof[nd + k++] = sp->idx[j] - rstart;
       if (!k) continue;
@@ -109,7 +109,7 @@ static PetscErrorCode PCSetUp_Star(PC pc)
     }
     PetscCall(PetscMalloc1(nlu, &s->lu));
     PetscCall(PetscMalloc1(nd, &s->piv));
-    PetscCall(PetscMalloc1(2 * s->kmax, &s->work));
+    PetscCall(PetscMalloc1(s->kmax, &s->work));
   }
   /* factorise every patch block */
   PetscCall(MatGetRowIJ(Ad, 0, PETSC_FALSE, PETSC_FALSE, &nrow, &ia, &ja, &done));
@@ -117,12 +117,16 @@ static PetscErrorCode PCSetUp_Star(PC pc)
   PetscCall(MatSeqAIJGetArrayRead(Ad, &aa));
   PetscCall(PetscMalloc1(nloc, &pos));
   for (PetscInt r = 0; r < nloc; r++) pos[r] = -1;
+  s->nnz = 0;
   for (PetscInt q = 0; q < s->n; q++) {
     const PetscInt *d = s->dof + s->off[q];
     const PetscInt  k = s->off[q + 1] - s->off[q];
     PetscScalar    *B = s->lu + s->luoff[q];
     PetscBLASInt    bk, info;
-    for (PetscInt a = 0; a < k; a++) pos[d[a]] = a;
+    for (PetscInt a = 0; a < k; a++) {
+      pos[d[a]] = a;
+      s->nnz += ia[d[a] + 1] - ia[d[a]];
+    }
     PetscCall(PetscArrayzero(B, k * k));
     for (PetscInt a = 0; a < k; a++) /* row a of the patch, column-major storage */
       for (PetscInt j = ia[d[a]]; j < ia[d[a] + 1]; j++)
@@ -166,7 +170,7 @@ static PetscErrorCode PCApply_Star(PC pc, Vec bv, Vec xv)
   const PetscInt    *ia, *ja;
   const PetscScalar *aa, *b;
   PetscScalar       *x;
-  PetscInt           nrow, nnz = 0;
+  PetscInt           nrow;
   PetscBool          done;
 
   PetscFunctionBegin;
@@ -179,9 +183,7 @@ static PetscErrorCode PCApply_Star(PC pc, Vec bv, Vec xv)
     for (PetscInt q = 0; q < s->n; q++) PetscCall(star_correct(s, q, ia, ja, aa, b, x));
   if (s->sweep != STAR_FORWARD)
     for (PetscInt q = s->n - 1; q >= 0; q--) PetscCall(star_correct(s, q, ia, ja, aa, b, x));
-  for (PetscInt q = 0; q < s->n; q++)
-    for (PetscInt a = s->off[q]; a < s->off[q + 1]; a++) nnz += ia[s->dof[a] + 1] - ia[s->dof[a]];
-  PetscCall(PetscLogFlops((s->sweep == STAR_SYMMETRIC ? 2.0 : 1.0) * (2.0 * nnz + 2.0 * (double)s->luoff[s->n])));
+  PetscCall(PetscLogFlops((s->sweep == STAR_SYMMETRIC ? 2.0 : 1.0) * (2.0 * s->nnz + 2.0 * (double)s->luoff[s->n])));
   PetscCall(VecRestoreArray(xv, &x));
   PetscCall(VecRestoreArrayRead(bv, &b));
   PetscCall(MatSeqAIJRestoreArrayRead(s->Ad, &aa));
