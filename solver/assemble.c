@@ -391,6 +391,7 @@ static void kernel_params(LmNS ns, LmNSKernelParams *k)
   k->rho       = ns->rho * ns->conv_scale;
   k->mu        = ns->mu;
   k->gamma     = ns->gamma_pointwise; /* -ns_graddiv weak: the weak term is added in graddiv_weak.c */
+  k->supg      = ns->supg;
   k->force     = ns->force;
   k->force_ctx = ns->force_ctx;
   k->picard    = 0;
@@ -421,6 +422,7 @@ PetscErrorCode LmNSFormFunction(SNES snes, Vec X, Vec F, void *ctx)
       LmP2MeshTetX(m, t, X10);
       LmP2P1ResidualIso(X10, ue, pe, &kp, R);
     } else LmP2P1Residual(X4, ue, pe, &kp, R);
+    if (kp.supg > 0 && kp.rho > 0) LmP2P1SUPGResidual(X4, ue, pe, &kp, LmP2P1SUPGTau(X4, ue, &kp), R);
     PetscCall(vec_add(F, 34, idx, R));
   }
   if (ns->traction) {
@@ -485,6 +487,7 @@ PetscErrorCode LmNSAssembleJacobian(LmNS ns, const PetscScalar *x, int picard, M
       LmP2MeshTetX(&ns->m, t, X10);
       LmP2P1JacobianIso(X10, ue, &kp, K);
     } else LmP2P1Jacobian(X4, ue, &kp, K);
+    if (kp.supg > 0 && kp.rho > 0) LmP2P1SUPGJacobian(X4, ue, pe, &kp, LmP2P1SUPGTau(X4, ue, &kp), K);
     PetscCall(mat_add_sorted(A, pcsr, idx, K));
   }
   if (ns->gd_off) PetscCall(LmNSWeakGradDivJacobian(ns, A, pcsr ? pcsr->ia : NULL, pcsr ? pcsr->ja : NULL, pcsr ? pcsr->a : NULL));

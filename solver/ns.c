@@ -230,6 +230,7 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
     ns->graddiv_weak = gd == 1;
   }
   PetscCall(PetscOptionsReal("-ns_gamma", "grad-div parameter as a multiple of max(mu, rho U D_h)", "LmNSSolve", ns->gamma_factor, &ns->gamma_factor, NULL));
+  PetscCall(PetscOptionsReal("-ns_supg", "SUPG stabilisation of the momentum equation: factor of tau_K (0 = off, 1 = the standard tau; solver/supg.c)", "LmNSSolve", ns->supg, &ns->supg, NULL));
   PetscCall(PetscOptionsReal("-ns_graddiv_pointwise", "with -ns_graddiv weak: a pointwise grad-div term as well, with this multiple of max(mu, rho U D_h) (a consistent stabilisation: it changes the discrete solution)", "LmNSSolve", ns->gamma_pw_factor, &ns->gamma_pw_factor, NULL));
   PetscCall(PetscOptionsString("-ns_inlet_profile", "inlet velocity (m/s, into the fluid) as an expression in x, y, z (mesh units), r (distance to the cap centroid), R (cap radius sqrt(A/pi)); scaled to -ns_flow_rate / -ns_re if given", "LmNSSetInletProfile", ns->inlet_expr_src, ns->inlet_expr_src, sizeof(ns->inlet_expr_src), &set));
   if (set) PetscCall(LmNSSetInletProfile(ns, ns->inlet_expr_src));
@@ -258,6 +259,7 @@ PetscErrorCode LmNSSetFromOptions(LmNS ns)
   PetscCheck(ns->re_steps >= 1 && ns->re_steps <= 60, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_steps %d must be in [1, 60]", (int)ns->re_steps);
   PetscCheck(ns->re_halvings >= 0 && ns->re_halvings <= 20, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_re_halvings %d must be in [0, 20]", (int)ns->re_halvings);
   PetscCheck(ns->gamma_factor >= 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_gamma %g must be >= 0", ns->gamma_factor);
+  PetscCheck(ns->supg >= 0 && ns->supg <= 100, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_supg %g must be in [0, 100]", ns->supg);
   PetscCheck(ns->gamma_pw_factor >= 0, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_graddiv_pointwise %g must be >= 0", ns->gamma_pw_factor);
   PetscCheck(ns->gamma_pw_factor == 0 || ns->graddiv_weak, ns->comm, PETSC_ERR_ARG_INCOMP, "-ns_graddiv_pointwise %g needs -ns_graddiv weak (the pointwise form's parameter is -ns_gamma)", ns->gamma_pw_factor);
   PetscCheck(ns->picard_its >= -1, ns->comm, PETSC_ERR_ARG_OUTOFRANGE, "-ns_picard_its %d must be >= 0 (or -1: the default)", (int)ns->picard_its);

@@ -83,6 +83,7 @@ struct _p_LmNS {
   LmP2Mesh    m;
   PetscBool   have_mesh;
   double      rho, mu, unit, gamma_factor, gamma;
+  double      supg;                             /* -ns_supg: SUPG factor (0 = off) */
   double      gamma_pw_factor, gamma_pointwise; /* the pointwise grad-div term's parameter: gamma, or with -ns_graddiv
                                                    weak -ns_graddiv_pointwise x max(mu, rho U D_h) (0 by default) */
   double      flow_rate, re;
@@ -205,6 +206,7 @@ PetscErrorCode LmNSSolverSetIteration(LmNS ns, PetscBool picard);
 /* p2p1_kernels.c */
 typedef struct {
   double rho, mu, gamma;
+  double supg; /* SUPG: the factor s of tau_K (solver/supg.c), 0 = off */
   LmNSPointFn force;
   void       *force_ctx;
   int         picard; /* Jacobian kernels: 1 = Oseen (Picard) linearisation, without the Newton reaction term
@@ -215,5 +217,9 @@ void LmP2P1Jacobian(const double X[4][3], const double ue[30], const LmNSKernelP
 /* p2p1_iso.c: the same on a curved (10-node) tetrahedron */
 void LmP2P1ResidualIso(const double X[10][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double R[34]);
 void LmP2P1JacobianIso(const double X[10][3], const double ue[30], const LmNSKernelParams *k, double K[34 * 34]);
+/* supg.c: the SUPG term added to an element residual / Jacobian (straight geometry X: the vertices) */
+double LmP2P1SUPGTau(const double X[4][3], const double ue[30], const LmNSKernelParams *k);
+void   LmP2P1SUPGResidual(const double X[4][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double tau, double R[34]);
+void   LmP2P1SUPGJacobian(const double X[4][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double tau, double K[34 * 34]);
 
 #endif

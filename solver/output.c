@@ -83,7 +83,7 @@ static PetscErrorCode write_summary(LmNS ns, const LmWallField *w, const char *p
   PetscCall(LmFileOpenAtomic(path, "w", &f));
   fp = f.fp;
   fprintf(fp, "{\n  \"mesh\": {\"vertices\": %d, \"tetrahedra\": %d, \"p2_nodes\": %d, \"unknowns\": %d, \"unit_m\": %.6g},\n", (int)m->nv, (int)m->ntet, (int)ns->nnode, (int)ns->ndof, ns->unit);
-  fprintf(fp, "  \"fluid\": {\"rho\": %.8g, \"mu\": %.8g, \"grad_div_gamma\": %.8g, \"grad_div\": \"%s\", \"grad_div_pointwise_gamma\": %.8g},\n", ns->rho, ns->mu, ns->gamma, ns->graddiv_weak ? "weak" : "pointwise", ns->gamma_pointwise);
+  fprintf(fp, "  \"fluid\": {\"rho\": %.8g, \"mu\": %.8g, \"grad_div_gamma\": %.8g, \"grad_div\": \"%s\", \"grad_div_pointwise_gamma\": %.8g, \"supg\": %.8g},\n", ns->rho, ns->mu, ns->gamma, ns->graddiv_weak ? "weak" : "pointwise", ns->gamma_pointwise, ns->supg);
   fprintf(fp, "  \"inlet\": {\"flow_rate\": %.10g, \"area\": %.10g, \"hydraulic_diameter\": %.10g, \"mean_velocity\": %.10g, \"reynolds\": %.6g},\n", ns->inlet_q, ns->inlet_area, ns->inlet_dh, ns->inlet_umean, ns->rho * ns->inlet_umean * ns->inlet_dh / ns->mu);
   for (int pass = 0; pass < 3; pass++) {
     const char *key[3] = {"flow_rates", "mean_pressures", "areas"};

@@ -27,3 +27,5 @@ e = executable('test_pcd', 'test_pcd.c', 'nsrun.c', solver_testgen, dependencies
 test('solver_pcd', e, env : test_env, suite : ['solver', 'asan'], timeout : 300)
 e = executable('test_star_smoother', 'test_star_smoother.c', 'nsrun.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
 test('solver_star_smoother', e, env : test_env, suite : ['solver', 'asan'], timeout : 300)
+e = executable('test_supg', 'test_supg.c', 'nsrun.c', solver_testgen, dependencies : lumen_dep, include_directories : test_inc)
+test('solver_supg', e, env : test_env, suite : ['solver', 'asan'], timeout : 300)
