@@ -61,7 +61,8 @@ PETSC_EXTERN PetscErrorCode LmNSSetOutletTraction(LmNS ns, LmNSPointFn h, void *
    -ns_re_halvings -ns_gamma -ns_direct -ns_rtol -ns_atol -ns_max_it, -ns_pmat newton|oseen (the block
    preconditioner built from the Oseen matrix; sets PCSetUseAmat and PCFieldSplitSetOffDiagUseAmat), -ns_picard_its N
    and -ns_picard_rtol r (the first N iterations of each Navier-Stokes solve are Picard steps: the Oseen matrix as
-   the Jacobian), and -mesh_unit mm|cm|m.  Collective. */
+   the Jacobian), -ns_supg S (SUPG stabilisation of the momentum equation, tau_K times S; 0 = off, the default;
+   solver/supg.c), and -mesh_unit mm|cm|m.  Collective. */
 PETSC_EXTERN PetscErrorCode LmNSSetFromOptions(LmNS ns);
 /* LmNSGetNodes - the P2 node numbering, valid right after LmNSSetMesh (before the solve): nodes 0..nv-1 are the
    mesh vertices, nodes nv..nv+ne-1 the edge midpoints, edge e joining vertices edges[2e], edges[2e+1].  Use it to
