@@ -20,17 +20,17 @@
  * (tau rho phi_j d_d phi_i r_c), the reaction in r and tau_K itself (the term is linear in tau_K, so this is the
  * rank-one (R_supg / tau) (d tau / d u)^T); the Oseen (Picard) matrix keeps only the convection by the frozen u, at
  * fixed tau_K. The pressure columns get tau rho (u . grad phi_i) d_c psi_k, so the velocity-pressure block is no
- * longer the transpose of the pressure-velocity block. tests/solver/test_supg.c checks both against finite
- * differences. */
+ * longer the transpose of the pressure-velocity block. tests/solver/test_supg.c checks the Newton matrix against
+ * finite differences and the Oseen matrix by J(u) [u; p] = R(u, p). */
 #include "nsimpl.h"
 #include <math.h>
 #include <string.h>
 
 typedef struct {
-  double lap[10], g[4][3], vol;
+  double lap[10], g[4][3], vol, lapu[3], gp[3]; /* lap phi_i, grad L_a, volume, lap u and grad p (constant on K) */
 } SUPGTet;
 
-static void supg_setup(const double X[4][3], SUPGTet *s)
+static void supg_setup(const double X[4][3], const double ue[30], const double pe[4], SUPGTet *s)
 {
   s->vol = PetscAbsReal(LmTetGeometry(X, s->g)) / 6.0;
   for (int a = 0; a < 4; a++) s->lap[a] = 4 * (s->g[a][0] * s->g[a][0] + s->g[a][1] * s->g[a][1] + s->g[a][2] * s->g[a][2]);
@@ -38,20 +38,35 @@ static void supg_setup(const double X[4][3], SUPGTet *s)
     const int a = LmTetEdge[e][0], b = LmTetEdge[e][1];
     s->lap[4 + e] = 8 * (s->g[a][0] * s->g[b][0] + s->g[a][1] * s->g[b][1] + s->g[a][2] * s->g[b][2]);
   }
+  for (int c = 0; c < 3; c++) s->lapu[c] = s->gp[c] = 0;
+  for (int i = 0; i < 10; i++)
+    for (int c = 0; c < 3; c++) s->lapu[c] += s->lap[i] * ue[3 * i + c];
+  for (int a = 0; a < 4; a++)
+    for (int c = 0; c < 3; c++) s->gp[c] += pe[a] * s->g[a][c];
 }
 
-double LmP2P1SUPGTau(const double X[4][3], const double ue[30], const LmNSKernelParams *k)
+/* the metric tensor G = 2 sum_a grad L_a grad L_a^T, the velocity u_K at the centroid and the P2 basis there */
+static void centroid_metric(const double X[4][3], const double ue[30], double G[3][3], double uc[3], double phi[10])
 {
   const double Lc[4] = {0.25, 0.25, 0.25, 0.25};
-  double       g[4][3], G[3][3] = {{0}}, phi[10], uc[3] = {0, 0, 0}, uGu = 0, GG = 0;
+  double       g[4][3];
 
   (void)LmTetGeometry(X, g);
+  memset(G, 0, 9 * sizeof(double));
   for (int a = 0; a < 4; a++)
     for (int r = 0; r < 3; r++)
       for (int c = 0; c < 3; c++) G[r][c] += 2 * g[a][r] * g[a][c];
   LmP2Eval(Lc, phi);
+  uc[0] = uc[1] = uc[2] = 0;
   for (int i = 0; i < 10; i++)
     for (int c = 0; c < 3; c++) uc[c] += phi[i] * ue[3 * i + c];
+}
+
+double LmP2P1SUPGTau(const double X[4][3], const double ue[30], const LmNSKernelParams *k)
+{
+  double G[3][3], uc[3], phi[10], uGu = 0, GG = 0;
+
+  centroid_metric(X, ue, G, uc, phi);
   for (int r = 0; r < 3; r++)
     for (int c = 0; c < 3; c++) {
       uGu += uc[r] * G[r][c] * uc[c];
@@ -72,8 +87,8 @@ static void eval_u(const double phi[10], const double dphi[10][3], const double 
     }
 }
 
-/* the strong momentum residual r at a point (lapu = lap u, gp = grad p: constant on the tetrahedron) */
-static void strong_residual(const LmNSKernelParams *k, const double X[4][3], const double L[4], const double u[3], const double G[3][3], const double lapu[3], const double gp[3], double r[3])
+/* the strong momentum residual r at a point */
+static void strong_residual(const LmNSKernelParams *k, const double X[4][3], const double L[4], const double u[3], const double G[3][3], const SUPGTet *s, double r[3])
 {
   double f[3] = {0, 0, 0};
 
@@ -83,20 +98,15 @@ static void strong_residual(const LmNSKernelParams *k, const double X[4][3], con
       for (int d = 0; d < 3; d++) xq[d] += L[j] * X[j][d];
     k->force(xq, f, k->force_ctx);
   }
-  for (int c = 0; c < 3; c++) r[c] = k->rho * (u[0] * G[c][0] + u[1] * G[c][1] + u[2] * G[c][2]) - k->mu * lapu[c] + gp[c] - f[c];
+  for (int c = 0; c < 3; c++) r[c] = k->rho * (u[0] * G[c][0] + u[1] * G[c][1] + u[2] * G[c][2]) - k->mu * s->lapu[c] + s->gp[c] - f[c];
 }
 
 /* adds the SUPG term with the given tau (LmP2P1SUPGTau) to the element residual R (34 entries: 30 velocity, 4 pressure) */
 void LmP2P1SUPGResidual(const double X[4][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double tau, double R[34])
 {
   SUPGTet s;
-  double  lapu[3] = {0, 0, 0}, gp[3] = {0, 0, 0};
 
-  supg_setup(X, &s);
-  for (int i = 0; i < 10; i++)
-    for (int c = 0; c < 3; c++) lapu[c] += s.lap[i] * ue[3 * i + c];
-  for (int a = 0; a < 4; a++)
-    for (int c = 0; c < 3; c++) gp[c] += pe[a] * s.g[a][c];
+  supg_setup(X, ue, pe, &s);
   for (int q = 0; q < LM_TET_NQ; q++) {
     const double *L = LmTetQ14[q];
     const double  w = L[4] * s.vol * tau * k->rho;
@@ -105,7 +115,7 @@ void LmP2P1SUPGResidual(const double X[4][3], const double ue[30], const double 
     LmP2Eval(L, phi);
     LmP2Grad(L, s.g, dphi);
     eval_u(phi, dphi, ue, u, G);
-    strong_residual(k, X, L, u, G, lapu, gp, r);
+    strong_residual(k, X, L, u, G, &s, r);
     for (int i = 0; i < 10; i++) {
       const double a = w * (u[0] * dphi[i][0] + u[1] * dphi[i][1] + u[2] * dphi[i][2]);
       for (int c = 0; c < 3; c++) R[3 * i + c] += a * r[c];
@@ -116,16 +126,9 @@ void LmP2P1SUPGResidual(const double X[4][3], const double ue[30], const double 
 /* the derivative of tau_K (LmP2P1SUPGTau) with respect to the element velocity dofs: dtau[3 j + d] */
 static void supg_dtau(const double X[4][3], const double ue[30], const LmNSKernelParams *k, double tau, double dtau[30])
 {
-  const double Lc[4] = {0.25, 0.25, 0.25, 0.25};
-  double       g[4][3], G[3][3] = {{0}}, phi[10], uc[3] = {0, 0, 0}, Gu[3] = {0, 0, 0}, f;
+  double G[3][3], uc[3], phi[10], Gu[3] = {0, 0, 0}, f;
 
-  (void)LmTetGeometry(X, g);
-  for (int a = 0; a < 4; a++)
-    for (int r = 0; r < 3; r++)
-      for (int c = 0; c < 3; c++) G[r][c] += 2 * g[a][r] * g[a][c];
-  LmP2Eval(Lc, phi);
-  for (int i = 0; i < 10; i++)
-    for (int c = 0; c < 3; c++) uc[c] += phi[i] * ue[3 * i + c];
+  centroid_metric(X, ue, G, uc, phi);
   for (int r = 0; r < 3; r++)
     for (int c = 0; c < 3; c++) Gu[r] += G[r][c] * uc[c];
   /* tau = s (4 rho^2 u.G u + 3 mu^2 G:G)^(-1/2): d tau / d u_c = -(tau^3 / s^2) 4 rho^2 (G u)_c */
@@ -139,13 +142,9 @@ static void supg_dtau(const double X[4][3], const double ue[30], const LmNSKerne
 void LmP2P1SUPGJacobian(const double X[4][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double tau, double K[34 * 34])
 {
   SUPGTet s;
-  double  lapu[3] = {0, 0, 0}, gp[3] = {0, 0, 0};
+  double  Rs[30] = {0}; /* the SUPG residual, for the derivative of tau */
 
-  supg_setup(X, &s);
-  for (int i = 0; i < 10; i++)
-    for (int c = 0; c < 3; c++) lapu[c] += s.lap[i] * ue[3 * i + c];
-  for (int a = 0; a < 4; a++)
-    for (int c = 0; c < 3; c++) gp[c] += pe[a] * s.g[a][c];
+  supg_setup(X, ue, pe, &s);
   for (int q = 0; q < LM_TET_NQ; q++) {
     const double *L = LmTetQ14[q];
     const double  w = L[4] * s.vol * tau * k->rho;
@@ -154,7 +153,7 @@ void LmP2P1SUPGJacobian(const double X[4][3], const double ue[30], const double 
     LmP2Eval(L, phi);
     LmP2Grad(L, s.g, dphi);
     eval_u(phi, dphi, ue, u, G);
-    strong_residual(k, X, L, u, G, lapu, gp, r);
+    strong_residual(k, X, L, u, G, &s, r);
     for (int j = 0; j < 10; j++) {
       adv[j] = u[0] * dphi[j][0] + u[1] * dphi[j][1] + u[2] * dphi[j][2];
       lin[j] = k->rho * adv[j] - k->mu * s.lap[j]; /* d r_c / d u_jc, the diagonal (convection + viscous) part */
@@ -163,6 +162,7 @@ void LmP2P1SUPGJacobian(const double X[4][3], const double ue[30], const double 
       const double ti = w * adv[i];
       for (int c = 0; c < 3; c++) {
         double *Kr = &K[(3 * i + c) * 34];
+        Rs[3 * i + c] += ti * r[c];
         for (int j = 0; j < 10; j++) {
           Kr[3 * j + c] += ti * lin[j];
           if (!k->picard)
@@ -173,8 +173,7 @@ void LmP2P1SUPGJacobian(const double X[4][3], const double ue[30], const double 
     }
   }
   if (!k->picard) { /* the residual is linear in tau: + (R_supg / tau) (d tau / d u)^T */
-    double Rs[34] = {0}, dtau[30];
-    LmP2P1SUPGResidual(X, ue, pe, k, tau, Rs);
+    double dtau[30];
     supg_dtau(X, ue, k, tau, dtau);
     for (int i = 0; i < 30; i++)
       for (int j = 0; j < 30; j++) K[i * 34 + j] += Rs[i] / tau * dtau[j];
