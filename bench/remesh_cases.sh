@@ -16,7 +16,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
 printf '%-22s %-9s %6s %6s %7s %7s %7s %6s %8s  %s\n' case map N tris k_min k_mean haus% cpu_s tags/top result
-info() { "$exe" info "$1" 2>/dev/null; }
+info() { "$exe" info "$1" 2>&1 || echo "lumen info $1: exit status $?"; }
 want() { [ -z "$filter" ] || [[ $1 =~ $filter ]]; }
 # run NAME REF N [lumen remesh arguments: inputs and options]
 run() {
@@ -39,7 +39,11 @@ run() {
 import json, re, sys
 d = json.load(open(sys.argv[1])); ii = open(sys.argv[2]).read(); oi = open(sys.argv[3]).read()
 name, map_, n, cpu, args = sys.argv[4], sys.argv[5], int(sys.argv[6]), sys.argv[7], sys.argv[8]
-def loops(s): return int(re.search(r"boundary loops (\d+)", s).group(1))
+def loops(s):
+    m = re.search(r"boundary loops (\d+)", s)
+    if m: return int(m.group(1))
+    sys.stderr.write("%s %s: no 'boundary loops' in the output of lumen info:\n%s\n" % (name, map_, s[-800:]))
+    return -1
 def tags(s): return set(re.findall(r"tag \d+ (\S+):", s))
 capped = ".stl BC" in args or "BC0.stl" in args
 bad = []
