@@ -76,6 +76,25 @@ static inline void LmP2FaceNodes(const LmP2Mesh *m, LmInt b, LmInt nodes[6])
   }
 }
 
+/* the P2 velocity u and its gradient G[c][d] = d_d u_c at a point, from the basis values phi, gradients dphi and the
+   element dofs ue (3 per node) */
+static inline void LmP2EvalVelocity(const double phi[10], const double dphi[10][3], const double ue[30], double u[3], double G[3][3])
+{
+  for (int c = 0; c < 3; c++) {
+    u[c] = 0;
+    G[c][0] = G[c][1] = G[c][2] = 0;
+  }
+  for (int i = 0; i < 10; i++) {
+    const double *ui = &ue[3 * i];
+    for (int c = 0; c < 3; c++) {
+      u[c] += phi[i] * ui[c];
+      G[c][0] += ui[c] * dphi[i][0];
+      G[c][1] += ui[c] * dphi[i][1];
+      G[c][2] += ui[c] * dphi[i][2];
+    }
+  }
+}
+
 /* ---- the solver object ---- */
 struct _p_LmNS {
   MPI_Comm    comm;

@@ -14,23 +14,6 @@
 #include "nsimpl.h"
 #include <string.h>
 
-static inline void eval_u(const double phi[10], const double dphi[10][3], const double ue[30], double u[3], double G[3][3])
-{
-  for (int c = 0; c < 3; c++) {
-    u[c] = 0;
-    G[c][0] = G[c][1] = G[c][2] = 0;
-  }
-  for (int i = 0; i < 10; i++) {
-    const double *ui = &ue[3 * i];
-    for (int c = 0; c < 3; c++) {
-      u[c] += phi[i] * ui[c];
-      G[c][0] += ui[c] * dphi[i][0];
-      G[c][1] += ui[c] * dphi[i][1];
-      G[c][2] += ui[c] * dphi[i][2];
-    }
-  }
-}
-
 void LmP2P1Residual(const double X[4][3], const double ue[30], const double pe[4], const LmNSKernelParams *k, double R[34])
 {
   double g[4][3], vol;
@@ -44,7 +27,7 @@ void LmP2P1Residual(const double X[4][3], const double ue[30], const double pe[4
 
     LmP2Eval(L, phi);
     LmP2Grad(L, g, dphi);
-    eval_u(phi, dphi, ue, u, G);
+    LmP2EvalVelocity(phi, dphi, ue, u, G);
     for (int j = 0; j < 4; j++) p += L[j] * pe[j];
     divu = G[0][0] + G[1][1] + G[2][2];
     for (int c = 0; c < 3; c++) conv[c] = k->rho * (u[0] * G[c][0] + u[1] * G[c][1] + u[2] * G[c][2]);
@@ -109,7 +92,7 @@ void LmP2P1Jacobian(const double X[4][3], const double ue[30], const LmNSKernelP
 
       LmP2Eval(L, phi);
       LmP2Grad(L, g, dphi);
-      eval_u(phi, dphi, ue, u, G);
+      LmP2EvalVelocity(phi, dphi, ue, u, G);
       if (k->picard) memset(G, 0, sizeof(G)); /* Oseen: no reaction term */
       for (int j = 0; j < 10; j++) a[j] = u[0] * dphi[j][0] + u[1] * dphi[j][1] + u[2] * dphi[j][2];
       for (int i = 0; i < 10; i++) {

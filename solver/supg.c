@@ -75,18 +75,6 @@ double LmP2P1SUPGTau(const double X[4][3], const double ue[30], const LmNSKernel
   return k->supg / sqrt(4 * k->rho * k->rho * uGu + 3 * k->mu * k->mu * GG);
 }
 
-/* u, grad u (G[c][d] = d_d u_c) at a point */
-static void eval_u(const double phi[10], const double dphi[10][3], const double ue[30], double u[3], double G[3][3])
-{
-  memset(u, 0, 3 * sizeof(double));
-  memset(G, 0, 9 * sizeof(double));
-  for (int i = 0; i < 10; i++)
-    for (int c = 0; c < 3; c++) {
-      u[c] += phi[i] * ue[3 * i + c];
-      for (int d = 0; d < 3; d++) G[c][d] += ue[3 * i + c] * dphi[i][d];
-    }
-}
-
 /* the strong momentum residual r at a point */
 static void strong_residual(const LmNSKernelParams *k, const double X[4][3], const double L[4], const double u[3], const double G[3][3], const SUPGTet *s, double r[3])
 {
@@ -114,7 +102,7 @@ void LmP2P1SUPGResidual(const double X[4][3], const double ue[30], const double 
 
     LmP2Eval(L, phi);
     LmP2Grad(L, s.g, dphi);
-    eval_u(phi, dphi, ue, u, G);
+    LmP2EvalVelocity(phi, dphi, ue, u, G);
     strong_residual(k, X, L, u, G, &s, r);
     for (int i = 0; i < 10; i++) {
       const double a = w * (u[0] * dphi[i][0] + u[1] * dphi[i][1] + u[2] * dphi[i][2]);
@@ -152,7 +140,7 @@ void LmP2P1SUPGJacobian(const double X[4][3], const double ue[30], const double 
 
     LmP2Eval(L, phi);
     LmP2Grad(L, s.g, dphi);
-    eval_u(phi, dphi, ue, u, G);
+    LmP2EvalVelocity(phi, dphi, ue, u, G);
     strong_residual(k, X, L, u, G, &s, r);
     for (int j = 0; j < 10; j++) {
       adv[j] = u[0] * dphi[j][0] + u[1] * dphi[j][1] + u[2] * dphi[j][2];
